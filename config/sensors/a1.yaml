@@ -1,0 +1,20 @@
+# Star sensor A1, mounted in the stern radar base, pointing astern.
+# Camera values: the source paper's Table 1. Pixel pitch: 8 deg over 1024 px at
+# f = 94.938 mm gives 13.0 um (28.25"/px, FOV 8.02 deg); see docs/conventions.md.
+sensor: A1
+name: A1 stern
+camera:
+  focal_length_mm: 94.938
+  pixel_pitch_mm: 0.013
+  principal_point: {col_px: 512.556, row_px: 497.985}   # (column, row), row 0 at the top
+  width_px: 1024
+  height_px: 1024
+  bit_depth: 16
+  distortion: {k1: 0.0, k2: 0.0, k3: 0.0, p1: 0.0, p2: 0.0}
+# Design installation, R_deck_from_sensor = Ry(A) Rz(-E) Rx(-g): azimuth from the bow toward
+# starboard, elevation above the deck plane, roll about the boresight. Known to arcminutes
+# only; dock calibration measures the true values.
+design_installation: {azimuth_deg: 185.0, elevation_deg: 40.0, roll_deg: 0.0}
+effective_wavelength_um: 0.65
+refraction_model: erfa        # none | paper | erfa
+magnitude_limit: 6.5

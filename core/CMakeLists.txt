@@ -1,0 +1,14 @@
+# astrodeck::core — pure math and models: Eigen, OpenCV, ERFA and the standard library only.
+# Never link Fast DDS or yaml-cpp here.
+add_library(astrodeck_core
+  src/frames.cpp
+  src/camera.cpp
+  src/config.cpp
+)
+add_library(astrodeck::core ALIAS astrodeck_core)
+target_include_directories(astrodeck_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_link_libraries(astrodeck_core
+  PUBLIC Eigen3::Eigen OpenCV::core OpenCV::imgproc OpenCV::imgcodecs ERFA::erfa
+  PRIVATE astrodeck::warnings)
+set_target_properties(astrodeck_core PROPERTIES POSITION_INDEPENDENT_CODE ON)

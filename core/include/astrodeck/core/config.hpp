@@ -1,0 +1,127 @@
+// Plain configuration structs with defaults and validation. No parsing here: YAML is read
+// in one place (services/io, astrodeck::io) into these structs. Angles in config are degrees
+// (the _deg fields) because people read and write them; algorithms take radians.
+//
+// Validate() returns every problem found, each naming the key (dotted path relative to the
+// struct), the bad value and the allowed range, so a loader can add file and line.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace astrodeck {
+
+struct ConfigIssue {
+  std::string key;      // dotted path relative to the validated struct, e.g. "camera.width_px"
+  std::string value;    // the offending value as text
+  std::string allowed;  // human-readable allowed range or set
+};
+using ConfigIssues = std::vector<ConfigIssue>;
+
+// Prefixes every issue's key with `prefix.`; used to nest struct validations.
+void AppendIssues(ConfigIssues& into, const ConfigIssues& from, const std::string& prefix);
+
+// Sensor ids match the IDL constants SENSOR_ID_A1/SENSOR_ID_A2 (idl/common.idl).
+enum class SensorId : std::uint32_t { kA1 = 1, kA2 = 2 };
+const char* SensorIdName(SensorId id);
+// Parses "A1"/"A2" (case-insensitive). Returns false for anything else.
+bool ParseSensorId(const std::string& text, SensorId* out);
+inline constexpr const char* kSensorIdAllowed = "one of A1 (stern), A2 (port)";
+
+enum class RefractionModel { kNone, kPaper, kErfa };
+const char* RefractionModelName(RefractionModel model);
+bool ParseRefractionModel(const std::string& text, RefractionModel* out);
+inline constexpr const char* kRefractionModelAllowed = "one of none, paper, erfa";
+
+// OpenCV-style lens distortion in normalised image coordinates (x right, y down, both
+// divided by the focal length): radial k1, k2, k3 and tangential p1, p2. Zero = pinhole.
+struct DistortionConfig {
+  double k1 = 0.0;
+  double k2 = 0.0;
+  double k3 = 0.0;
+  double p1 = 0.0;
+  double p2 = 0.0;
+  bool IsZero() const { return k1 == 0.0 && k2 == 0.0 && k3 == 0.0 && p1 == 0.0 && p2 == 0.0; }
+  ConfigIssues Validate() const;
+};
+
+// Pinhole camera per paper eq. 4. Defaults are the paper's Table 1 sensor A1.
+struct CameraConfig {
+  double focal_length_mm = 94.938;
+  double pixel_pitch_mm = 0.013;
+  double principal_point_col_px = 512.556;  // principal point as (column, row)
+  double principal_point_row_px = 497.985;
+  int width_px = 1024;
+  int height_px = 1024;
+  int bit_depth = 16;  // of the raw images: 8 or 16
+  DistortionConfig distortion;
+  ConfigIssues Validate() const;
+};
+
+// Installation angles in degrees; the structure of R_deck_from_sensor (core/frames.hpp).
+struct InstallationAnglesDeg {
+  double azimuth_deg = 0.0;    // from the bow toward starboard, [0, 360)
+  double elevation_deg = 0.0;  // above the deck plane, [-90, 90]
+  double roll_deg = 0.0;       // about the boresight, (-180, 180]
+  ConfigIssues Validate() const;
+};
+
+struct SensorConfig {
+  SensorId id = SensorId::kA1;
+  std::string name = "A1 stern";
+  CameraConfig camera;
+  // Design (nominal) installation; the calibrated one comes from dock calibration.
+  InstallationAnglesDeg design_installation;
+  double effective_wavelength_um = 0.65;  // for refraction; sensor's effective passband
+  RefractionModel refraction_model = RefractionModel::kErfa;
+  double magnitude_limit = 6.5;  // faintest V magnitude used for identification
+  ConfigIssues Validate() const;
+};
+
+// WGS84 geodetic site.
+struct SiteConfig {
+  double latitude_deg = 31.90;
+  double longitude_deg = 120.26;  // east positive
+  double height_m = 5.0;          // above the ellipsoid
+  ConfigIssues Validate() const;
+};
+
+struct WeatherConfig {
+  double temperature_c = 11.10;
+  double pressure_hpa = 1021.70;  // 0 turns refraction off
+  double relative_humidity = 0.5;  // 0..1
+  // Values older than this are stale; services then degrade (see docs/services.md).
+  double max_age_s = 600.0;
+  ConfigIssues Validate() const;
+};
+
+struct EarthOrientationConfig {
+  double dut1_s = 0.0;      // UT1 - UTC, |dut1| < 0.9 s by definition of UTC
+  double xp_arcsec = 0.0;   // polar motion
+  double yp_arcsec = 0.0;
+  ConfigIssues Validate() const;
+};
+
+// The fixed orientation of a radar mount relative to the deck (same Euler structure).
+struct RadarMountConfig {
+  std::uint32_t id = 1;
+  std::string name = "radar-1";
+  InstallationAnglesDeg R_deck_from_mount_angles;
+  ConfigIssues Validate() const;
+};
+
+struct FusionConfig {
+  std::vector<SensorId> sensors = {SensorId::kA1, SensorId::kA2};
+  // Sensor attitudes further apart in time than this are not fused together.
+  double max_time_offset_s = 0.05;
+  // A sensor contributes only with at least this many identified stars.
+  int min_stars_per_sensor = 4;
+  // A sensor whose last attitude is older than this is dropped from the fusion.
+  double max_sensor_age_s = 0.5;
+  double output_rate_hz = 10.0;
+  std::vector<RadarMountConfig> radar_mounts = {RadarMountConfig{}};
+  ConfigIssues Validate() const;
+};
+
+}  // namespace astrodeck

@@ -1,0 +1,210 @@
+#include "astrodeck/core/config.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <set>
+#include <sstream>
+
+namespace astrodeck {
+namespace {
+
+std::string Text(double value) {
+  std::ostringstream out;
+  out.precision(10);
+  out << value;
+  return out.str();
+}
+
+// Each check appends one issue when the value is outside the range; NaN always fails.
+void CheckClosed(ConfigIssues& issues, const char* key, double value, double lo, double hi,
+                 const char* unit = "") {
+  if (!(value >= lo && value <= hi)) {
+    issues.push_back({key, Text(value), "[" + Text(lo) + ", " + Text(hi) + "]" + unit});
+  }
+}
+
+void CheckPositive(ConfigIssues& issues, const char* key, double value, double hi,
+                   const char* unit = "") {
+  if (!(value > 0.0 && value <= hi)) {
+    issues.push_back({key, Text(value), "(0, " + Text(hi) + "]" + unit});
+  }
+}
+
+void CheckHalfOpen(ConfigIssues& issues, const char* key, double value, double lo, double hi,
+                   const char* unit = "") {
+  if (!(value >= lo && value < hi)) {
+    issues.push_back({key, Text(value), "[" + Text(lo) + ", " + Text(hi) + ")" + unit});
+  }
+}
+
+void CheckOpenClosed(ConfigIssues& issues, const char* key, double value, double lo, double hi,
+                     const char* unit = "") {
+  if (!(value > lo && value <= hi)) {
+    issues.push_back({key, Text(value), "(" + Text(lo) + ", " + Text(hi) + "]" + unit});
+  }
+}
+
+std::string Lower(std::string text) {
+  std::transform(text.begin(), text.end(), text.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return text;
+}
+
+}  // namespace
+
+void AppendIssues(ConfigIssues& into, const ConfigIssues& from, const std::string& prefix) {
+  for (const ConfigIssue& issue : from) {
+    into.push_back({prefix + "." + issue.key, issue.value, issue.allowed});
+  }
+}
+
+const char* SensorIdName(SensorId id) {
+  switch (id) {
+    case SensorId::kA1: return "A1";
+    case SensorId::kA2: return "A2";
+  }
+  return "?";
+}
+
+bool ParseSensorId(const std::string& text, SensorId* out) {
+  const std::string lower = Lower(text);
+  if (lower == "a1") {
+    *out = SensorId::kA1;
+    return true;
+  }
+  if (lower == "a2") {
+    *out = SensorId::kA2;
+    return true;
+  }
+  return false;
+}
+
+const char* RefractionModelName(RefractionModel model) {
+  switch (model) {
+    case RefractionModel::kNone: return "none";
+    case RefractionModel::kPaper: return "paper";
+    case RefractionModel::kErfa: return "erfa";
+  }
+  return "?";
+}
+
+bool ParseRefractionModel(const std::string& text, RefractionModel* out) {
+  const std::string lower = Lower(text);
+  if (lower == "none") *out = RefractionModel::kNone;
+  else if (lower == "paper") *out = RefractionModel::kPaper;
+  else if (lower == "erfa") *out = RefractionModel::kErfa;
+  else return false;
+  return true;
+}
+
+ConfigIssues DistortionConfig::Validate() const {
+  // Normalised coordinates reach ~0.1 over an 8 deg field; beyond these bounds the model
+  // is no longer a small correction and the undistortion iteration is not guaranteed.
+  ConfigIssues issues;
+  CheckClosed(issues, "k1", k1, -10.0, 10.0);
+  CheckClosed(issues, "k2", k2, -100.0, 100.0);
+  CheckClosed(issues, "k3", k3, -1000.0, 1000.0);
+  CheckClosed(issues, "p1", p1, -0.1, 0.1);
+  CheckClosed(issues, "p2", p2, -0.1, 0.1);
+  return issues;
+}
+
+ConfigIssues CameraConfig::Validate() const {
+  ConfigIssues issues;
+  CheckPositive(issues, "focal_length_mm", focal_length_mm, 10000.0, " mm");
+  CheckPositive(issues, "pixel_pitch_mm", pixel_pitch_mm, 1.0, " mm");
+  if (!(width_px >= 8 && width_px <= 65536)) {
+    issues.push_back({"width_px", std::to_string(width_px), "[8, 65536] px"});
+  }
+  if (!(height_px >= 8 && height_px <= 65536)) {
+    issues.push_back({"height_px", std::to_string(height_px), "[8, 65536] px"});
+  }
+  CheckClosed(issues, "principal_point.col_px", principal_point_col_px, 0.0, width_px - 1.0, " px");
+  CheckClosed(issues, "principal_point.row_px", principal_point_row_px, 0.0, height_px - 1.0, " px");
+  if (bit_depth != 8 && bit_depth != 16) {
+    issues.push_back({"bit_depth", std::to_string(bit_depth), "one of 8, 16"});
+  }
+  AppendIssues(issues, distortion.Validate(), "distortion");
+  return issues;
+}
+
+ConfigIssues InstallationAnglesDeg::Validate() const {
+  ConfigIssues issues;
+  CheckHalfOpen(issues, "azimuth_deg", azimuth_deg, 0.0, 360.0, " deg");
+  CheckClosed(issues, "elevation_deg", elevation_deg, -90.0, 90.0, " deg");
+  CheckOpenClosed(issues, "roll_deg", roll_deg, -180.0, 180.0, " deg");
+  return issues;
+}
+
+ConfigIssues SensorConfig::Validate() const {
+  ConfigIssues issues;
+  if (name.empty()) issues.push_back({"name", "\"\"", "a non-empty string"});
+  AppendIssues(issues, camera.Validate(), "camera");
+  AppendIssues(issues, design_installation.Validate(), "design_installation");
+  // eraRefco's optical formula is calibrated for 0.3-2 um.
+  CheckClosed(issues, "effective_wavelength_um", effective_wavelength_um, 0.3, 2.0, " um");
+  CheckClosed(issues, "magnitude_limit", magnitude_limit, -2.0, 9.0, " mag");
+  return issues;
+}
+
+ConfigIssues SiteConfig::Validate() const {
+  ConfigIssues issues;
+  CheckClosed(issues, "latitude_deg", latitude_deg, -90.0, 90.0, " deg");
+  CheckClosed(issues, "longitude_deg", longitude_deg, -180.0, 360.0, " deg");
+  CheckClosed(issues, "height_m", height_m, -500.0, 10000.0, " m");
+  return issues;
+}
+
+ConfigIssues WeatherConfig::Validate() const {
+  ConfigIssues issues;
+  CheckClosed(issues, "temperature_c", temperature_c, -60.0, 60.0, " C");
+  CheckClosed(issues, "pressure_hpa", pressure_hpa, 0.0, 1200.0, " hPa");
+  CheckClosed(issues, "relative_humidity", relative_humidity, 0.0, 1.0);
+  CheckPositive(issues, "max_age_s", max_age_s, 86400.0, " s");
+  return issues;
+}
+
+ConfigIssues EarthOrientationConfig::Validate() const {
+  ConfigIssues issues;
+  CheckClosed(issues, "dut1_s", dut1_s, -0.9, 0.9, " s");
+  CheckClosed(issues, "xp_arcsec", xp_arcsec, -1.0, 1.0, " arcsec");
+  CheckClosed(issues, "yp_arcsec", yp_arcsec, -1.0, 1.0, " arcsec");
+  return issues;
+}
+
+ConfigIssues RadarMountConfig::Validate() const {
+  ConfigIssues issues;
+  if (id == 0) issues.push_back({"id", "0", "an integer >= 1"});
+  if (name.empty()) issues.push_back({"name", "\"\"", "a non-empty string"});
+  AppendIssues(issues, R_deck_from_mount_angles.Validate(), "installation");
+  return issues;
+}
+
+ConfigIssues FusionConfig::Validate() const {
+  ConfigIssues issues;
+  if (sensors.empty()) issues.push_back({"sensors", "[]", "a list of 1 or 2 of A1, A2"});
+  std::set<SensorId> seen;
+  for (SensorId id : sensors) {
+    if (!seen.insert(id).second) {
+      issues.push_back({"sensors", SensorIdName(id), "each sensor at most once"});
+    }
+  }
+  CheckPositive(issues, "max_time_offset_s", max_time_offset_s, 10.0, " s");
+  if (!(min_stars_per_sensor >= 2 && min_stars_per_sensor <= 100)) {
+    issues.push_back({"min_stars_per_sensor", std::to_string(min_stars_per_sensor), "[2, 100]"});
+  }
+  CheckPositive(issues, "max_sensor_age_s", max_sensor_age_s, 60.0, " s");
+  CheckPositive(issues, "output_rate_hz", output_rate_hz, 1000.0, " Hz");
+  std::set<std::uint32_t> mount_ids;
+  for (std::size_t i = 0; i < radar_mounts.size(); ++i) {
+    const std::string prefix = "radar_mounts[" + std::to_string(i) + "]";
+    AppendIssues(issues, radar_mounts[i].Validate(), prefix);
+    if (!mount_ids.insert(radar_mounts[i].id).second) {
+      issues.push_back({prefix + ".id", std::to_string(radar_mounts[i].id), "unique among mounts"});
+    }
+  }
+  return issues;
+}
+
+}  // namespace astrodeck

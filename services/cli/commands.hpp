@@ -1,0 +1,19 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace astrodeck::cli {
+
+// A subcommand: returns the process exit code (0 success, 1 failure). Usage problems are
+// thrown as UsageError and become exit code 2 in main().
+struct Command {
+  const char* name;
+  const char* summary;
+  int (*run)(const std::vector<std::string>& args);
+};
+
+int RunConfig(const std::vector<std::string>& args);
+int RunGeometry(const std::vector<std::string>& args);
+
+}  // namespace astrodeck::cli

@@ -1,0 +1,84 @@
+// astrodeck: the command-line entry point. Exit codes: 0 success, 1 failure, 2 usage error.
+// Errors go to stderr, results to stdout.
+#include <cstdio>
+#include <cstring>
+#include <exception>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "args.hpp"
+#include "commands.hpp"
+
+namespace {
+
+using astrodeck::cli::Command;
+
+const Command kCommands[] = {
+    {"config", "check configuration files (sensor, site, fusion) and report every error",
+     astrodeck::cli::RunConfig},
+    {"geometry", "show a sensor's camera model and installation geometry",
+     astrodeck::cli::RunGeometry},
+};
+
+// Capabilities that later issues add; listed so users know the shape of the tool.
+const char* const kPlanned[] = {"observe", "simulate", "solve", "calibrate",
+                                "fuse",    "record",   "replay", "report"};
+
+void PrintHelp(std::FILE* out) {
+  std::fprintf(out,
+               "usage: astrodeck <command> [options]\n"
+               "\n"
+               "Ship attitude from star sensors: dock calibration of the installation angles and\n"
+               "dual-sensor attitude at sea.\n"
+               "\n"
+               "commands:\n");
+  for (const Command& command : kCommands) {
+    std::fprintf(out, "  %-12s %s\n", command.name, command.summary);
+  }
+  std::fprintf(out, "\nnot in this build yet:");
+  for (const char* name : kPlanned) std::fprintf(out, " %s", name);
+  std::fprintf(out,
+               "\n\n"
+               "Run 'astrodeck <command> --help' for a command's options.\n"
+               "Exit codes: 0 success, 1 failure, 2 usage error.\n");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    PrintHelp(stderr);
+    return 2;
+  }
+  const std::string name = argv[1];
+  if (name == "-h" || name == "--help" || name == "help") {
+    PrintHelp(stdout);
+    return 0;
+  }
+  if (name == "--version") {
+    std::printf("astrodeck %s\n", ASTRODECK_VERSION);
+    return 0;
+  }
+  const std::vector<std::string> args(argv + 2, argv + argc);
+  for (const Command& command : kCommands) {
+    if (name != command.name) continue;
+    try {
+      return command.run(args);
+    } catch (const astrodeck::cli::UsageError& e) {
+      std::fprintf(stderr, "astrodeck %s\n", e.what());
+      return 2;
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "astrodeck %s: error: %s\n", command.name, e.what());
+      return 1;
+    }
+  }
+  for (const char* planned : kPlanned) {
+    if (name == planned) {
+      std::fprintf(stderr, "astrodeck: '%s' is not in this build yet\n", planned);
+      return 1;
+    }
+  }
+  std::fprintf(stderr, "astrodeck: unknown command '%s' (see astrodeck --help)\n", name.c_str());
+  return 2;
+}

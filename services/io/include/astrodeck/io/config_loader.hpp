@@ -1,0 +1,60 @@
+// The one place where YAML configuration is parsed into the typed structs of
+// core/config.hpp. Loaders never throw: they return the struct (defaults where a key is
+// optional and absent) together with every error found, each naming the file, the line,
+// the key, the bad value and the allowed range.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "astrodeck/core/config.hpp"
+
+namespace astrodeck::io {
+
+struct ConfigError {
+  std::string file;
+  int line = 0;    // 1-based; 0 when the error concerns the whole file
+  int column = 0;  // 1-based; 0 when unknown
+  std::string key;      // dotted path, e.g. "camera.focal_length_mm"
+  std::string value;    // offending value as text, empty when missing
+  std::string problem;  // e.g. "out of range", "missing required key", "not a number"
+  std::string allowed;  // allowed range or set, may be empty
+  // "FILE:LINE:COL: KEY: PROBLEM (value V; allowed A)"
+  std::string ToString() const;
+};
+
+template <typename T>
+struct Loaded {
+  T value{};
+  std::vector<ConfigError> errors;
+  bool ok() const { return errors.empty(); }
+  // All errors, one per line.
+  std::string ErrorText() const {
+    std::string text;
+    for (const ConfigError& error : errors) text += error.ToString() + "\n";
+    return text;
+  }
+};
+
+// Site, weather and Earth orientation defaults (config/site.yaml).
+struct EnvironmentConfig {
+  SiteConfig site;
+  WeatherConfig weather;
+  EarthOrientationConfig earth_orientation;
+};
+
+Loaded<SensorConfig> LoadSensorConfig(const std::string& path);
+Loaded<EnvironmentConfig> LoadEnvironmentConfig(const std::string& path);
+Loaded<FusionConfig> LoadFusionConfig(const std::string& path);
+
+// Same as the file loaders, on YAML text; `name` stands in for the file name in errors.
+Loaded<SensorConfig> ParseSensorConfig(const std::string& yaml_text, const std::string& name);
+Loaded<EnvironmentConfig> ParseEnvironmentConfig(const std::string& yaml_text,
+                                                 const std::string& name);
+Loaded<FusionConfig> ParseFusionConfig(const std::string& yaml_text, const std::string& name);
+
+enum class ConfigKind { kSensor, kEnvironment, kFusion, kUnknown };
+// Guesses the kind from the top-level keys ("sensor", "site", "sensors"/"radar_mounts").
+ConfigKind DetectConfigKind(const std::string& path, std::string* error);
+
+}  // namespace astrodeck::io

@@ -1,0 +1,73 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "astrodeck/core/config.hpp"
+
+namespace astrodeck {
+namespace {
+
+bool HasIssue(const ConfigIssues& issues, const std::string& key) {
+  for (const ConfigIssue& issue : issues) {
+    if (issue.key == key) return true;
+  }
+  return false;
+}
+
+TEST(ConfigValidate, DefaultsAreValid) {
+  EXPECT_TRUE(SensorConfig{}.Validate().empty());
+  EXPECT_TRUE(SiteConfig{}.Validate().empty());
+  EXPECT_TRUE(WeatherConfig{}.Validate().empty());
+  EXPECT_TRUE(EarthOrientationConfig{}.Validate().empty());
+  EXPECT_TRUE(FusionConfig{}.Validate().empty());
+}
+
+TEST(ConfigValidate, NegativeFocalLengthNamesKeyValueAndRange) {
+  SensorConfig config;
+  config.camera.focal_length_mm = -94.9;
+  const ConfigIssues issues = config.Validate();
+  ASSERT_EQ(issues.size(), 1u);
+  EXPECT_EQ(issues[0].key, "camera.focal_length_mm");
+  EXPECT_EQ(issues[0].value, "-94.9");
+  EXPECT_EQ(issues[0].allowed, "(0, 10000] mm");
+}
+
+TEST(ConfigValidate, NanIsRejected) {
+  SiteConfig site;
+  site.latitude_deg = std::nan("");
+  EXPECT_TRUE(HasIssue(site.Validate(), "latitude_deg"));
+}
+
+TEST(ConfigValidate, PrincipalPointMustLieInTheImage) {
+  CameraConfig camera;
+  camera.principal_point_col_px = 1024.5;
+  EXPECT_TRUE(HasIssue(camera.Validate(), "principal_point.col_px"));
+}
+
+TEST(ConfigValidate, InstallationAngleRanges) {
+  InstallationAnglesDeg angles{360.0, 91.0, -180.0};
+  const ConfigIssues issues = angles.Validate();
+  EXPECT_TRUE(HasIssue(issues, "azimuth_deg"));
+  EXPECT_TRUE(HasIssue(issues, "elevation_deg"));
+  EXPECT_TRUE(HasIssue(issues, "roll_deg"));  // (-180, 180]: -180 is written as 180
+}
+
+TEST(ConfigValidate, FusionRejectsDuplicateSensorsAndMountIds) {
+  FusionConfig fusion;
+  fusion.sensors = {SensorId::kA1, SensorId::kA1};
+  fusion.radar_mounts = {RadarMountConfig{}, RadarMountConfig{}};
+  const ConfigIssues issues = fusion.Validate();
+  EXPECT_TRUE(HasIssue(issues, "sensors"));
+  EXPECT_TRUE(HasIssue(issues, "radar_mounts[1].id"));
+}
+
+TEST(SensorIdParse, AcceptsA1A2Only) {
+  SensorId id{};
+  EXPECT_TRUE(ParseSensorId("a2", &id));
+  EXPECT_EQ(id, SensorId::kA2);
+  EXPECT_FALSE(ParseSensorId("A3", &id));
+  EXPECT_FALSE(ParseSensorId("", &id));
+}
+
+}  // namespace
+}  // namespace astrodeck

@@ -1,0 +1,175 @@
+// YAML loading: the bundled files load, and every kind of bad input names file, line,
+// key, value and allowed range.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "astrodeck/io/config_loader.hpp"
+
+namespace astrodeck::io {
+namespace {
+
+using ::testing::HasSubstr;
+
+const ConfigError* FindError(const std::vector<ConfigError>& errors, const std::string& key) {
+  for (const ConfigError& error : errors) {
+    if (error.key == key) return &error;
+  }
+  return nullptr;
+}
+
+// A valid sensor file with one line replaced, for targeted bad-input tests.
+std::string SensorYaml(const std::string& focal = "94.938",
+                       const std::string& principal = "  principal_point: {col_px: 512.556, row_px: 497.985}\n",
+                       const std::string& sensor = "A1") {
+  return "sensor: " + sensor + "\n" +
+         "camera:\n"
+         "  focal_length_mm: " + focal + "\n" +
+         "  pixel_pitch_mm: 0.013\n" + principal +
+         "  width_px: 1024\n"
+         "  height_px: 1024\n"
+         "design_installation: {azimuth_deg: 185, elevation_deg: 40, roll_deg: 0}\n";
+}
+
+TEST(SensorConfigFile, BundledA1HasTableOneValues) {
+  const auto loaded = LoadSensorConfig("config/sensors/a1.yaml");
+  ASSERT_TRUE(loaded.ok()) << loaded.ErrorText();
+  const SensorConfig& c = loaded.value;
+  EXPECT_EQ(c.id, SensorId::kA1);
+  EXPECT_DOUBLE_EQ(c.camera.focal_length_mm, 94.938);
+  EXPECT_DOUBLE_EQ(c.camera.pixel_pitch_mm, 0.013);
+  EXPECT_DOUBLE_EQ(c.camera.principal_point_col_px, 512.556);
+  EXPECT_DOUBLE_EQ(c.camera.principal_point_row_px, 497.985);
+  EXPECT_EQ(c.camera.width_px, 1024);
+  EXPECT_DOUBLE_EQ(c.design_installation.azimuth_deg, 185.0);
+  EXPECT_DOUBLE_EQ(c.design_installation.elevation_deg, 40.0);
+  EXPECT_DOUBLE_EQ(c.design_installation.roll_deg, 0.0);
+}
+
+TEST(SensorConfigFile, BundledA2HasTableOneValues) {
+  const auto loaded = LoadSensorConfig("config/sensors/a2.yaml");
+  ASSERT_TRUE(loaded.ok()) << loaded.ErrorText();
+  const SensorConfig& c = loaded.value;
+  EXPECT_EQ(c.id, SensorId::kA2);
+  EXPECT_DOUBLE_EQ(c.camera.focal_length_mm, 94.948);
+  EXPECT_DOUBLE_EQ(c.camera.principal_point_col_px, 508.235);
+  EXPECT_DOUBLE_EQ(c.camera.principal_point_row_px, 460.915);
+  EXPECT_DOUBLE_EQ(c.design_installation.azimuth_deg, 275.0);
+  EXPECT_DOUBLE_EQ(c.design_installation.elevation_deg, 35.0);
+}
+
+TEST(EnvironmentConfigFile, BundledSiteIsThePaperDock) {
+  const auto loaded = LoadEnvironmentConfig("config/site.yaml");
+  ASSERT_TRUE(loaded.ok()) << loaded.ErrorText();
+  EXPECT_NEAR(loaded.value.site.latitude_deg, 31.90, 1e-12);
+  EXPECT_NEAR(loaded.value.site.longitude_deg, 120.26, 1e-12);
+  EXPECT_NEAR(loaded.value.weather.temperature_c, 11.10, 1e-12);
+  EXPECT_NEAR(loaded.value.weather.pressure_hpa, 1021.70, 1e-12);
+}
+
+TEST(FusionConfigFile, BundledFusionUsesBothSensors) {
+  const auto loaded = LoadFusionConfig("config/fusion.yaml");
+  ASSERT_TRUE(loaded.ok()) << loaded.ErrorText();
+  EXPECT_EQ(loaded.value.sensors, (std::vector<SensorId>{SensorId::kA1, SensorId::kA2}));
+  EXPECT_EQ(loaded.value.radar_mounts.size(), 2u);
+}
+
+TEST(SensorConfigFile, NegativeFocalLengthNamesFileLineKeyValueAndRange) {
+  const auto loaded = ParseSensorConfig(SensorYaml("-94.9"), "bad.yaml");
+  ASSERT_FALSE(loaded.ok());
+  const ConfigError* error = FindError(loaded.errors, "camera.focal_length_mm");
+  ASSERT_NE(error, nullptr) << loaded.ErrorText();
+  EXPECT_EQ(error->file, "bad.yaml");
+  EXPECT_EQ(error->line, 3);
+  EXPECT_EQ(error->value, "-94.9");
+  EXPECT_EQ(error->allowed, "(0, 10000] mm");
+  EXPECT_EQ(error->ToString(),
+            "bad.yaml:3:20: camera.focal_length_mm: out of range (value -94.9; allowed (0, 10000] mm)");
+}
+
+TEST(SensorConfigFile, MissingPrincipalPointIsNamed) {
+  const auto loaded = ParseSensorConfig(SensorYaml("94.938", ""), "bad.yaml");
+  const ConfigError* error = FindError(loaded.errors, "camera.principal_point");
+  ASSERT_NE(error, nullptr) << loaded.ErrorText();
+  EXPECT_EQ(error->problem, "missing required key");
+  EXPECT_EQ(error->line, 3);  // the camera map it belongs in
+}
+
+TEST(SensorConfigFile, UnknownSensorIdListsTheAllowedIds) {
+  const auto loaded = ParseSensorConfig(SensorYaml("94.938",
+                                                   "  principal_point: {col_px: 512.556, row_px: 497.985}\n",
+                                                   "A3"),
+                                        "bad.yaml");
+  const ConfigError* error = FindError(loaded.errors, "sensor");
+  ASSERT_NE(error, nullptr) << loaded.ErrorText();
+  EXPECT_EQ(error->line, 1);
+  EXPECT_EQ(error->value, "A3");
+  EXPECT_THAT(error->allowed, HasSubstr("A1"));
+  EXPECT_THAT(error->allowed, HasSubstr("A2"));
+}
+
+TEST(SensorConfigFile, MisspeltKeyIsRejectedNotIgnored) {
+  const auto loaded = ParseSensorConfig(SensorYaml() + "magnitude_limt: 6\n", "bad.yaml");
+  const ConfigError* error = FindError(loaded.errors, "magnitude_limt");
+  ASSERT_NE(error, nullptr) << loaded.ErrorText();
+  EXPECT_EQ(error->problem, "unknown key");
+  EXPECT_EQ(error->line, 9);
+  EXPECT_THAT(error->allowed, HasSubstr("magnitude_limit"));
+}
+
+TEST(SensorConfigFile, NonNumericValueIsNamed) {
+  const auto loaded = ParseSensorConfig(SensorYaml("ninety"), "bad.yaml");
+  const ConfigError* error = FindError(loaded.errors, "camera.focal_length_mm");
+  ASSERT_NE(error, nullptr) << loaded.ErrorText();
+  EXPECT_EQ(error->problem, "not a number");
+  EXPECT_EQ(error->value, "\"ninety\"");
+}
+
+TEST(SensorConfigFile, SyntaxErrorGivesLine) {
+  const auto loaded = ParseSensorConfig("sensor: A1\ncamera: {focal_length_mm: 3\n", "bad.yaml");
+  ASSERT_EQ(loaded.errors.size(), 1u);
+  EXPECT_THAT(loaded.errors[0].problem, HasSubstr("YAML syntax error"));
+  EXPECT_GT(loaded.errors[0].line, 0);
+}
+
+TEST(SensorConfigFile, MissingFileIsNamed) {
+  const auto loaded = LoadSensorConfig("config/sensors/does-not-exist.yaml");
+  ASSERT_EQ(loaded.errors.size(), 1u);
+  EXPECT_THAT(loaded.errors[0].ToString(),
+              HasSubstr("config/sensors/does-not-exist.yaml: cannot open"));
+}
+
+TEST(SensorConfigFile, AllErrorsAreReportedAtOnce) {
+  std::string yaml = SensorYaml("-1");
+  yaml += "effective_wavelength_um: 5\nrefraction_model: fancy\n";
+  const auto loaded = ParseSensorConfig(yaml, "bad.yaml");
+  EXPECT_NE(FindError(loaded.errors, "camera.focal_length_mm"), nullptr);
+  EXPECT_NE(FindError(loaded.errors, "effective_wavelength_um"), nullptr);
+  EXPECT_NE(FindError(loaded.errors, "refraction_model"), nullptr);
+}
+
+TEST(EnvironmentConfigFile, LatitudeOutOfRangeIsNamed) {
+  const auto loaded = ParseEnvironmentConfig("site:\n  latitude_deg: 95\n  longitude_deg: 120\n", "site.yaml");
+  const ConfigError* error = FindError(loaded.errors, "site.latitude_deg");
+  ASSERT_NE(error, nullptr) << loaded.ErrorText();
+  EXPECT_EQ(error->line, 2);
+  EXPECT_EQ(error->allowed, "[-90, 90] deg");
+}
+
+TEST(FusionConfigFile, UnknownSensorInListIsNamedWithIndex) {
+  const auto loaded = ParseFusionConfig("sensors: [A1, B7]\n", "fusion.yaml");
+  const ConfigError* error = FindError(loaded.errors, "sensors[1]");
+  ASSERT_NE(error, nullptr) << loaded.ErrorText();
+  EXPECT_EQ(error->value, "B7");
+}
+
+TEST(FusionConfigFile, MountInstallationErrorPointsAtTheMount) {
+  const auto loaded = ParseFusionConfig(
+      "radar_mounts:\n  - id: 1\n    name: r\n    installation: {azimuth_deg: 400, elevation_deg: 0}\n",
+      "fusion.yaml");
+  const ConfigError* error = FindError(loaded.errors, "radar_mounts[0].installation.azimuth_deg");
+  ASSERT_NE(error, nullptr) << loaded.ErrorText();
+  EXPECT_EQ(error->line, 4);
+}
+
+}  // namespace
+}  // namespace astrodeck::io

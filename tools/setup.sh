@@ -1,0 +1,77 @@
+#!/usr/bin/env bash
+# Idempotent set-up for astrodeck on Debian 12 (run as root).
+#
+#   tools/setup.sh deps      install missing Debian packages only
+#   tools/setup.sh build     deps + configure + build (default)
+#   tools/setup.sh test      build + run the whole test suite with ctest
+#   tools/setup.sh demo      build + run the end-to-end demo
+#
+# Environment: BUILD_DIR (default build), BUILD_TYPE (default RelWithDebInfo),
+# ASTRODECK_SANITIZE=ON to build with AddressSanitizer and UBSan.
+set -euo pipefail
+
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$here"
+
+BUILD_DIR="${BUILD_DIR:-build}"
+BUILD_TYPE="${BUILD_TYPE:-RelWithDebInfo}"
+SANITIZE="${ASTRODECK_SANITIZE:-OFF}"
+
+# Every build and run dependency. Each is a Debian 12 package; nothing else is fetched.
+PACKAGES=(
+  build-essential cmake ninja-build pkg-config
+  libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools default-jre-headless
+  libeigen3-dev libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
+  libyaml-cpp-dev liberfa-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+)
+
+log() { printf '[setup] %s\n' "$*" >&2; }
+
+install_deps() {
+  local missing=()
+  for p in "${PACKAGES[@]}"; do
+    if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+      missing+=("$p")
+    fi
+  done
+  if [ ${#missing[@]} -eq 0 ]; then
+    log "all ${#PACKAGES[@]} Debian packages present"
+    return
+  fi
+  if [ "$(id -u)" -ne 0 ]; then
+    log "missing packages: ${missing[*]}"
+    log "run as root (or install them with sudo apt-get install) and retry"
+    exit 1
+  fi
+  log "installing: ${missing[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -q
+  apt-get install -y -q --no-install-recommends "${missing[@]}"
+}
+
+configure_and_build() {
+  local jobs
+  jobs="$(nproc 2>/dev/null || echo 2)"
+  cmake -S . -B "$BUILD_DIR" -G Ninja \
+    -DCMAKE_BUILD_TYPE="$BUILD_TYPE" \
+    -DASTRODECK_SANITIZE="$SANITIZE"
+  cmake --build "$BUILD_DIR" -j "$jobs"
+}
+
+cmd="${1:-build}"
+case "$cmd" in
+  deps)  install_deps ;;
+  build) install_deps; configure_and_build ;;
+  test)
+    install_deps; configure_and_build
+    # Stale Fast DDS shared-memory segments from crashed runs can break discovery.
+    command -v fastdds >/dev/null && fastdds shm clean >/dev/null 2>&1 || true
+    ctest --test-dir "$BUILD_DIR" --output-on-failure -j 2 --timeout 600
+    ;;
+  demo)
+    install_deps; configure_and_build
+    "$here/tools/demo.sh" "$BUILD_DIR"
+    ;;
+  *) echo "usage: tools/setup.sh [deps|build|test|demo]" >&2; exit 2 ;;
+esac
