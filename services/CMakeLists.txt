@@ -1,6 +1,3 @@
-# TEMP while the DDS layer is being written
-foreach(dir common io cli)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
-    add_subdirectory(${dir})
-  endif()
-endforeach()
+add_subdirectory(common)
+add_subdirectory(io)
+add_subdirectory(cli)

@@ -1,7 +1,6 @@
 include(GoogleTest)
-# TEMP while the DDS layer is being written
-foreach(dir support core io dds cli)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
-    add_subdirectory(${dir})
-  endif()
-endforeach()
+add_subdirectory(support)  # first: defines astrodeck_add_gtest and astrodeck::testing
+add_subdirectory(core)
+add_subdirectory(io)
+add_subdirectory(dds)
+add_subdirectory(cli)

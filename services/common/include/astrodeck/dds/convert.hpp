@@ -1,0 +1,55 @@
+// The one place where astrodeck::msg wire types and core types meet.
+//
+// Wire: quaternions (w, x, y, z); 3x3 matrices double[9] row-major; angles in degrees;
+// times int64 ns on the UTC POSIX scale. Core: Eigen types, radians (frames.hpp).
+// Conversions are exact copies (no normalisation, no wrapping) except the degree/radian
+// scaling, so a round trip changes a value by at most one rounding of that scaling.
+#pragma once
+
+#include <array>
+#include <chrono>
+#include <cstdint>
+
+#include "astrodeck/core/frames.hpp"
+#include "astrodeck/dds/types.hpp"
+
+namespace astrodeck::dds {
+
+// --- quaternions (Hamilton; q_a_from_b.toRotationMatrix() == R_a_from_b) ----------------
+msg::Quaternion MsgFromQuat(const Quat& q);
+Quat QuatFromMsg(const msg::Quaternion& q);
+
+// --- 3x3 matrices and covariances, row-major: element (r, c) at index 3 r + c -----------
+std::array<double, 9> RowMajorFromMat3(const Mat3& m);
+Mat3 Mat3FromRowMajor(const std::array<double, 9>& a);
+
+// --- vectors ------------------------------------------------------------------------------
+std::array<double, 3> ArrayFromVec3(const Vec3& v);
+Vec3 Vec3FromArray(const std::array<double, 3>& a);
+
+// --- Euler angles: degrees on the wire, radians in core ---------------------------------
+// Ship attitude (heading K, pitch P, roll R).
+ShipAttitudeAngles ShipAttitudeAnglesFromMsg(const msg::ShipAttitude& m);
+void SetAngles(const ShipAttitudeAngles& angles, msg::ShipAttitude* m);
+// Dock truth, same angles.
+ShipAttitudeAngles ShipAttitudeAnglesFromMsg(const msg::ReferenceAttitude& m);
+void SetAngles(const ShipAttitudeAngles& angles, msg::ReferenceAttitude* m);
+// The reference ship attitude an installation calibration was solved against.
+ShipAttitudeAngles ReferenceAnglesFromMsg(const msg::InstallationCalibration& m);
+void SetReferenceAngles(const ShipAttitudeAngles& angles, msg::InstallationCalibration* m);
+// Radar mount: the same Euler structure with the mount frame in place of the deck frame.
+ShipAttitudeAngles MountAttitudeAnglesFromMsg(const msg::RadarMountAttitude& m);
+void SetAngles(const ShipAttitudeAngles& angles, msg::RadarMountAttitude* m);
+// Installation (azimuth A, elevation E, roll g) of a sensor on the deck.
+InstallationAngles InstallationAnglesFromMsg(const msg::InstallationCalibration& m);
+void SetAngles(const InstallationAngles& angles, msg::InstallationCalibration* m);
+
+// --- time: int64 ns since 1970-01-01T00:00:00 UTC, POSIX count (no leap seconds) -----------
+// std::chrono::system_clock counts the same way on the supported platforms (Linux).
+std::int64_t UtcUnixNsFromSystemClock(std::chrono::system_clock::time_point t);
+std::chrono::system_clock::time_point SystemClockFromUtcUnixNs(std::int64_t utc_unix_ns);
+std::int64_t NowUtcUnixNs();
+// (later - earlier) in seconds. Accurate to 1 ns for spans below ~104 days (2^53 ns).
+double SecondsBetween(std::int64_t earlier_utc_unix_ns, std::int64_t later_utc_unix_ns);
+
+}  // namespace astrodeck::dds

@@ -1,0 +1,78 @@
+// Untyped writer and reader cores behind Writer<T> and Reader<T>; not for direct use.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+namespace eprosima::fastdds::dds {
+class DataReader;
+class DataWriter;
+}  // namespace eprosima::fastdds::dds
+
+namespace astrodeck::dds::detail {
+
+class ParticipantCore;
+
+// Counters kept by the endpoint listeners. Fast DDS reports these only through callbacks.
+struct EndpointCounters {
+  int matched = 0;                      // currently matched remote endpoints
+  std::uint64_t deadline_missed = 0;    // offered (writer) or requested (reader) deadline
+  std::uint64_t incompatible_qos = 0;   // remote endpoints refused for incompatible QoS
+  std::uint64_t samples_lost = 0;       // reader only
+};
+
+class WriterCore {
+ public:
+  WriterCore(std::shared_ptr<ParticipantCore> participant, const std::string& topic_name,
+             eprosima::fastdds::dds::TypeSupport type, const std::string& profile);
+  ~WriterCore();
+  WriterCore(const WriterCore&) = delete;
+  WriterCore& operator=(const WriterCore&) = delete;
+
+  bool Write(const void* sample);
+  bool WaitForMatched(std::chrono::milliseconds timeout, int count) const;
+  EndpointCounters counters() const;
+  const std::string& topic_name() const { return topic_name_; }
+  eprosima::fastdds::dds::DataWriter* native() const { return writer_; }
+
+ private:
+  class Listener;
+  // Declared before writer_ and outliving it: Fast DDS may call the listener until the
+  // DataWriter is deleted in ~WriterCore.
+  std::shared_ptr<ParticipantCore> participant_;
+  std::string topic_name_;
+  std::unique_ptr<Listener> listener_;
+  eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
+};
+
+class ReaderCore {
+ public:
+  ReaderCore(std::shared_ptr<ParticipantCore> participant, const std::string& topic_name,
+             eprosima::fastdds::dds::TypeSupport type, const std::string& profile);
+  ~ReaderCore();
+  ReaderCore(const ReaderCore&) = delete;
+  ReaderCore& operator=(const ReaderCore&) = delete;
+
+  // Takes the next sample with valid data into `sample` (of the reader's type); false when
+  // none is left. Dispose/unregister notifications are skipped.
+  bool TakeNext(void* sample);
+  bool WaitForData(std::chrono::milliseconds timeout) const;
+  bool WaitForMatched(std::chrono::milliseconds timeout, int count) const;
+  std::uint64_t UnreadCount() const;
+  EndpointCounters counters() const;
+  const std::string& topic_name() const { return topic_name_; }
+  eprosima::fastdds::dds::DataReader* native() const { return reader_; }
+
+ private:
+  class Listener;
+  std::shared_ptr<ParticipantCore> participant_;
+  std::string topic_name_;
+  std::unique_ptr<Listener> listener_;  // outlives reader_, see WriterCore
+  eprosima::fastdds::dds::DataReader* reader_ = nullptr;
+};
+
+}  // namespace astrodeck::dds::detail

@@ -1,0 +1,57 @@
+// A Fast DDS domain participant configured from the astrodeck XML QoS profiles.
+//
+// Ownership: Participant is a shared handle. The DomainParticipant lives until the last
+// Participant copy and the last Writer/Reader created from it are gone, so destruction order
+// between them never matters. Do not keep participants in static storage: Fast DDS' own
+// singletons may be destroyed first at process exit.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "astrodeck/dds/topics.hpp"
+
+namespace eprosima::fastdds::dds {
+class DomainParticipant;
+}  // namespace eprosima::fastdds::dds
+
+namespace astrodeck::dds {
+
+namespace detail {
+class ParticipantCore;
+}  // namespace detail
+
+// The QoS file used when none is given: $ASTRODECK_QOS_FILE if set, else the source tree's
+// config/qos/astrodeck_qos.xml.
+std::string DefaultQosFile();
+
+// Loads a Fast DDS XML profile file into the process-wide profile store. Loading the same
+// path again is a no-op. Throws std::runtime_error if the file is missing or rejected.
+void LoadQosProfiles(const std::string& xml_path);
+
+struct ParticipantOptions {
+  std::uint32_t domain_id = 0;
+  std::string profile = kParticipantProfile;  // <participant profile_name=...>
+  std::string qos_file;                       // empty: DefaultQosFile()
+  std::string name;                           // shown by discovery tools; empty: profile's
+};
+
+class Participant {
+ public:
+  // Loads options.qos_file and creates the participant. Throws std::runtime_error naming the
+  // profile if the profile is unknown or Fast DDS refuses it.
+  explicit Participant(const ParticipantOptions& options);
+
+  std::uint32_t domain_id() const;
+  const std::string& profile() const;
+  eprosima::fastdds::dds::DomainParticipant* native() const;
+
+  // For Writer and Reader.
+  const std::shared_ptr<detail::ParticipantCore>& core() const { return core_; }
+
+ private:
+  std::shared_ptr<detail::ParticipantCore> core_;
+};
+
+}  // namespace astrodeck::dds

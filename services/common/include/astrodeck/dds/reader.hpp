@@ -1,0 +1,75 @@
+// Typed DataReader with QoS from an XML profile and a polling API: no user listener.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "astrodeck/dds/detail/endpoints.hpp"
+#include "astrodeck/dds/participant.hpp"
+#include "astrodeck/dds/topics.hpp"
+#include "astrodeck/dds/types.hpp"
+
+namespace astrodeck::dds {
+
+// Receives samples of message type T from one topic. Samples queue in the reader's history
+// (bounded by the profile's history depth) until taken.
+template <typename T, typename PubSubT = typename TypeSupportFor<T>::type>
+class Reader {
+ public:
+  // Throws std::runtime_error naming the topic and profile on failure.
+  Reader(const Participant& participant, const std::string& topic_name,
+         const std::string& profile)
+      : core_(std::make_unique<detail::ReaderCore>(
+            participant.core(), topic_name, eprosima::fastdds::dds::TypeSupport(new PubSubT()),
+            profile)) {}
+  // Uses the topic's name and reader profile.
+  Reader(const Participant& participant, const TopicSpec& topic)
+      : Reader(participant, topic.name, topic.reader_profile) {}
+
+  // Takes every sample received so far, oldest first per instance.
+  std::vector<T> TakeAll() {
+    std::vector<T> samples;
+    T sample;
+    // Moving out is safe: deserialization assigns every member of `sample` again.
+    while (core_->TakeNext(&sample)) samples.push_back(std::move(sample));
+    return samples;
+  }
+  // Takes one sample, if any.
+  std::optional<T> TakeOne() {
+    T sample;
+    if (!core_->TakeNext(&sample)) return std::nullopt;
+    return sample;
+  }
+  // Waits for at least one sample to take. True at once if one is already there.
+  bool WaitForData(std::chrono::milliseconds timeout) const {
+    return core_->WaitForData(timeout);
+  }
+  // WaitForData then TakeOne.
+  std::optional<T> WaitAndTakeOne(std::chrono::milliseconds timeout) {
+    if (!WaitForData(timeout)) return std::nullopt;
+    return TakeOne();
+  }
+
+  // Waits until at least `count` writers are matched. False on timeout.
+  bool WaitForMatched(std::chrono::milliseconds timeout, int count = 1) const {
+    return core_->WaitForMatched(timeout, count);
+  }
+  int MatchedCount() const { return core_->counters().matched; }
+  std::uint64_t UnreadCount() const { return core_->UnreadCount(); }
+  std::uint64_t DeadlineMissedCount() const { return core_->counters().deadline_missed; }
+  std::uint64_t IncompatibleQosCount() const { return core_->counters().incompatible_qos; }
+  std::uint64_t SamplesLostCount() const { return core_->counters().samples_lost; }
+
+  const std::string& topic_name() const { return core_->topic_name(); }
+  eprosima::fastdds::dds::DataReader* native() const { return core_->native(); }
+
+ private:
+  std::unique_ptr<detail::ReaderCore> core_;
+};
+
+}  // namespace astrodeck::dds

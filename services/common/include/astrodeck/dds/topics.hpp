@@ -1,0 +1,92 @@
+// Every astrodeck topic: its name, its message type and the QoS profiles (in
+// config/qos/astrodeck_qos.xml) that its writers and readers use. This is the only place
+// that names topics and profiles; services refer to the constants.
+#pragma once
+
+namespace astrodeck::dds {
+
+// A topic and the XML profiles of its two sides.
+struct TopicSpec {
+  const char* name;
+  const char* writer_profile;
+  const char* reader_profile;
+  const char* type_name;  // the registered DDS type name (IDL scoped name)
+};
+
+// Participant profiles.
+inline constexpr const char* kParticipantProfile = "astrodeck_participant";  // SHM + UDPv4
+inline constexpr const char* kParticipantProfileLocal =
+    "astrodeck_participant_local";  // SHM only: one host, no network traffic
+
+// Endpoint profiles.
+inline constexpr const char* kRawImageWriterProfile = "raw_image_writer";
+inline constexpr const char* kRawImageReaderProfile = "raw_image_reader";
+// For sensor services: reports a camera that stays silent longer than the deadline.
+inline constexpr const char* kRawImageDeadlineReaderProfile = "raw_image_reader_deadline";
+inline constexpr const char* kStreamWriterProfile = "stream_writer";
+inline constexpr const char* kStreamReaderProfile = "stream_reader";
+inline constexpr const char* kCalibrationWriterProfile = "calibration_writer";
+inline constexpr const char* kCalibrationReaderProfile = "calibration_reader";
+inline constexpr const char* kStateWriterProfile = "state_writer";
+inline constexpr const char* kStateReaderProfile = "state_reader";
+inline constexpr const char* kCommandWriterProfile = "command_writer";
+inline constexpr const char* kCommandReaderProfile = "command_reader";
+
+namespace topics {
+
+// msg::RawImage
+inline constexpr TopicSpec kRawImage{"astrodeck/raw_image", kRawImageWriterProfile,
+                                     kRawImageReaderProfile,
+    "astrodeck::msg::RawImage"};
+// msg::StarObservations
+inline constexpr TopicSpec kStarObservations{"astrodeck/star_observations",
+                                             kStreamWriterProfile, kStreamReaderProfile,
+    "astrodeck::msg::StarObservations"};
+// msg::SensorAttitude
+inline constexpr TopicSpec kSensorAttitude{"astrodeck/sensor_attitude", kStreamWriterProfile,
+                                           kStreamReaderProfile,
+    "astrodeck::msg::SensorAttitude"};
+// msg::InstallationCalibration
+inline constexpr TopicSpec kInstallationCalibration{"astrodeck/installation_calibration",
+                                                    kCalibrationWriterProfile,
+                                                    kCalibrationReaderProfile,
+    "astrodeck::msg::InstallationCalibration"};
+// msg::ShipAttitude
+inline constexpr TopicSpec kShipAttitude{"astrodeck/ship_attitude", kStreamWriterProfile,
+                                         kStreamReaderProfile,
+    "astrodeck::msg::ShipAttitude"};
+// msg::RadarMountAttitude
+inline constexpr TopicSpec kRadarMountAttitude{"astrodeck/radar_mount_attitude",
+                                               kStreamWriterProfile, kStreamReaderProfile,
+    "astrodeck::msg::RadarMountAttitude"};
+// msg::ShipPosition
+inline constexpr TopicSpec kShipPosition{"astrodeck/ship_position", kStreamWriterProfile,
+                                         kStreamReaderProfile,
+    "astrodeck::msg::ShipPosition"};
+// msg::Weather
+inline constexpr TopicSpec kWeather{"astrodeck/weather", kStateWriterProfile,
+                                    kStateReaderProfile,
+    "astrodeck::msg::Weather"};
+// msg::ReferenceAttitude
+inline constexpr TopicSpec kReferenceAttitude{"astrodeck/reference_attitude",
+                                              kCalibrationWriterProfile,
+                                              kCalibrationReaderProfile,
+    "astrodeck::msg::ReferenceAttitude"};
+// msg::ServiceStatus
+inline constexpr TopicSpec kServiceStatus{"astrodeck/service_status", kStateWriterProfile,
+                                          kStateReaderProfile,
+    "astrodeck::msg::ServiceStatus"};
+// msg::CalibrationCommand
+inline constexpr TopicSpec kCalibrationCommand{"astrodeck/calibration_command",
+                                               kCommandWriterProfile, kCommandReaderProfile,
+    "astrodeck::msg::CalibrationCommand"};
+
+// Every topic above, for tools that handle all of them (recorders, monitors, tests).
+inline constexpr TopicSpec kAll[] = {
+    kRawImage,          kStarObservations,   kSensorAttitude, kInstallationCalibration,
+    kShipAttitude,      kRadarMountAttitude, kShipPosition,   kWeather,
+    kReferenceAttitude, kServiceStatus,      kCalibrationCommand,
+};
+
+}  // namespace topics
+}  // namespace astrodeck::dds

@@ -1,0 +1,51 @@
+// Typed DataWriter with QoS from an XML profile.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "astrodeck/dds/detail/endpoints.hpp"
+#include "astrodeck/dds/participant.hpp"
+#include "astrodeck/dds/topics.hpp"
+#include "astrodeck/dds/types.hpp"
+
+namespace astrodeck::dds {
+
+// Publishes samples of message type T on one topic. Registers the type and creates the topic
+// on first use in the participant. Every writer has an internal listener (Fast DDS 2.9.1
+// crashes on a missed offered deadline without one) that keeps match and deadline counters.
+template <typename T, typename PubSubT = typename TypeSupportFor<T>::type>
+class Writer {
+ public:
+  // Throws std::runtime_error naming the topic and profile on failure.
+  Writer(const Participant& participant, const std::string& topic_name,
+         const std::string& profile)
+      : core_(std::make_unique<detail::WriterCore>(
+            participant.core(), topic_name, eprosima::fastdds::dds::TypeSupport(new PubSubT()),
+            profile)) {}
+  // Uses the topic's name and writer profile.
+  Writer(const Participant& participant, const TopicSpec& topic)
+      : Writer(participant, topic.name, topic.writer_profile) {}
+
+  // False if Fast DDS refused the sample (e.g. a reliable history stayed full for the
+  // profile's max_blocking_time).
+  [[nodiscard]] bool Write(const T& sample) { return core_->Write(&sample); }
+
+  // Waits until at least `count` readers are matched. False on timeout.
+  bool WaitForMatched(std::chrono::milliseconds timeout, int count = 1) const {
+    return core_->WaitForMatched(timeout, count);
+  }
+  int MatchedCount() const { return core_->counters().matched; }
+  std::uint64_t DeadlineMissedCount() const { return core_->counters().deadline_missed; }
+  std::uint64_t IncompatibleQosCount() const { return core_->counters().incompatible_qos; }
+
+  const std::string& topic_name() const { return core_->topic_name(); }
+  eprosima::fastdds::dds::DataWriter* native() const { return core_->native(); }
+
+ private:
+  std::unique_ptr<detail::WriterCore> core_;
+};
+
+}  // namespace astrodeck::dds

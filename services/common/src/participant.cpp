@@ -1,0 +1,333 @@
+#include "astrodeck/dds/participant.hpp"
+
+#include <algorithm>
+#include <condition_variable>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <set>
+#include <stdexcept>
+#include <utility>
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+
+#include "astrodeck/dds/detail/endpoints.hpp"
+
+namespace astrodeck::dds {
+
+namespace fdds = eprosima::fastdds::dds;
+using eprosima::fastrtps::types::ReturnCode_t;
+
+namespace {
+
+[[noreturn]] void Fail(const std::string& what) {
+  throw std::runtime_error("astrodeck::dds: " + what);
+}
+
+bool Ok(const ReturnCode_t& rc) { return rc == ReturnCode_t::RETCODE_OK; }
+
+// Waits on `cv` until `done()` or the timeout; `done` is evaluated under `mutex`.
+template <typename Done>
+bool WaitUntil(std::mutex& mutex, std::condition_variable& cv,
+               std::chrono::milliseconds timeout, Done done) {
+  std::unique_lock<std::mutex> lock(mutex);
+  return cv.wait_for(lock, timeout, done);
+}
+
+}  // namespace
+
+std::string DefaultQosFile() {
+  if (const char* env = std::getenv("ASTRODECK_QOS_FILE"); env != nullptr && *env != '\0') {
+    return env;
+  }
+  return ASTRODECK_DEFAULT_QOS_FILE;
+}
+
+void LoadQosProfiles(const std::string& xml_path) {
+  // Fast DDS keeps profiles process-wide; remember what is loaded so that every participant
+  // can name its file without re-parsing it.
+  static std::mutex mutex;
+  static std::set<std::string> loaded;
+
+  std::error_code ec;
+  const std::string key = std::filesystem::weakly_canonical(xml_path, ec).string();
+  std::lock_guard<std::mutex> lock(mutex);
+  if (loaded.count(key) != 0) return;
+  if (!std::ifstream(xml_path).good()) Fail("QoS profile file not readable: '" + xml_path + "'");
+  if (!Ok(fdds::DomainParticipantFactory::get_instance()->load_XML_profiles_file(xml_path))) {
+    Fail("Fast DDS rejected QoS profile file '" + xml_path + "' (see its log for the line)");
+  }
+  loaded.insert(key);
+}
+
+namespace detail {
+
+// Owns the DomainParticipant, one Publisher, one Subscriber and the topics. Writers and
+// readers hold a shared_ptr to it, so it is destroyed after all of them.
+class ParticipantCore {
+ public:
+  explicit ParticipantCore(const ParticipantOptions& options)
+      : domain_id_(options.domain_id), profile_(options.profile) {
+    LoadQosProfiles(options.qos_file.empty() ? DefaultQosFile() : options.qos_file);
+    auto* factory = fdds::DomainParticipantFactory::get_instance();
+    fdds::DomainParticipantQos qos;
+    if (!Ok(factory->get_participant_qos_from_profile(profile_, qos))) {
+      Fail("participant profile '" + profile_ + "' not found in the loaded QoS profiles");
+    }
+    if (!options.name.empty()) qos.name(options.name);
+    participant_ = factory->create_participant(domain_id_, qos);
+    if (participant_ == nullptr) {
+      Fail("cannot create participant with profile '" + profile_ + "' on domain " +
+           std::to_string(domain_id_));
+    }
+    publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+    subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+    if (publisher_ == nullptr || subscriber_ == nullptr) {
+      Destroy();
+      Fail("cannot create publisher/subscriber in participant with profile '" + profile_ + "'");
+    }
+  }
+
+  ~ParticipantCore() { Destroy(); }
+  ParticipantCore(const ParticipantCore&) = delete;
+  ParticipantCore& operator=(const ParticipantCore&) = delete;
+
+  // Registers `type` (once per name) and returns the topic `name`, created on first use.
+  fdds::Topic* EnsureTopic(const std::string& name, fdds::TypeSupport type) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const std::string type_name = type.get_type_name();
+    if (auto it = topics_.find(name); it != topics_.end()) {
+      if (it->second->get_type_name() != type_name) {
+        Fail("topic '" + name + "' already exists with type '" + it->second->get_type_name() +
+             "', not '" + type_name + "'");
+      }
+      return it->second;
+    }
+    if (participant_->find_type(type_name).empty() && !Ok(type.register_type(participant_))) {
+      Fail("cannot register type '" + type_name + "' for topic '" + name + "'");
+    }
+    fdds::Topic* topic = participant_->create_topic(name, type_name, fdds::TOPIC_QOS_DEFAULT);
+    if (topic == nullptr) Fail("cannot create topic '" + name + "' of type '" + type_name + "'");
+    topics_.emplace(name, topic);
+    return topic;
+  }
+
+  fdds::DomainParticipant* participant() const { return participant_; }
+  fdds::Publisher* publisher() const { return publisher_; }
+  fdds::Subscriber* subscriber() const { return subscriber_; }
+  std::uint32_t domain_id() const { return domain_id_; }
+  const std::string& profile() const { return profile_; }
+
+ private:
+  void Destroy() {
+    if (participant_ == nullptr) return;
+    // Deletes the publisher, subscriber and topics (and any endpoint left behind).
+    participant_->delete_contained_entities();
+    fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+    participant_ = nullptr;
+  }
+
+  std::uint32_t domain_id_;
+  std::string profile_;
+  fdds::DomainParticipant* participant_ = nullptr;
+  fdds::Publisher* publisher_ = nullptr;
+  fdds::Subscriber* subscriber_ = nullptr;
+  std::mutex mutex_;
+  std::map<std::string, fdds::Topic*> topics_;
+};
+
+// Listener state shared by the writer and reader listeners. Callbacks run on Fast DDS
+// threads; they only take `mutex`, never a Fast DDS lock, so waiting here cannot deadlock
+// with them.
+struct ListenerState {
+  mutable std::mutex mutex;
+  mutable std::condition_variable cv;
+  EndpointCounters counters;
+  bool data_signal = false;  // reader: set by on_data_available, cleared by the waiter
+
+  template <typename Apply>
+  void Update(Apply apply) {
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      apply(counters);
+    }
+    cv.notify_all();
+  }
+  EndpointCounters Snapshot() const {
+    std::lock_guard<std::mutex> lock(mutex);
+    return counters;
+  }
+  bool WaitForMatched(std::chrono::milliseconds timeout, int count) const {
+    return WaitUntil(mutex, cv, timeout, [&] { return counters.matched >= count; });
+  }
+};
+
+class WriterCore::Listener : public fdds::DataWriterListener {
+ public:
+  void on_publication_matched(fdds::DataWriter*,
+                              const fdds::PublicationMatchedStatus& info) override {
+    state.Update([&](EndpointCounters& c) { c.matched = info.current_count; });
+  }
+  void on_offered_deadline_missed(fdds::DataWriter*,
+                                  const fdds::OfferedDeadlineMissedStatus& status) override {
+    state.Update([&](EndpointCounters& c) { c.deadline_missed = status.total_count; });
+  }
+  void on_offered_incompatible_qos(fdds::DataWriter*,
+                                   const fdds::OfferedIncompatibleQosStatus& status) override {
+    state.Update([&](EndpointCounters& c) { c.incompatible_qos = status.total_count; });
+  }
+
+  ListenerState state;
+};
+
+WriterCore::WriterCore(std::shared_ptr<ParticipantCore> participant,
+                       const std::string& topic_name, fdds::TypeSupport type,
+                       const std::string& profile)
+    : participant_(std::move(participant)),
+      topic_name_(topic_name),
+      listener_(std::make_unique<Listener>()) {
+  fdds::Topic* topic = participant_->EnsureTopic(topic_name, std::move(type));
+  fdds::Publisher* publisher = participant_->publisher();
+  fdds::DataWriterQos qos;
+  if (!Ok(publisher->get_datawriter_qos_from_profile(profile, qos))) {
+    Fail("data_writer profile '" + profile + "' for topic '" + topic_name +
+         "' not found in the loaded QoS profiles");
+  }
+  writer_ = publisher->create_datawriter_with_profile(topic, profile, listener_.get(),
+                                                      fdds::StatusMask::all());
+  if (writer_ == nullptr) {
+    Fail("cannot create writer on topic '" + topic_name + "' with profile '" + profile +
+         "' (inconsistent QoS?)");
+  }
+}
+
+WriterCore::~WriterCore() {
+  if (writer_ != nullptr) participant_->publisher()->delete_datawriter(writer_);
+}
+
+bool WriterCore::Write(const void* sample) {
+  // Fast DDS takes a non-const pointer but only serializes the sample.
+  return Ok(writer_->write(const_cast<void*>(sample), fdds::HANDLE_NIL));
+}
+
+bool WriterCore::WaitForMatched(std::chrono::milliseconds timeout, int count) const {
+  return listener_->state.WaitForMatched(timeout, count);
+}
+
+EndpointCounters WriterCore::counters() const { return listener_->state.Snapshot(); }
+
+class ReaderCore::Listener : public fdds::DataReaderListener {
+ public:
+  void on_data_available(fdds::DataReader*) override {
+    {
+      std::lock_guard<std::mutex> lock(state.mutex);
+      state.data_signal = true;
+    }
+    state.cv.notify_all();
+  }
+  void on_subscription_matched(fdds::DataReader*,
+                               const fdds::SubscriptionMatchedStatus& info) override {
+    state.Update([&](EndpointCounters& c) { c.matched = info.current_count; });
+  }
+  void on_requested_deadline_missed(
+      fdds::DataReader*, const eprosima::fastrtps::RequestedDeadlineMissedStatus& status) override {
+    state.Update([&](EndpointCounters& c) { c.deadline_missed = status.total_count; });
+  }
+  void on_requested_incompatible_qos(
+      fdds::DataReader*, const fdds::RequestedIncompatibleQosStatus& status) override {
+    state.Update([&](EndpointCounters& c) { c.incompatible_qos = status.total_count; });
+  }
+  void on_sample_lost(fdds::DataReader*, const fdds::SampleLostStatus& status) override {
+    state.Update([&](EndpointCounters& c) { c.samples_lost = static_cast<std::uint64_t>(status.total_count); });
+  }
+
+  ListenerState state;
+};
+
+ReaderCore::ReaderCore(std::shared_ptr<ParticipantCore> participant,
+                       const std::string& topic_name, fdds::TypeSupport type,
+                       const std::string& profile)
+    : participant_(std::move(participant)),
+      topic_name_(topic_name),
+      listener_(std::make_unique<Listener>()) {
+  fdds::Topic* topic = participant_->EnsureTopic(topic_name, std::move(type));
+  fdds::Subscriber* subscriber = participant_->subscriber();
+  fdds::DataReaderQos qos;
+  if (!Ok(subscriber->get_datareader_qos_from_profile(profile, qos))) {
+    Fail("data_reader profile '" + profile + "' for topic '" + topic_name +
+         "' not found in the loaded QoS profiles");
+  }
+  reader_ = subscriber->create_datareader_with_profile(topic, profile, listener_.get(),
+                                                       fdds::StatusMask::all());
+  if (reader_ == nullptr) {
+    Fail("cannot create reader on topic '" + topic_name + "' with profile '" + profile +
+         "' (inconsistent QoS?)");
+  }
+}
+
+ReaderCore::~ReaderCore() {
+  if (reader_ != nullptr) participant_->subscriber()->delete_datareader(reader_);
+}
+
+bool ReaderCore::TakeNext(void* sample) {
+  fdds::SampleInfo info;
+  while (Ok(reader_->take_next_sample(sample, &info))) {
+    if (info.valid_data) return true;
+  }
+  return false;
+}
+
+std::uint64_t ReaderCore::UnreadCount() const { return reader_->get_unread_count(); }
+
+bool ReaderCore::WaitForData(std::chrono::milliseconds timeout) const {
+  // The unread count is read without holding the listener mutex (it takes a Fast DDS lock
+  // that callbacks may hold while they take ours). The signal is cleared before the count
+  // is read, so a sample arriving in between sets it again and is not missed. The wait is
+  // also cut into slices so that a coalesced notification costs at most one slice.
+  constexpr std::chrono::milliseconds kSlice{50};
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  ListenerState& state = listener_->state;
+  for (;;) {
+    {
+      std::lock_guard<std::mutex> lock(state.mutex);
+      state.data_signal = false;
+    }
+    if (reader_->get_unread_count() > 0) return true;
+    const auto now = std::chrono::steady_clock::now();
+    if (now >= deadline) return false;
+    const auto slice = std::min<std::chrono::steady_clock::duration>(deadline - now, kSlice);
+    std::unique_lock<std::mutex> lock(state.mutex);
+    state.cv.wait_for(lock, slice, [&] { return state.data_signal; });
+  }
+}
+
+bool ReaderCore::WaitForMatched(std::chrono::milliseconds timeout, int count) const {
+  return listener_->state.WaitForMatched(timeout, count);
+}
+
+EndpointCounters ReaderCore::counters() const { return listener_->state.Snapshot(); }
+
+}  // namespace detail
+
+Participant::Participant(const ParticipantOptions& options)
+    : core_(std::make_shared<detail::ParticipantCore>(options)) {}
+
+std::uint32_t Participant::domain_id() const { return core_->domain_id(); }
+const std::string& Participant::profile() const { return core_->profile(); }
+fdds::DomainParticipant* Participant::native() const { return core_->participant(); }
+
+}  // namespace astrodeck::dds

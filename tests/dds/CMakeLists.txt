@@ -1,0 +1,37 @@
+# DDS tests: wire/core conversions, endpoint behaviour within one process, and a round trip
+# of every message type between two real processes (test <-> astrodeck_dds_echo).
+#
+# Every participant here uses the shared-memory-only profile, so the tests send nothing on
+# any network interface. Each test process picks its domain id from its pid.
+
+set(_qos_file "${CMAKE_CURRENT_SOURCE_DIR}/../../config/qos/astrodeck_qos.xml")
+get_filename_component(_qos_file "${_qos_file}" ABSOLUTE)
+
+# astrodeck_add_gtest (tests/support): one ctest test per TEST.
+astrodeck_add_gtest(test_dds_convert
+  SOURCES test_convert.cpp test_topics.cpp
+  LIBS astrodeck::dds
+  LABELS dds)
+
+astrodeck_add_gtest(test_dds_endpoints
+  SOURCES test_endpoints.cpp
+  LIBS astrodeck::dds
+  LABELS dds)
+target_compile_definitions(test_dds_endpoints PRIVATE
+  ASTRODECK_TEST_QOS_FILE="${_qos_file}")
+
+# Subscribes to every topic and republishes each sample unchanged under "echo/<topic>".
+add_executable(astrodeck_dds_echo dds_echo.cpp)
+target_link_libraries(astrodeck_dds_echo PRIVATE astrodeck::dds astrodeck::warnings)
+
+add_executable(test_dds_roundtrip test_roundtrip.cpp)
+target_link_libraries(test_dds_roundtrip PRIVATE astrodeck::dds GTest::gtest_main
+  astrodeck::warnings)
+target_compile_definitions(test_dds_roundtrip PRIVATE
+  ASTRODECK_TEST_QOS_FILE="${_qos_file}"
+  ASTRODECK_DDS_ECHO_PATH="$<TARGET_FILE:astrodeck_dds_echo>")
+add_dependencies(test_dds_roundtrip astrodeck_dds_echo)
+# One ctest test: the gtest cases share the echo process.
+add_test(NAME dds.RoundTrip.EveryTypeBetweenTwoProcesses COMMAND test_dds_roundtrip)
+set_tests_properties(dds.RoundTrip.EveryTypeBetweenTwoProcesses PROPERTIES
+  LABELS dds TIMEOUT 60)

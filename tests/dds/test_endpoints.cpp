@@ -1,0 +1,349 @@
+// Participant, Writer and Reader behaviour within one process: error reporting at creation,
+// the QoS that the XML profiles promise (durability, deadline) and the wait/take API.
+// Two participants per test, on a domain id derived from the pid, topics named per test.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <fastdds/dds/core/policy/QosPolicies.hpp>
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+
+#include "astrodeck/dds/participant.hpp"
+#include "astrodeck/dds/reader.hpp"
+#include "astrodeck/dds/topics.hpp"
+#include "astrodeck/dds/writer.hpp"
+#include "test_support.hpp"
+
+namespace astrodeck::dds {
+namespace {
+
+using std::chrono::milliseconds;
+using std::chrono::seconds;
+using std::chrono::steady_clock;
+
+ParticipantOptions LocalOptions(const std::string& name) {
+  ParticipantOptions o;
+  o.domain_id = test::TestDomainId();
+  o.profile = kParticipantProfileLocal;
+  o.qos_file = ASTRODECK_TEST_QOS_FILE;
+  o.name = name;
+  return o;
+}
+
+// A topic name unique to the running test, so tests never see each other's samples.
+std::string TestTopic() {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  return std::string("test/") + info->test_suite_name() + "/" + info->name();
+}
+
+// Expects `f` to throw std::runtime_error whose message contains every string in `parts`.
+template <typename F>
+void ExpectRuntimeErrorMentioning(F f, const std::vector<std::string>& parts) {
+  try {
+    f();
+    ADD_FAILURE() << "no exception";
+  } catch (const std::runtime_error& e) {
+    for (const std::string& part : parts) {
+      EXPECT_NE(std::string(e.what()).find(part), std::string::npos)
+          << "'" << e.what() << "' does not mention '" << part << "'";
+    }
+  }
+}
+
+msg::InstallationCalibration Calibration(std::uint32_t sensor_id, double azimuth_deg) {
+  msg::InstallationCalibration m;
+  m.sensor_id(sensor_id);
+  m.azimuth_deg(azimuth_deg);
+  return m;
+}
+
+TEST(QosProfiles, MissingFileThrowsWithPath) {
+  ExpectRuntimeErrorMentioning([] { LoadQosProfiles("/nonexistent/astrodeck_qos.xml"); },
+                               {"/nonexistent/astrodeck_qos.xml"});
+}
+
+TEST(QosProfiles, LoadingTwiceIsHarmless) {
+  LoadQosProfiles(ASTRODECK_TEST_QOS_FILE);
+  EXPECT_NO_THROW(LoadQosProfiles(ASTRODECK_TEST_QOS_FILE));
+  EXPECT_NO_THROW(Participant{LocalOptions("twice")});
+}
+
+namespace fdds = eprosima::fastdds::dds;
+using eprosima::fastrtps::types::ReturnCode_t;
+
+// Transports of a participant profile, read from the XML without creating a participant
+// (the network profile would otherwise send discovery traffic).
+std::vector<std::shared_ptr<eprosima::fastdds::rtps::TransportDescriptorInterface>>
+ProfileTransports(const std::string& profile) {
+  LoadQosProfiles(ASTRODECK_TEST_QOS_FILE);
+  fdds::DomainParticipantQos qos;
+  EXPECT_EQ(fdds::DomainParticipantFactory::get_instance()->get_participant_qos_from_profile(
+                profile, qos),
+            ReturnCode_t::RETCODE_OK)
+      << profile;
+  EXPECT_FALSE(qos.transport().use_builtin_transports) << profile;
+  return qos.transport().user_transports;
+}
+
+// Two 1024x1024 MONO16 frames (the raw-image history depth) plus room for the rest.
+constexpr std::uint32_t kMinShmSegmentBytes = 2 * 1024 * 1024 * 2 + 1024 * 1024;
+
+TEST(QosProfiles, LocalParticipantUsesOnlySharedMemoryLargeEnoughForRawFrames) {
+  const auto transports = ProfileTransports(kParticipantProfileLocal);
+  ASSERT_EQ(transports.size(), 1U);
+  const auto* shm =
+      dynamic_cast<const eprosima::fastdds::rtps::SharedMemTransportDescriptor*>(
+          transports[0].get());
+  ASSERT_NE(shm, nullptr) << "the local profile must not use a network transport";
+  EXPECT_GE(shm->segment_size(), kMinShmSegmentBytes);
+}
+
+TEST(QosProfiles, NetworkParticipantUsesSharedMemoryAndUdp) {
+  const auto transports = ProfileTransports(kParticipantProfile);
+  ASSERT_EQ(transports.size(), 2U);
+  const auto* shm =
+      dynamic_cast<const eprosima::fastdds::rtps::SharedMemTransportDescriptor*>(
+          transports[0].get());
+  ASSERT_NE(shm, nullptr);
+  EXPECT_GE(shm->segment_size(), kMinShmSegmentBytes);
+  const auto* udp =
+      dynamic_cast<const eprosima::fastdds::rtps::UDPv4TransportDescriptor*>(transports[1].get());
+  ASSERT_NE(udp, nullptr);
+  EXPECT_GE(udp->receiveBufferSize, 2U * 1024 * 1024);
+}
+
+// For every topic: both profiles exist and a writer with the writer profile would match a
+// reader with the reader profile (the request/offer rules of reliability, durability and
+// deadline), checked from the XML alone.
+TEST(QosProfiles, EveryTopicsWriterAndReaderProfilesMatch) {
+  Participant p(LocalOptions("profiles"));
+  fdds::Publisher* publisher = p.native()->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+  fdds::Subscriber* subscriber = p.native()->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+  ASSERT_NE(publisher, nullptr);
+  ASSERT_NE(subscriber, nullptr);
+  for (const TopicSpec& topic : topics::kAll) {
+    SCOPED_TRACE(topic.name);
+    fdds::DataWriterQos w;
+    fdds::DataReaderQos r;
+    ASSERT_EQ(publisher->get_datawriter_qos_from_profile(topic.writer_profile, w),
+              ReturnCode_t::RETCODE_OK);
+    ASSERT_EQ(subscriber->get_datareader_qos_from_profile(topic.reader_profile, r),
+              ReturnCode_t::RETCODE_OK);
+    EXPECT_EQ(w.reliability().kind, fdds::RELIABLE_RELIABILITY_QOS);
+    EXPECT_EQ(r.reliability().kind, w.reliability().kind);
+    EXPECT_EQ(r.durability().kind, w.durability().kind);
+    EXPECT_EQ(w.history().kind, fdds::KEEP_LAST_HISTORY_QOS);
+    EXPECT_EQ(r.history().kind, fdds::KEEP_LAST_HISTORY_QOS);
+    EXPECT_TRUE(w.deadline().period <= r.deadline().period);
+  }
+  // The sensor services' deadline reader also matches the raw image writer.
+  fdds::DataWriterQos w;
+  fdds::DataReaderQos r;
+  ASSERT_EQ(publisher->get_datawriter_qos_from_profile(kRawImageWriterProfile, w),
+            ReturnCode_t::RETCODE_OK);
+  ASSERT_EQ(subscriber->get_datareader_qos_from_profile(kRawImageDeadlineReaderProfile, r),
+            ReturnCode_t::RETCODE_OK);
+  EXPECT_TRUE(w.deadline().period <= r.deadline().period);
+  EXPECT_FALSE(r.deadline().period == eprosima::fastrtps::c_TimeInfinite);
+  p.native()->delete_publisher(publisher);
+  p.native()->delete_subscriber(subscriber);
+}
+
+TEST(Participant, UnknownProfileThrowsWithProfileName) {
+  ParticipantOptions o = LocalOptions("unknown");
+  o.profile = "no_such_participant_profile";
+  ExpectRuntimeErrorMentioning([&] { Participant p(o); }, {"no_such_participant_profile"});
+}
+
+TEST(Writer, UnknownProfileThrowsWithTopicAndProfileName) {
+  Participant p(LocalOptions("w"));
+  ExpectRuntimeErrorMentioning(
+      [&] { Writer<msg::Weather> w(p, "test/weather_x", "no_such_writer_profile"); },
+      {"test/weather_x", "no_such_writer_profile"});
+}
+
+TEST(Reader, UnknownProfileThrowsWithTopicAndProfileName) {
+  Participant p(LocalOptions("r"));
+  ExpectRuntimeErrorMentioning(
+      [&] { Reader<msg::Weather> r(p, "test/weather_y", "no_such_reader_profile"); },
+      {"test/weather_y", "no_such_reader_profile"});
+}
+
+TEST(Participant, TopicNameReusedWithAnotherTypeThrows) {
+  Participant p(LocalOptions("types"));
+  Writer<msg::Weather> weather(p, TestTopic(), kStateWriterProfile);
+  ExpectRuntimeErrorMentioning(
+      [&] { Writer<msg::ShipPosition> position(p, TestTopic(), kStreamWriterProfile); },
+      {TestTopic(), "Weather", "ShipPosition"});
+}
+
+TEST(Participant, OutlivedByItsEndpoints) {
+  // Endpoints keep the participant alive: destroying the handle first must be safe.
+  auto p = std::make_unique<Participant>(LocalOptions("outlived"));
+  Writer<msg::Weather> writer(*p, TestTopic(), kStateWriterProfile);
+  Reader<msg::Weather> reader(*p, TestTopic(), kStateReaderProfile);
+  p.reset();
+  ASSERT_TRUE(reader.WaitForMatched(seconds(5)));
+  msg::Weather w;
+  w.pressure_hpa(1013.25);
+  ASSERT_TRUE(writer.Write(w));
+  const auto got = reader.WaitAndTakeOne(seconds(5));
+  ASSERT_TRUE(got.has_value());
+  EXPECT_EQ(got->pressure_hpa(), 1013.25);
+}
+
+TEST(Writer, WaitForMatchedTimesOutWithoutReader) {
+  Participant p(LocalOptions("lonely"));
+  Writer<msg::ShipAttitude> writer(p, TestTopic(), kStreamWriterProfile);
+  const auto start = steady_clock::now();
+  EXPECT_FALSE(writer.WaitForMatched(milliseconds(200)));
+  EXPECT_GE(steady_clock::now() - start, milliseconds(200));
+  EXPECT_EQ(writer.MatchedCount(), 0);
+}
+
+TEST(Reader, WaitForDataTimesOutWhenNothingIsWritten) {
+  Participant a(LocalOptions("a"));
+  Participant b(LocalOptions("b"));
+  Writer<msg::ShipAttitude> writer(a, TestTopic(), kStreamWriterProfile);
+  Reader<msg::ShipAttitude> reader(b, TestTopic(), kStreamReaderProfile);
+  ASSERT_TRUE(reader.WaitForMatched(seconds(5)));
+  const auto start = steady_clock::now();
+  EXPECT_FALSE(reader.WaitForData(milliseconds(200)));
+  EXPECT_GE(steady_clock::now() - start, milliseconds(200));
+  EXPECT_TRUE(reader.TakeAll().empty());
+}
+
+TEST(Reader, TakeAllReturnsSamplesInOrderThenNothing) {
+  Participant a(LocalOptions("a"));
+  Participant b(LocalOptions("b"));
+  Writer<msg::SensorAttitude> writer(a, TestTopic(), kStreamWriterProfile);
+  Reader<msg::SensorAttitude> reader(b, TestTopic(), kStreamReaderProfile);
+  ASSERT_TRUE(writer.WaitForMatched(seconds(5)));
+  for (std::uint64_t seq = 1; seq <= 5; ++seq) {
+    msg::SensorAttitude s;
+    s.sensor_id(msg::SENSOR_ID_A1);
+    s.frame_seq(seq);
+    ASSERT_TRUE(writer.Write(s));
+  }
+  std::vector<msg::SensorAttitude> got;
+  const auto deadline = steady_clock::now() + seconds(5);
+  while (got.size() < 5 && steady_clock::now() < deadline) {
+    if (reader.WaitForData(milliseconds(100))) {
+      for (auto& s : reader.TakeAll()) got.push_back(std::move(s));
+    }
+  }
+  ASSERT_EQ(got.size(), 5U);
+  for (std::size_t i = 0; i < got.size(); ++i) EXPECT_EQ(got[i].frame_seq(), i + 1);
+  EXPECT_TRUE(reader.TakeAll().empty());
+  EXPECT_EQ(reader.UnreadCount(), 0U);
+}
+
+TEST(CalibrationTopic, LateReaderGetsLatestCalibrationOfEachSensor) {
+  Participant fusion_host(LocalOptions("calibrator"));
+  Writer<msg::InstallationCalibration> writer(fusion_host, TestTopic(),
+                                              kCalibrationWriterProfile);
+  ASSERT_TRUE(writer.Write(Calibration(msg::SENSOR_ID_A1, 10.0)));
+  ASSERT_TRUE(writer.Write(Calibration(msg::SENSOR_ID_A1, 11.0)));  // replaces 10.0
+  ASSERT_TRUE(writer.Write(Calibration(msg::SENSOR_ID_A2, 20.0)));
+
+  // The reader joins after all writes (a fusion service started later).
+  Participant late(LocalOptions("late"));
+  Reader<msg::InstallationCalibration> reader(late, TestTopic(), kCalibrationReaderProfile);
+  std::vector<msg::InstallationCalibration> got;
+  const auto deadline = steady_clock::now() + seconds(5);
+  while (got.size() < 2 && steady_clock::now() < deadline) {
+    if (reader.WaitForData(milliseconds(100))) {
+      for (auto& c : reader.TakeAll()) got.push_back(std::move(c));
+    }
+  }
+  // Anything beyond the latest per sensor would arrive together with it.
+  std::this_thread::sleep_for(milliseconds(200));
+  for (auto& c : reader.TakeAll()) got.push_back(std::move(c));
+
+  ASSERT_EQ(got.size(), 2U);
+  for (const auto& c : got) {
+    if (c.sensor_id() == msg::SENSOR_ID_A1) {
+      EXPECT_EQ(c.azimuth_deg(), 11.0);
+    } else {
+      EXPECT_EQ(c.sensor_id(), msg::SENSOR_ID_A2);
+      EXPECT_EQ(c.azimuth_deg(), 20.0);
+    }
+  }
+  EXPECT_NE(got[0].sensor_id(), got[1].sensor_id());
+}
+
+TEST(StreamTopic, LateReaderGetsNoOldSamples) {
+  Participant a(LocalOptions("a"));
+  Writer<msg::ShipAttitude> writer(a, TestTopic(), kStreamWriterProfile);
+  msg::ShipAttitude old;
+  old.heading_deg(1.0);
+  ASSERT_TRUE(writer.Write(old));
+
+  Participant b(LocalOptions("b"));
+  Reader<msg::ShipAttitude> reader(b, TestTopic(), kStreamReaderProfile);
+  ASSERT_TRUE(writer.WaitForMatched(seconds(5)));
+  msg::ShipAttitude fresh;
+  fresh.heading_deg(2.0);
+  ASSERT_TRUE(writer.Write(fresh));
+  const auto got = reader.WaitAndTakeOne(seconds(5));
+  ASSERT_TRUE(got.has_value());
+  EXPECT_EQ(got->heading_deg(), 2.0);  // the old attitude is not replayed
+  EXPECT_FALSE(reader.WaitForData(milliseconds(200)));
+}
+
+TEST(RawImageTopic, SilentCameraMissesDeadlineOnBothSides) {
+  // The writer offers 1 s and the sensor-service reader requests 2 s; after one frame and
+  // 3 s of silence both report a miss, and the writer (whose 2.9.1 deadline path needs a
+  // listener) does not crash.
+  Participant camera(LocalOptions("camera"));
+  Participant sensor(LocalOptions("sensor"));
+  Writer<msg::RawImage> writer(camera, TestTopic(), kRawImageWriterProfile);
+  Reader<msg::RawImage> reader(sensor, TestTopic(), kRawImageDeadlineReaderProfile);
+  ASSERT_TRUE(writer.WaitForMatched(seconds(5)));
+  ASSERT_TRUE(reader.WaitForMatched(seconds(5)));
+  EXPECT_EQ(writer.IncompatibleQosCount(), 0U);
+
+  msg::RawImage frame;
+  frame.sensor_id(msg::SENSOR_ID_A1);
+  frame.width(4);
+  frame.height(2);
+  frame.encoding(msg::ENCODING_MONO8);
+  frame.data(std::vector<std::uint8_t>{1, 2, 3, 4, 5, 6, 7, 8});
+  ASSERT_TRUE(writer.Write(frame));
+  ASSERT_TRUE(reader.WaitAndTakeOne(seconds(5)).has_value());
+  EXPECT_EQ(reader.DeadlineMissedCount(), 0U);
+
+  std::this_thread::sleep_for(milliseconds(3000));
+  EXPECT_GE(reader.DeadlineMissedCount(), 1U);
+  EXPECT_GE(writer.DeadlineMissedCount(), 2U);
+}
+
+TEST(RawImageTopic, DeadlineReaderRefusesWriterWithoutDeadline) {
+  // A reader requesting a deadline cannot match a writer that offers none: this is why
+  // raw_image_writer offers one.
+  Participant camera(LocalOptions("camera"));
+  Participant sensor(LocalOptions("sensor"));
+  Writer<msg::RawImage> writer(camera, TestTopic(), kStreamWriterProfile);
+  Reader<msg::RawImage> reader(sensor, TestTopic(), kRawImageDeadlineReaderProfile);
+  const auto deadline = steady_clock::now() + seconds(5);
+  while (reader.IncompatibleQosCount() == 0 && steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(milliseconds(10));
+  }
+  EXPECT_GE(reader.IncompatibleQosCount(), 1U);
+  EXPECT_EQ(reader.MatchedCount(), 0);
+}
+
+}  // namespace
+}  // namespace astrodeck::dds
