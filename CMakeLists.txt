@@ -39,3 +39,4 @@ if(ASTRODECK_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
 endif()
+add_subdirectory(tools/catalog)  # astrodeck-make-catalog, astrodeck_bench_catalog

@@ -1,2 +1,12 @@
 add_executable(astrodeck_bench_core bench_core.cpp)
 target_link_libraries(astrodeck_bench_core PRIVATE astrodeck::core benchmark::benchmark_main astrodeck::warnings)
+
+add_executable(astrodeck_bench_sky bench_sky.cpp)
+target_link_libraries(astrodeck_bench_sky PRIVATE astrodeck::core benchmark::benchmark_main astrodeck::warnings)
+
+add_executable(astrodeck_bench_render bench_render.cpp)
+target_link_libraries(astrodeck_bench_render PRIVATE astrodeck::core benchmark::benchmark_main astrodeck::warnings)
+
+add_executable(astrodeck_bench_simulator bench_simulator.cpp)
+target_link_libraries(astrodeck_bench_simulator PRIVATE astrodeck::core astrodeck::io benchmark::benchmark_main astrodeck::warnings)
+target_compile_definitions(astrodeck_bench_simulator PRIVATE ASTRODECK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -4,6 +4,14 @@ add_library(astrodeck_core
   src/frames.cpp
   src/camera.cpp
   src/config.cpp
+  src/catalog.cpp
+  src/time.cpp
+  src/refraction.cpp
+  src/apparent_place.cpp
+  src/render.cpp
+  src/scenario.cpp
+  src/ship_motion.cpp
+  src/simulator.cpp
 )
 add_library(astrodeck::core ALIAS astrodeck_core)
 target_include_directories(astrodeck_core PUBLIC

@@ -3,6 +3,10 @@ add_executable(astrodeck
   args.cpp
   cmd_config.cpp
   cmd_geometry.cpp
+  cmd_observe.cpp
+  cmd_topics.cpp
+  cmd_simulate.cpp
 )
-target_compile_definitions(astrodeck PRIVATE ASTRODECK_VERSION="${PROJECT_VERSION}")
-target_link_libraries(astrodeck PRIVATE astrodeck::core astrodeck::io astrodeck::warnings)
+target_compile_definitions(astrodeck PRIVATE ASTRODECK_VERSION="${PROJECT_VERSION}"
+  ASTRODECK_DEFAULT_CATALOG="${PROJECT_SOURCE_DIR}/data/hipparcos_nav_v75.csv")
+target_link_libraries(astrodeck PRIVATE astrodeck::core astrodeck::io astrodeck::dds astrodeck::sim_truth astrodeck::warnings)

@@ -12,8 +12,8 @@ namespace {
 const char* const kUsage =
     "usage: astrodeck config check FILE...\n"
     "\n"
-    "Checks sensor (config/sensors/*.yaml), site (config/site.yaml) and fusion\n"
-    "(config/fusion.yaml) files. Prints 'ok' per good file; errors go to stderr.\n"
+    "Checks sensor (config/sensors/*.yaml), site (config/site.yaml), fusion\n"
+    "(config/fusion.yaml) and scenario (config/scenarios/*.yaml) files. Prints 'ok' per good file; errors go to stderr.\n"
     "Exit code 1 when any file has an error.\n";
 
 template <typename T>
@@ -51,6 +51,9 @@ int RunConfig(const std::vector<std::string>& argv) {
         break;
       case io::ConfigKind::kFusion:
         all_ok &= Report(io::LoadFusionConfig(path), path, "fusion");
+        break;
+      case io::ConfigKind::kScenario:
+        all_ok &= Report(io::LoadScenarioConfig(path), path, "scenario");
         break;
       case io::ConfigKind::kUnknown:
         std::fprintf(stderr, "%s\n", error.c_str());

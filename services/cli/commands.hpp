@@ -15,5 +15,8 @@ struct Command {
 
 int RunConfig(const std::vector<std::string>& args);
 int RunGeometry(const std::vector<std::string>& args);
+int RunObserve(const std::vector<std::string>& args);
+int RunTopics(const std::vector<std::string>& args);
+int RunSimulate(const std::vector<std::string>& args);
 
 }  // namespace astrodeck::cli

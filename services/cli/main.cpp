@@ -19,11 +19,15 @@ const Command kCommands[] = {
      astrodeck::cli::RunConfig},
     {"geometry", "show a sensor's camera model and installation geometry",
      astrodeck::cli::RunGeometry},
+    {"observe", "observed azimuth/elevation of a catalog star from a site at a UTC instant",
+     astrodeck::cli::RunObserve},
+    {"simulate", "star-sensor frames from a scenario: frame folders and truth, or live over DDS",
+     astrodeck::cli::RunSimulate},
+    {"topics", "list the DDS topics, their types and QoS profiles", astrodeck::cli::RunTopics},
 };
 
 // Capabilities that later issues add; listed so users know the shape of the tool.
-const char* const kPlanned[] = {"observe", "simulate", "solve", "calibrate",
-                                "fuse",    "record",   "replay", "report"};
+const char* const kPlanned[] = {"solve", "calibrate", "fuse", "record", "replay", "report"};
 
 void PrintHelp(std::FILE* out) {
   std::fprintf(out,

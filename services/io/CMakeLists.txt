@@ -1,12 +1,23 @@
-# astrodeck::io — files in and out: YAML config parsing (the only place), later frame
-# folders and calibration files. No DDS here.
+# astrodeck::io — files in and out: YAML config parsing (the only place), the catalog file,
+# frame folders, atomic writes. No DDS here.
 add_library(astrodeck_io
   src/yaml_reader.cpp
   src/config_loader.cpp
+  src/catalog_file.cpp
+  src/atomic_file.cpp
+  src/frame_folder.cpp
 )
 add_library(astrodeck::io ALIAS astrodeck_io)
 target_include_directories(astrodeck_io PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(astrodeck_io
   PUBLIC astrodeck::core
+  PRIVATE yaml-cpp astrodeck::warnings)
+
+# astrodeck::sim_truth — the simulator's truth file. A separate target so that estimation
+# code cannot read truth by accident: only the simulator, tests and benchmarks link it.
+add_library(astrodeck_sim_truth src/truth_file.cpp)
+add_library(astrodeck::sim_truth ALIAS astrodeck_sim_truth)
+target_link_libraries(astrodeck_sim_truth
+  PUBLIC astrodeck::io
   PRIVATE yaml-cpp astrodeck::warnings)

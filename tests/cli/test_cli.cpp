@@ -1,49 +1,27 @@
 // The astrodeck executable, run as a real process: exit codes, stdout and stderr.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
-#include <cstdlib>
 #include <fstream>
-#include <sstream>
 #include <string>
+
+#include "cli_runner.hpp"
 
 namespace {
 
 using ::testing::HasSubstr;
 using ::testing::IsEmpty;
 
-struct RunResult {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
-
-std::string Slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return buffer.str();
-}
-
-RunResult RunAstrodeck(const std::string& args) {
-  const std::string base = ::testing::TempDir() + "astrodeck_cli_" + std::to_string(::getpid());
-  const std::string command =
-      std::string(ASTRODECK_EXE) + " " + args + " >" + base + ".out 2>" + base + ".err";
-  const int status = std::system(command.c_str());
-  RunResult result;
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  result.out = Slurp(base + ".out");
-  result.err = Slurp(base + ".err");
-  return result;
-}
+using astrodeck::testing::RunAstrodeck;
+using astrodeck::testing::RunResult;
 
 TEST(CliHelp, ListsTheSubcommandsAndExitsZero) {
   const RunResult r = RunAstrodeck("--help");
   EXPECT_EQ(r.exit_code, 0);
   EXPECT_THAT(r.out, HasSubstr("config"));
   EXPECT_THAT(r.out, HasSubstr("geometry"));
-  EXPECT_THAT(r.out, HasSubstr("observe"));  // planned commands are listed as such
+  EXPECT_THAT(r.out, HasSubstr("observe"));
+  EXPECT_THAT(r.out, HasSubstr("simulate"));  // planned commands are listed as such
   EXPECT_THAT(r.err, IsEmpty());
 }
 
@@ -103,5 +81,75 @@ TEST(CliGeometry, MissingSensorOptionIsAUsageError) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.err, HasSubstr("--sensor"));
 }
+
+namespace observe {
+
+const char* const kSirius =
+    "observe --hip 32349 --utc 2013-03-15T13:00:00.000Z --lat 31.9 --lon 120.26 --height 5";
+
+double JsonNumber(const std::string& json, const std::string& key) {
+  const std::size_t at = json.find("\"" + key + "\": ");
+  EXPECT_NE(at, std::string::npos) << key << " missing in " << json;
+  if (at == std::string::npos) return 0.0;
+  return std::stod(json.substr(at + key.size() + 4));
+}
+
+TEST(CliObserve, JsonHasTheDocumentedKeysAndMatchesPyerfa) {
+  const RunResult r = RunAstrodeck(std::string(kSirius) +
+                                   " --pressure 1021.7 --temperature 11.1 --humidity 0.5 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(JsonNumber(r.out, "hip"), 32349);
+  // pyerfa 2.0.0.1 eraAtco13 with the same inputs (refraction by ERFA's own one-step
+  // solution): azimuth 212.1349618368, elevation 34.8710380409 deg.
+  EXPECT_NEAR(JsonNumber(r.out, "azimuth_deg"), 212.1349618368, 0.005 / 3600);
+  EXPECT_NEAR(JsonNumber(r.out, "elevation_deg"), 34.8710380409, 0.005 / 3600);
+  EXPECT_NEAR(JsonNumber(r.out, "refraction_arcsec"), 83.24, 0.01);
+}
+
+TEST(CliObserve, PressureZeroOrModelNoneTurnsRefractionOff) {
+  for (const char* off : {" --pressure 0 --json", " --refraction none --json"}) {
+    const RunResult r = RunAstrodeck(std::string(kSirius) + off);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(JsonNumber(r.out, "refraction_arcsec"), 0.0);
+    EXPECT_DOUBLE_EQ(JsonNumber(r.out, "elevation_deg"), JsonNumber(r.out, "true_elevation_deg"));
+  }
+}
+
+TEST(CliObserve, TextOutputHasSevenDecimals) {
+  const RunResult r = RunAstrodeck(kSirius);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("azimuth          212.13496"));
+  EXPECT_THAT(r.out, ::testing::ContainsRegex("elevation +34\\.[0-9]{7}"));
+}
+
+TEST(CliObserve, BadInputExitsTwoNamingTheArgument) {
+  struct Case {
+    std::string args, message;
+  } cases[] = {
+      {"observe --hip 1234567 --utc 2013-03-15T13:00:00Z --lat 31.9 --lon 120", "--hip"},
+      // HIP 87937 is Barnard's star, V 9.5: beyond the catalog's V <= 7.5.
+      {"observe --hip 87937 --utc 2013-03-15T13:00:00Z --lat 31.9 --lon 120", "not in the catalog"},
+      {"observe --hip 32349 --utc 2013-03-15T25:00:00Z --lat 31.9 --lon 120", "--utc"},
+      {"observe --hip 32349 --utc 2013-03-15 --lat 31.9 --lon 120", "--utc"},
+      {"observe --hip 32349 --utc 2013-03-15T13:00:00Z --lat 91 --lon 120", "--lat 91 is out of range"},
+      {"observe --hip 32349 --utc 2013-03-15T13:00:00Z --lon 120", "--lat"},
+      {"observe --hip 32349 --utc 2013-03-15T13:00:00Z --lat 31.9 --lon 120 --refraction magic",
+       "--refraction"},
+  };
+  for (const Case& c : cases) {
+    const RunResult r = RunAstrodeck(c.args);
+    EXPECT_EQ(r.exit_code, 2) << c.args;
+    EXPECT_THAT(r.err, HasSubstr(c.message)) << c.args;
+  }
+}
+
+TEST(CliObserve, DubiousYearIsAWarningNotAnError) {
+  const RunResult r =
+      RunAstrodeck("observe --hip 32349 --utc 2031-01-01T13:00:00Z --lat 31.9 --lon 120.26 --json");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("dubious year"));
+}
+
+}  // namespace observe
 
 }  // namespace

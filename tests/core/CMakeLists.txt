@@ -1,5 +1,9 @@
 # Math tests: core and GoogleTest only.
 astrodeck_add_gtest(astrodeck_core_tests
-  SOURCES test_frames.cpp test_camera.cpp test_config_validate.cpp
+  SOURCES test_frames.cpp test_camera.cpp test_config_validate.cpp test_time.cpp test_refraction.cpp
+          test_apparent_place.cpp
+          test_catalog.cpp
+          test_render.cpp
+          test_simulator.cpp
   LIBS astrodeck::core
   LABELS core)

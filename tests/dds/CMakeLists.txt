@@ -35,3 +35,12 @@ add_dependencies(test_dds_roundtrip astrodeck_dds_echo)
 add_test(NAME dds.RoundTrip.EveryTypeBetweenTwoProcesses COMMAND test_dds_roundtrip)
 set_tests_properties(dds.RoundTrip.EveryTypeBetweenTwoProcesses PROPERTIES
   LABELS dds TIMEOUT 60)
+
+# Live simulator: the real astrodeck executable publishing to a subscriber in the test.
+astrodeck_add_gtest(test_dds_simulate_live
+  SOURCES test_simulate_live.cpp
+  LIBS astrodeck::dds
+  LABELS dds)
+target_compile_definitions(test_dds_simulate_live PRIVATE
+  ASTRODECK_TEST_QOS_FILE="${_qos_file}" ASTRODECK_EXE="$<TARGET_FILE:astrodeck>")
+add_dependencies(test_dds_simulate_live astrodeck)

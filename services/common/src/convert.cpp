@@ -1,5 +1,8 @@
 #include "astrodeck/dds/convert.hpp"
 
+#include <cassert>
+#include <cstring>
+
 namespace astrodeck::dds {
 
 msg::Quaternion MsgFromQuat(const Quat& q) {
@@ -119,6 +122,60 @@ double SecondsBetween(std::int64_t earlier_utc_unix_ns, std::int64_t later_utc_u
   // Difference in integers first: converting each ~1.7e18 ns value to double would lose
   // ~256 ns each.
   return static_cast<double>(later_utc_unix_ns - earlier_utc_unix_ns) * 1e-9;
+}
+
+void SetImage(const cv::Mat& image, msg::RawImage* m) {
+  assert(image.type() == CV_16UC1 || image.type() == CV_8UC1);
+  const std::size_t bytes_per_pixel = image.type() == CV_16UC1 ? 2 : 1;
+  m->width(static_cast<std::uint32_t>(image.cols));
+  m->height(static_cast<std::uint32_t>(image.rows));
+  m->encoding(bytes_per_pixel == 2 ? msg::ENCODING_MONO16 : msg::ENCODING_MONO8);
+  std::vector<std::uint8_t>& data = m->data();
+  data.resize(static_cast<std::size_t>(image.rows) * image.cols * bytes_per_pixel);
+  std::uint8_t* out = data.data();
+  for (int r = 0; r < image.rows; ++r) {
+    if (bytes_per_pixel == 1) {
+      std::memcpy(out, image.ptr<std::uint8_t>(r), static_cast<std::size_t>(image.cols));
+      out += image.cols;
+    } else {
+      const std::uint16_t* row = image.ptr<std::uint16_t>(r);
+      for (int c = 0; c < image.cols; ++c) {  // little-endian on the wire, whatever the host
+        *out++ = static_cast<std::uint8_t>(row[c] & 0xff);
+        *out++ = static_cast<std::uint8_t>(row[c] >> 8);
+      }
+    }
+  }
+}
+
+cv::Mat ImageFromMsg(const msg::RawImage& m, std::string* error) {
+  const bool mono16 = m.encoding() == msg::ENCODING_MONO16;
+  if (!mono16 && m.encoding() != msg::ENCODING_MONO8) {
+    if (error != nullptr) *error = "unknown encoding " + std::to_string(static_cast<int>(m.encoding()));
+    return {};
+  }
+  const std::size_t bytes_per_pixel = mono16 ? 2 : 1;
+  if (m.width() == 0 || m.height() == 0 || m.width() > 65536 || m.height() > 65536 ||
+      m.data().size() != static_cast<std::size_t>(m.width()) * m.height() * bytes_per_pixel) {
+    if (error != nullptr) {
+      *error = "image " + std::to_string(m.width()) + " x " + std::to_string(m.height()) + " with " +
+               std::to_string(m.data().size()) + " bytes of data is inconsistent";
+    }
+    return {};
+  }
+  cv::Mat image(static_cast<int>(m.height()), static_cast<int>(m.width()), mono16 ? CV_16UC1 : CV_8UC1);
+  const std::uint8_t* in = m.data().data();
+  for (int r = 0; r < image.rows; ++r) {
+    if (!mono16) {
+      std::memcpy(image.ptr<std::uint8_t>(r), in, static_cast<std::size_t>(image.cols));
+      in += image.cols;
+    } else {
+      std::uint16_t* row = image.ptr<std::uint16_t>(r);
+      for (int c = 0; c < image.cols; ++c, in += 2) {
+        row[c] = static_cast<std::uint16_t>(in[0] | (in[1] << 8));
+      }
+    }
+  }
+  return image;
 }
 
 }  // namespace astrodeck::dds

@@ -228,6 +228,13 @@ bool WriterCore::WaitForMatched(std::chrono::milliseconds timeout, int count) co
   return listener_->state.WaitForMatched(timeout, count);
 }
 
+bool WriterCore::WaitForAcknowledgments(std::chrono::milliseconds timeout) const {
+  const auto ms = timeout.count();
+  const eprosima::fastrtps::Duration_t duration(static_cast<std::int32_t>(ms / 1000),
+                                                static_cast<std::uint32_t>((ms % 1000) * 1000000));
+  return writer_->wait_for_acknowledgments(duration) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
+}
+
 EndpointCounters WriterCore::counters() const { return listener_->state.Snapshot(); }
 
 class ReaderCore::Listener : public fdds::DataReaderListener {

@@ -1,5 +1,7 @@
 #include "astrodeck/io/config_loader.hpp"
 
+#include <algorithm>
+
 #include "yaml_reader.hpp"
 
 namespace astrodeck::io {
@@ -66,23 +68,33 @@ void ReadSensor(MapReader root, SensorConfig* out) {
   root.Finish();
 }
 
+void ReadSite(MapReader& site, SiteConfig* out) {
+  site.Read("latitude_deg", &out->latitude_deg, true);
+  site.Read("longitude_deg", &out->longitude_deg, true);
+  site.Read("height_m", &out->height_m, false);
+}
+
+void ReadWeather(MapReader weather, WeatherConfig* out) {
+  weather.Read("temperature_c", &out->temperature_c, false);
+  weather.Read("pressure_hpa", &out->pressure_hpa, false);
+  weather.Read("relative_humidity", &out->relative_humidity, false);
+  weather.Read("max_age_s", &out->max_age_s, false);
+  weather.Finish();
+}
+
+void ReadEarthOrientation(MapReader eop, EarthOrientationConfig* out) {
+  eop.Read("dut1_s", &out->dut1_s, false);
+  eop.Read("xp_arcsec", &out->xp_arcsec, false);
+  eop.Read("yp_arcsec", &out->yp_arcsec, false);
+  eop.Finish();
+}
+
 void ReadEnvironment(MapReader root, EnvironmentConfig* out) {
   MapReader site = root.Map("site", true);
-  site.Read("latitude_deg", &out->site.latitude_deg, true);
-  site.Read("longitude_deg", &out->site.longitude_deg, true);
-  site.Read("height_m", &out->site.height_m, false);
+  ReadSite(site, &out->site);
   site.Finish();
-  MapReader weather = root.Map("weather", false);
-  weather.Read("temperature_c", &out->weather.temperature_c, false);
-  weather.Read("pressure_hpa", &out->weather.pressure_hpa, false);
-  weather.Read("relative_humidity", &out->weather.relative_humidity, false);
-  weather.Read("max_age_s", &out->weather.max_age_s, false);
-  weather.Finish();
-  MapReader eop = root.Map("earth_orientation", false);
-  eop.Read("dut1_s", &out->earth_orientation.dut1_s, false);
-  eop.Read("xp_arcsec", &out->earth_orientation.xp_arcsec, false);
-  eop.Read("yp_arcsec", &out->earth_orientation.yp_arcsec, false);
-  eop.Finish();
+  ReadWeather(root.Map("weather", false), &out->weather);
+  ReadEarthOrientation(root.Map("earth_orientation", false), &out->earth_orientation);
   root.Finish();
 }
 
@@ -126,6 +138,145 @@ void ReadFusion(MapReader root, FusionConfig* out) {
   root.Finish();
 }
 
+bool ReadUtc(MapReader& map, const char* key, UtcTime* out, bool required) {
+  std::string text;
+  if (!map.Read(key, &text, required)) return false;
+  const UtcParseResult parsed = ParseIso8601Utc(text);
+  if (parsed.status == TimeStatus::kInvalid) {
+    map.context()->AddError(map.MarkOf(key), map.PathOf(key), text, "not a UTC time",
+                            "ISO 8601 like 2013-03-15T13:00:00.000Z");
+    return false;
+  }
+  *out = parsed.utc;
+  return true;
+}
+
+void ReadTerms(MapReader& map, const char* key, std::vector<Sinusoid>* out) {
+  const YAML::Node terms = map.Sequence(key, false);
+  if (!terms.IsDefined()) return;
+  for (std::size_t i = 0; i < terms.size(); ++i) {
+    const std::string path = map.PathOf(key) + "[" + std::to_string(i) + "]";
+    MapReader term(map.context(), terms[i], path);
+    if (!term.valid()) {
+      map.context()->AddError(terms[i].Mark(), path, "", "expected a map of keys", "");
+      continue;
+    }
+    Sinusoid sinusoid;
+    term.Read("amplitude_deg", &sinusoid.amplitude_deg, true);
+    term.Read("period_s", &sinusoid.period_s, true);
+    term.Read("phase_deg", &sinusoid.phase_deg, false);
+    term.Finish();
+    out->push_back(sinusoid);
+  }
+}
+
+void ReadImaging(MapReader map, ImagingConfig* out) {
+  map.Read("psf_sigma_px", &out->psf_sigma_px, false);
+  map.Read("zero_point_e_per_s", &out->zero_point_e_per_s, false);
+  map.Read("extinction_mag_per_airmass", &out->extinction_mag_per_airmass, false);
+  map.Read("sky_background_e_per_px_per_s", &out->sky_background_e_per_px_per_s, false);
+  map.Read("dark_current_e_per_px_per_s", &out->dark_current_e_per_px_per_s, false);
+  map.Read("read_noise_e", &out->read_noise_e, false);
+  map.Read("gain_e_per_adu", &out->gain_e_per_adu, false);
+  map.Read("bias_adu", &out->bias_adu, false);
+  map.Read("full_well_e", &out->full_well_e, false);
+  map.Read("hot_pixel_count", &out->hot_pixel_count, false);
+  std::uint32_t hot_seed = static_cast<std::uint32_t>(out->hot_pixel_seed);
+  if (map.Read("hot_pixel_seed", &hot_seed, false)) out->hot_pixel_seed = hot_seed;
+  map.Read("hot_pixel_e_per_s", &out->hot_pixel_e_per_s, false);
+  std::string noise;
+  if (map.Read("noise", &noise, false)) {
+    if (noise == "true" || noise == "on") out->noise = true;
+    else if (noise == "false" || noise == "off") out->noise = false;
+    else map.context()->AddError(map.MarkOf("noise"), map.PathOf("noise"), noise, "not a boolean", "true, false");
+  }
+  map.Finish();
+}
+
+// Directory part of a path, with a trailing slash ("" for a bare file name).
+std::string DirectoryOf(const std::string& path) {
+  const std::size_t slash = path.find_last_of('/');
+  return slash == std::string::npos ? std::string() : path.substr(0, slash + 1);
+}
+
+void ReadScenario(MapReader root, ScenarioConfig* out, const std::string& scenario_path) {
+  root.Read("name", &out->name, true);
+  ReadUtc(root, "start_utc", &out->start_utc, true);
+  root.Read("frame_rate_hz", &out->frame_rate_hz, true);
+  std::string mode;
+  if (root.Read("mode", &mode, true)) {
+    if (mode == "dock") out->dock = true;
+    else if (mode == "sea") out->dock = false;
+    else root.context()->AddError(root.MarkOf("mode"), "mode", mode, "unknown mode", "one of dock, sea");
+  }
+  MapReader track = root.Map("track", true);
+  ReadSite(track, &out->track.start);
+  track.Read("course_deg", &out->track.course_deg, false);
+  track.Read("speed_mps", &out->track.speed_mps, false);
+  track.Finish();
+  MapReader attitude = root.Map("attitude", true);
+  attitude.Read("heading_deg", &out->attitude.heading_deg, true);
+  attitude.Read("pitch_deg", &out->attitude.pitch_deg, false);
+  attitude.Read("roll_deg", &out->attitude.roll_deg, false);
+  ReadTerms(attitude, "heading_terms", &out->attitude.heading_terms);
+  ReadTerms(attitude, "pitch_terms", &out->attitude.pitch_terms);
+  ReadTerms(attitude, "roll_terms", &out->attitude.roll_terms);
+  attitude.Finish();
+  ReadWeather(root.Map("weather", false), &out->weather);
+  ReadEarthOrientation(root.Map("earth_orientation", false), &out->earth_orientation);
+  std::string model;
+  if (root.Read("truth_refraction_model", &model, false) &&
+      !ParseRefractionModel(model, &out->truth_refraction_model)) {
+    root.context()->AddError(root.MarkOf("truth_refraction_model"), "truth_refraction_model", model,
+                             "unknown refraction model", kRefractionModelAllowed);
+  }
+  root.Read("truth_wavelength_um", &out->truth_wavelength_um, false);
+  root.Read("exposure_s", &out->exposure_s, false);
+  root.Read("seeing_sigma_arcsec", &out->seeing_sigma_arcsec, false);
+  root.Read("magnitude_limit", &out->magnitude_limit, false);
+  ReadImaging(root.Map("imaging", false), &out->imaging);
+  MapReader false_objects = root.Map("false_objects", false);
+  false_objects.Read("satellite_streaks_per_frame", &out->false_objects.satellite_streaks_per_frame, false);
+  false_objects.Read("cosmic_rays_per_frame", &out->false_objects.cosmic_rays_per_frame, false);
+  false_objects.Finish();
+  MapReader clouds = root.Map("clouds", false);
+  clouds.Read("dropout_probability", &out->clouds.dropout_probability, false);
+  clouds.Read("max_clouded_transparency", &out->clouds.max_clouded_transparency, false);
+  clouds.Finish();
+  std::uint32_t seed = 1;
+  if (root.Read("seed", &seed, false)) out->seed = seed;
+
+  const YAML::Node sensors = root.Sequence("sensors", true);
+  for (std::size_t i = 0; sensors.IsDefined() && i < sensors.size(); ++i) {
+    const std::string path = "sensors[" + std::to_string(i) + "]";
+    MapReader entry(root.context(), sensors[i], path);
+    if (!entry.valid()) {
+      root.context()->AddError(sensors[i].Mark(), path, "", "expected a map of keys", "");
+      continue;
+    }
+    SimulatedSensorConfig sensor;
+    if (entry.Read("config", &sensor.sensor_config, true)) {
+      // Relative to the scenario file, so scenarios can be run from any directory.
+      const std::string sensor_path = !sensor.sensor_config.empty() && sensor.sensor_config[0] == '/'
+                                          ? sensor.sensor_config
+                                          : DirectoryOf(scenario_path) + sensor.sensor_config;
+      const Loaded<SensorConfig> loaded = LoadSensorConfig(sensor_path);
+      for (const ConfigError& error : loaded.errors) {
+        root.context()->AddError(entry.MarkOf("config"), path + ".config", sensor_path,
+                                 error.ToString(), "");
+      }
+      sensor.sensor = loaded.value;
+    }
+    MapReader installation = entry.Map("true_installation", true);
+    ReadInstallation(installation, &sensor.true_installation);
+    entry.Read("frames", &sensor.frames, true);
+    entry.Read("time_offset_s", &sensor.time_offset_s, false);
+    entry.Finish();
+    out->sensors.push_back(sensor);
+  }
+  root.Finish();
+}
+
 // Shared driver: load, read, validate, collect.
 template <typename T, typename ReadFn, typename ValidateFn>
 Loaded<T> Load(const std::string& name, const std::string* yaml_text, ReadFn read,
@@ -155,6 +306,17 @@ void ValidateFusion(YamlContext& context, const FusionConfig& config) {
   context.AddValidationIssues(config.Validate(), "");
 }
 
+void ValidateScenario(YamlContext& context, const ScenarioConfig& config) {
+  ConfigIssues issues = config.Validate();
+  // A sensor file's own errors were reported above, with the sensor file's name.
+  issues.erase(std::remove_if(issues.begin(), issues.end(),
+                              [](const ConfigIssue& issue) {
+                                return issue.key.find("].sensor.") != std::string::npos;
+                              }),
+               issues.end());
+  context.AddValidationIssues(issues, "");
+}
+
 }  // namespace
 
 Loaded<SensorConfig> LoadSensorConfig(const std::string& path) {
@@ -177,6 +339,12 @@ Loaded<FusionConfig> ParseFusionConfig(const std::string& yaml_text, const std::
   return Load<FusionConfig>(name, &yaml_text, ReadFusion, ValidateFusion);
 }
 
+Loaded<ScenarioConfig> LoadScenarioConfig(const std::string& path) {
+  return Load<ScenarioConfig>(path, nullptr,
+                              [&path](MapReader root, ScenarioConfig* out) { ReadScenario(root, out, path); },
+                              ValidateScenario);
+}
+
 ConfigKind DetectConfigKind(const std::string& path, std::string* error) {
   YamlContext context(path);
   YAML::Node root;
@@ -187,6 +355,7 @@ ConfigKind DetectConfigKind(const std::string& path, std::string* error) {
   }
   if (root["sensor"]) return ConfigKind::kSensor;
   if (root["site"]) return ConfigKind::kEnvironment;
+  if (root["start_utc"] || root["mode"]) return ConfigKind::kScenario;
   if (root["sensors"] || root["radar_mounts"] || root["max_time_offset_s"]) {
     return ConfigKind::kFusion;
   }

@@ -10,6 +10,9 @@
 #include <chrono>
 #include <cstdint>
 
+#include <opencv2/core.hpp>
+#include <string>
+
 #include "astrodeck/core/frames.hpp"
 #include "astrodeck/dds/types.hpp"
 
@@ -43,6 +46,12 @@ void SetAngles(const ShipAttitudeAngles& angles, msg::RadarMountAttitude* m);
 // Installation (azimuth A, elevation E, roll g) of a sensor on the deck.
 InstallationAngles InstallationAnglesFromMsg(const msg::InstallationCalibration& m);
 void SetAngles(const InstallationAngles& angles, msg::InstallationCalibration* m);
+
+// --- images: msg::RawImage <-> cv::Mat (CV_16UC1 / CV_8UC1, row 0 at the top) -----------
+// Copies pixels row-major, 16-bit little-endian. Fills width, height, encoding and data only.
+void SetImage(const cv::Mat& image, msg::RawImage* m);
+// The image, or an empty Mat with *error set when the sample is inconsistent (size, encoding).
+cv::Mat ImageFromMsg(const msg::RawImage& m, std::string* error);
 
 // --- time: int64 ns since 1970-01-01T00:00:00 UTC, POSIX count (no leap seconds) -----------
 // std::chrono::system_clock counts the same way on the supported platforms (Linux).

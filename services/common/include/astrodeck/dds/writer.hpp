@@ -38,6 +38,12 @@ class Writer {
     return core_->WaitForMatched(timeout, count);
   }
   int MatchedCount() const { return core_->counters().matched; }
+  // Blocks until every matched reliable reader acknowledged all samples written so far, or
+  // the timeout passes. Call before exiting: asynchronous writers send from a background
+  // thread, and samples still queued when the participant is deleted are lost.
+  bool WaitForAcknowledgments(std::chrono::milliseconds timeout) const {
+    return core_->WaitForAcknowledgments(timeout);
+  }
   std::uint64_t DeadlineMissedCount() const { return core_->counters().deadline_missed; }
   std::uint64_t IncompatibleQosCount() const { return core_->counters().incompatible_qos; }
 

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "astrodeck/core/config.hpp"
+#include "astrodeck/core/scenario.hpp"
 
 namespace astrodeck::io {
 
@@ -46,6 +47,8 @@ struct EnvironmentConfig {
 Loaded<SensorConfig> LoadSensorConfig(const std::string& path);
 Loaded<EnvironmentConfig> LoadEnvironmentConfig(const std::string& path);
 Loaded<FusionConfig> LoadFusionConfig(const std::string& path);
+// A simulation scenario; its sensors' `config` paths are relative to the scenario file.
+Loaded<ScenarioConfig> LoadScenarioConfig(const std::string& path);
 
 // Same as the file loaders, on YAML text; `name` stands in for the file name in errors.
 Loaded<SensorConfig> ParseSensorConfig(const std::string& yaml_text, const std::string& name);
@@ -53,7 +56,7 @@ Loaded<EnvironmentConfig> ParseEnvironmentConfig(const std::string& yaml_text,
                                                  const std::string& name);
 Loaded<FusionConfig> ParseFusionConfig(const std::string& yaml_text, const std::string& name);
 
-enum class ConfigKind { kSensor, kEnvironment, kFusion, kUnknown };
+enum class ConfigKind { kSensor, kEnvironment, kFusion, kScenario, kUnknown };
 // Guesses the kind from the top-level keys ("sensor", "site", "sensors"/"radar_mounts").
 ConfigKind DetectConfigKind(const std::string& path, std::string* error);
 

@@ -1,0 +1,73 @@
+// The simulator's forward model for one sensor: catalog stars -> observed directions (full
+// apparent place, the scenario's truth refraction) -> seeing jitter -> deck frame (true ship
+// attitude) -> sensor frame (TRUE installation) -> pixels (camera model), with the star's
+// track during the exposure for motion blur. Produces what RenderFrame() draws plus the
+// truth. Deterministic: frame k of sensor s depends only on (seed, s, k).
+#pragma once
+
+#include <cstdint>
+#include <random>
+#include <vector>
+
+#include "astrodeck/core/apparent_place.hpp"
+#include "astrodeck/core/camera.hpp"
+#include "astrodeck/core/catalog.hpp"
+#include "astrodeck/core/render.hpp"
+#include "astrodeck/core/scenario.hpp"
+#include "astrodeck/core/ship_motion.hpp"
+
+namespace astrodeck {
+
+inline constexpr double kEarthRotationRadPerS = 7.292115e-5;
+
+struct TruthStar {
+  std::uint32_t hip = 0;
+  double v_mag = 0.0;
+  PixelCoord pixel;              // mid-exposure, seeing included: where the centroid belongs
+  double electrons = 0.0;        // expected signal (before transparency)
+  double true_elevation_rad = 0.0;
+  double refraction_rad = 0.0;   // truth model
+};
+
+struct SimulatedFrame {
+  int index = 0;
+  double t_s = 0.0;  // mid-exposure, seconds since the scenario start
+  UtcTime utc;       // mid-exposure
+  std::int64_t utc_unix_ns = 0;
+  SiteConfig position;
+  ShipAttitudeAngles ship_attitude;  // at mid-exposure
+  Mat3 R_dp_from_deck = Mat3::Identity();
+  Mat3 R_dp_from_sensor = Mat3::Identity();  // true sensor attitude at mid-exposure
+  std::vector<TruthStar> stars;  // mid-exposure position inside the image
+  bool clouded = false;
+  RenderInput render;
+};
+
+class SensorSimulator {
+ public:
+  // `scenario` must be valid (Validate() empty) and `sensor_index` < scenario.sensors.size().
+  SensorSimulator(const ScenarioConfig& scenario, std::size_t sensor_index, const StarCatalog& catalog);
+
+  SimulatedFrame Frame(int index) const;
+  // The engine for frame `index`'s image noise; independent of the forward model's draws.
+  std::mt19937_64 ImageRng(int index) const;
+
+  const Mat3& R_deck_from_sensor() const { return R_deck_from_sensor_; }
+  const SimulatedSensorConfig& sensor() const { return sensor_; }
+  std::size_t candidate_count() const { return candidates_.size(); }
+  double FrameTime(int index) const;
+
+ private:
+  std::mt19937_64 Rng(int index, std::uint64_t stream) const;
+
+  ScenarioConfig scenario_;
+  SimulatedSensorConfig sensor_;
+  std::size_t sensor_index_;
+  PinholeCamera camera_;
+  ShipMotion motion_;
+  Refraction truth_refraction_;
+  Mat3 R_deck_from_sensor_;
+  std::vector<CatalogStar> candidates_;  // stars that can enter the field during the run
+};
+
+}  // namespace astrodeck

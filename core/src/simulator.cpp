@@ -1,0 +1,182 @@
+#include "astrodeck/core/simulator.hpp"
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+
+namespace astrodeck {
+namespace {
+
+UtcTime AddSeconds(const UtcTime& start, double seconds) {
+  // POSIX arithmetic: a run that spans a leap second would be off by 1 s after it.
+  return UtcFromUnixNs(UnixNsFromUtc(start) + static_cast<std::int64_t>(std::llround(seconds * 1e9)));
+}
+
+double MaxExcursionDeg(const std::vector<Sinusoid>& terms) {
+  double total = 0.0;
+  for (const Sinusoid& term : terms) total += std::abs(term.amplitude_deg);
+  return total;
+}
+
+// Rotates `v` by a small random angle: Gaussian, `sigma_rad` per axis perpendicular to v.
+Vec3 Jitter(const Vec3& v, double sigma_rad, std::mt19937_64& rng) {
+  if (sigma_rad <= 0.0) return v;
+  std::normal_distribution<double> normal(0.0, sigma_rad);
+  const Vec3 e1 = v.unitOrthogonal();
+  const Vec3 e2 = v.cross(e1);
+  return (v + normal(rng) * e1 + normal(rng) * e2).normalized();
+}
+
+// The apparent diurnal motion of a DP direction over dt seconds: rotation about the
+// celestial pole (azimuth 0, elevation = latitude), westward.
+Vec3 DiurnalShift(const Vec3& v_dp, double latitude_rad, double dt_s) {
+  const Vec3 pole_dp(std::cos(latitude_rad), std::sin(latitude_rad), 0.0);
+  return Eigen::AngleAxisd(-kEarthRotationRadPerS * dt_s, pole_dp) * v_dp;
+}
+
+int Poisson(double mean, std::mt19937_64& rng) {
+  if (mean <= 0.0) return 0;
+  return std::poisson_distribution<int>(mean)(rng);
+}
+
+}  // namespace
+
+SensorSimulator::SensorSimulator(const ScenarioConfig& scenario, std::size_t sensor_index,
+                                 const StarCatalog& catalog)
+    : scenario_(scenario),
+      sensor_(scenario.sensors.at(sensor_index)),
+      sensor_index_(sensor_index),
+      camera_(scenario.sensors.at(sensor_index).sensor.camera),
+      motion_(scenario.attitude, scenario.track),
+      truth_refraction_({scenario.truth_refraction_model, scenario.weather.pressure_hpa,
+                         scenario.weather.temperature_c, scenario.weather.relative_humidity,
+                         scenario.truth_wavelength_um}) {
+  assert(scenario.Validate().empty());
+  const InstallationAnglesDeg& angles = sensor_.true_installation;
+  R_deck_from_sensor_ = DeckFromSensor({angles.azimuth_deg * kDegToRad,
+                                        angles.elevation_deg * kDegToRad,
+                                        angles.roll_deg * kDegToRad});
+  // Candidates: stars within reach of the boresight over the whole run. Reach = half the
+  // field diagonal + twice the attitude excursion + Earth rotation + track + margin.
+  const double duration_s = sensor_.frames / scenario.frame_rate_hz + std::abs(sensor_.time_offset_s);
+  const double excursion_deg = MaxExcursionDeg(scenario.attitude.heading_terms) +
+                               MaxExcursionDeg(scenario.attitude.pitch_terms) +
+                               MaxExcursionDeg(scenario.attitude.roll_terms);
+  const double reach_rad = 0.5 * camera_.FieldOfViewDiagonalRad() + 2.0 * excursion_deg * kDegToRad +
+                           kEarthRotationRadPerS * duration_s +
+                           scenario.track.speed_mps * duration_s / 6.3e6 + 1.0 * kDegToRad;
+  const double t0 = FrameTime(0);
+  const SkyFrame sky = PrepareSkyFrame({AddSeconds(scenario.start_utc, t0), motion_.PositionAt(t0),
+                                        scenario.earth_orientation});
+  assert(sky.usable());
+  const Vec3 boresight_dp = motion_.DpFromDeckAt(t0) * R_deck_from_sensor_.col(0);
+  const double cos_reach = std::cos(std::min(reach_rad, kPi));
+  for (const CatalogStar& star : catalog) {
+    if (star.v_mag > scenario.magnitude_limit) continue;
+    if (sky.Topocentric(star).v_dp.dot(boresight_dp) >= cos_reach) candidates_.push_back(star);
+  }
+}
+
+double SensorSimulator::FrameTime(int index) const {
+  return index / scenario_.frame_rate_hz + sensor_.time_offset_s;
+}
+
+std::mt19937_64 SensorSimulator::Rng(int index, std::uint64_t stream) const {
+  std::seed_seq seq{static_cast<std::uint32_t>(scenario_.seed), static_cast<std::uint32_t>(scenario_.seed >> 32),
+                    static_cast<std::uint32_t>(sensor_index_), static_cast<std::uint32_t>(index),
+                    static_cast<std::uint32_t>(stream)};
+  return std::mt19937_64(seq);
+}
+
+std::mt19937_64 SensorSimulator::ImageRng(int index) const { return Rng(index, 2); }
+
+SimulatedFrame SensorSimulator::Frame(int index) const {
+  std::mt19937_64 rng = Rng(index, 1);
+  SimulatedFrame frame;
+  frame.index = index;
+  frame.t_s = FrameTime(index);
+  frame.utc = AddSeconds(scenario_.start_utc, frame.t_s);
+  frame.utc_unix_ns = UnixNsFromUtc(frame.utc);
+  frame.position = motion_.PositionAt(frame.t_s);
+  frame.ship_attitude = motion_.AttitudeAt(frame.t_s);
+  frame.R_dp_from_deck = DpFromDeck(frame.ship_attitude);
+  frame.R_dp_from_sensor = frame.R_dp_from_deck * R_deck_from_sensor_;
+
+  const double half_exposure = 0.5 * scenario_.exposure_s;
+  const Mat3 R_sensor_from_dp_mid = frame.R_dp_from_sensor.transpose();
+  const Mat3 R_sensor_from_dp_start =
+      (motion_.DpFromDeckAt(frame.t_s - half_exposure) * R_deck_from_sensor_).transpose();
+  const Mat3 R_sensor_from_dp_end =
+      (motion_.DpFromDeckAt(frame.t_s + half_exposure) * R_deck_from_sensor_).transpose();
+
+  RenderInput& render = frame.render;
+  const CameraConfig& camera = sensor_.sensor.camera;
+  render.width_px = camera.width_px;
+  render.height_px = camera.height_px;
+  render.bit_depth = camera.bit_depth;
+  render.exposure_s = scenario_.exposure_s;
+
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  frame.clouded = uniform(rng) < scenario_.clouds.dropout_probability;
+  render.transparency = frame.clouded ? uniform(rng) * scenario_.clouds.max_clouded_transparency : 1.0;
+
+  const SkyFrame sky = PrepareSkyFrame({frame.utc, frame.position, scenario_.earth_orientation});
+  assert(sky.usable());
+  const double latitude_rad = frame.position.latitude_deg * kDegToRad;
+  const double seeing_rad = scenario_.seeing_sigma_arcsec * kArcsecToRad;
+  for (const CatalogStar& star : candidates_) {
+    const ObservedPlace place = sky.Observe(star, truth_refraction_);
+    if (place.status != ObservedPlaceStatus::kOk) continue;
+    // Seeing is drawn for every candidate so each star's draw is independent of which others
+    // happen to be in the field.
+    const Vec3 v_dp = Jitter(place.v_dp, seeing_rad, rng);
+    if ((R_sensor_from_dp_mid * v_dp).x() < 0.9) continue;  // > 25 deg off the boresight
+    const Projection mid = camera_.SensorToPixel(R_sensor_from_dp_mid * v_dp);
+    const Projection start =
+        camera_.SensorToPixel(R_sensor_from_dp_start * DiurnalShift(v_dp, latitude_rad, -half_exposure));
+    const Projection end =
+        camera_.SensorToPixel(R_sensor_from_dp_end * DiurnalShift(v_dp, latitude_rad, half_exposure));
+    if (mid.status == ProjectionStatus::kBehindCamera || start.status == ProjectionStatus::kBehindCamera ||
+        end.status == ProjectionStatus::kBehindCamera) {
+      continue;
+    }
+    // Render anything whose light can reach the image (PSF tails near the edges).
+    const double margin = 8.0;
+    auto near_image = [&](const PixelCoord& p) {
+      return p.col_px > -margin && p.col_px < camera.width_px + margin && p.row_px > -margin &&
+             p.row_px < camera.height_px + margin;
+    };
+    if (!near_image(start.pixel) && !near_image(end.pixel) && !near_image(mid.pixel)) continue;
+    const double electrons = StarElectrons(scenario_.imaging, star.v_mag, Airmass(place.true_elevation_rad),
+                                           scenario_.exposure_s);
+    render.stars.push_back({start.pixel, end.pixel, electrons * render.transparency});
+    if (mid.status == ProjectionStatus::kOk) {
+      frame.stars.push_back({star.hip, star.v_mag, mid.pixel, electrons, place.true_elevation_rad,
+                             place.refraction_rad});
+    }
+  }
+
+  // False objects: satellite streaks cross much of the field; cosmic rays are compact.
+  const int streaks = Poisson(scenario_.false_objects.satellite_streaks_per_frame, rng);
+  for (int i = 0; i < streaks; ++i) {
+    FalseObject streak;
+    streak.kind = FalseObject::Kind::kSatelliteStreak;
+    streak.start = {uniform(rng) * camera.width_px, uniform(rng) * camera.height_px};
+    const double angle = uniform(rng) * 2.0 * kPi;
+    const double length = 60.0 + uniform(rng) * 300.0;
+    streak.end = {streak.start.col_px + length * std::cos(angle), streak.start.row_px + length * std::sin(angle)};
+    streak.electrons = StarElectrons(scenario_.imaging, 3.0 + 3.0 * uniform(rng), 1.0, scenario_.exposure_s);
+    render.false_objects.push_back(streak);
+  }
+  const int hits = Poisson(scenario_.false_objects.cosmic_rays_per_frame, rng);
+  for (int i = 0; i < hits; ++i) {
+    FalseObject hit;
+    hit.kind = FalseObject::Kind::kCosmicRay;
+    hit.start = hit.end = {uniform(rng) * (camera.width_px - 1), uniform(rng) * (camera.height_px - 1)};
+    hit.electrons = 3000.0 + 30000.0 * uniform(rng);
+    render.false_objects.push_back(hit);
+  }
+  return frame;
+}
+
+}  // namespace astrodeck

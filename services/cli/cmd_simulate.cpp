@@ -1,0 +1,265 @@
+// astrodeck simulate SCENARIO.yaml --out DIR | --publish: physically faithful star-sensor
+// frames from a scenario's truth, as frame folders (+ truth.yaml) or live over DDS.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <thread>
+
+#include "args.hpp"
+#include "astrodeck/core/simulator.hpp"
+#include "astrodeck/dds/convert.hpp"
+#include "astrodeck/dds/participant.hpp"
+#include "astrodeck/dds/reader.hpp"
+#include "astrodeck/dds/topics.hpp"
+#include "astrodeck/dds/writer.hpp"
+#include "astrodeck/io/catalog_file.hpp"
+#include "astrodeck/io/frame_folder.hpp"
+#include "astrodeck/io/truth_file.hpp"
+#include "commands.hpp"
+#include "progress.hpp"
+
+namespace astrodeck::cli {
+namespace {
+
+const std::vector<OptionSpec> kOptions = {
+    {"out", "DIR", "write one frame folder per sensor (DIR/A1, DIR/A2) and DIR/truth.yaml"},
+    {"publish", "", "publish live over DDS instead (raw images, position, weather, reference)"},
+    {"rate", "X", "with --publish: play X times real time (0.01..100), default 1"},
+    {"domain", "N", "with --publish: DDS domain id (0..232), default 0"},
+    {"dds-profile", "NAME", "participant profile, default astrodeck_participant"},
+    {"wait-for-readers", "N", "with --publish: wait up to 30 s for N raw-image readers first"},
+    {"frames", "N", "limit every sensor to its first N frames"},
+    {"catalog", "FILE", "catalog file, default $ASTRODECK_CATALOG or the bundled one"},
+};
+
+std::string DefaultCatalogPath() {
+  const char* env = std::getenv("ASTRODECK_CATALOG");
+  return env != nullptr && *env != '\0' ? env : ASTRODECK_DEFAULT_CATALOG;
+}
+
+io::SessionInfo SessionFor(const ScenarioConfig& scenario, const SimulatedSensorConfig& sensor) {
+  io::SessionInfo session;
+  session.sensor = sensor.sensor.id;
+  session.site = scenario.track.start;
+  session.weather = scenario.weather;
+  session.earth_orientation = scenario.earth_orientation;
+  if (scenario.dock) {
+    session.reference_attitude =
+        io::ReferenceAttitudeDeg{scenario.attitude.heading_deg, scenario.attitude.pitch_deg, scenario.attitude.roll_deg};
+  }
+  return session;
+}
+
+std::string FrameFile(int index) {
+  char name[32];
+  std::snprintf(name, sizeof name, "frame_%06d.png", index);
+  return name;
+}
+
+io::TruthFrameRecord TruthOf(const SimulatedFrame& frame, const std::string& file) {
+  io::TruthFrameRecord record;
+  record.index = frame.index;
+  record.file = file;
+  record.utc = frame.utc;
+  record.ship_attitude = {frame.ship_attitude.heading_rad * kRadToDeg, frame.ship_attitude.pitch_rad * kRadToDeg,
+                          frame.ship_attitude.roll_rad * kRadToDeg};
+  record.position = frame.position;
+  record.clouded = frame.clouded;
+  record.false_objects = static_cast<int>(frame.render.false_objects.size());
+  for (const TruthStar& star : frame.stars) {
+    record.stars.push_back({star.hip, star.pixel.col_px, star.pixel.row_px, star.v_mag});
+  }
+  return record;
+}
+
+int WriteFolders(const ScenarioConfig& scenario, const StarCatalog& catalog, const std::string& out_dir) {
+  io::TruthRun truth;
+  truth.scenario = scenario.name;
+  truth.dock = scenario.dock;
+  truth.truth_refraction_model = RefractionModelName(scenario.truth_refraction_model);
+  std::string error;
+  if (!io::MakeDirectories(out_dir, &error)) throw Failure(error);
+  for (std::size_t i = 0; i < scenario.sensors.size(); ++i) {
+    const SimulatedSensorConfig& sensor = scenario.sensors[i];
+    const SensorSimulator simulator(scenario, i, catalog);
+    const std::string name = SensorIdName(sensor.sensor.id);
+    io::FrameFolderWriter writer;
+    if (!writer.Open(out_dir + "/" + name, SessionFor(scenario, sensor), !scenario.dock, &error)) throw Failure(error);
+    io::TruthSensorRecord record;
+    record.sensor = sensor.sensor.id;
+    record.folder = name;
+    record.true_installation = sensor.true_installation;
+    record.R_deck_from_sensor = simulator.R_deck_from_sensor();
+    ProgressBar progress(name, sensor.frames);
+    long stars = 0;
+    for (int k = 0; k < sensor.frames; ++k) {
+      const SimulatedFrame frame = simulator.Frame(k);
+      std::mt19937_64 rng = simulator.ImageRng(k);
+      const RenderedFrame rendered = RenderFrame(frame.render, scenario.imaging, rng);
+      const std::string file = FrameFile(k);
+      if (!writer.WriteFrame(file, frame.utc, scenario.exposure_s, &frame.position, rendered.image, &error)) {
+        throw Failure(error);
+      }
+      record.frames.push_back(TruthOf(frame, file));
+      stars += static_cast<long>(frame.stars.size());
+      progress.Update(k + 1);
+    }
+    progress.Finish();
+    if (!writer.Close(&error)) throw Failure(error);
+    std::printf("%s: %d frames, %.1f stars per frame on average, in %s/%s\n", name.c_str(), sensor.frames,
+                sensor.frames > 0 ? static_cast<double>(stars) / sensor.frames : 0.0, out_dir.c_str(), name.c_str());
+    truth.sensors.push_back(std::move(record));
+  }
+  if (!io::WriteTruthFile(out_dir + "/truth.yaml", truth, &error)) throw Failure(error);
+  std::printf("truth: %s/truth.yaml (for tests and benchmarks; the estimator never reads it)\n", out_dir.c_str());
+  return 0;
+}
+
+int Publish(const ScenarioConfig& scenario, const StarCatalog& catalog, double rate, std::uint32_t domain,
+            const std::string& profile, int wait_for_readers) {
+  dds::ParticipantOptions options;
+  options.domain_id = domain;
+  options.profile = profile;
+  options.name = "astrodeck-simulate";
+  const dds::Participant participant(options);
+  dds::Writer<msg::RawImage> images(participant, dds::topics::kRawImage);
+  dds::Writer<msg::ShipPosition> positions(participant, dds::topics::kShipPosition);
+  dds::Writer<msg::Weather> weather(participant, dds::topics::kWeather);
+  dds::Writer<msg::ReferenceAttitude> reference(participant, dds::topics::kReferenceAttitude);
+
+  std::vector<SensorSimulator> simulators;
+  for (std::size_t i = 0; i < scenario.sensors.size(); ++i) simulators.emplace_back(scenario, i, catalog);
+  if (wait_for_readers > 0 && !images.WaitForMatched(std::chrono::seconds(30), wait_for_readers)) {
+    throw Failure("no " + std::to_string(wait_for_readers) + " raw-image reader(s) on domain " +
+                  std::to_string(domain) + " within 30 s");
+  }
+
+  // All frames of all sensors in time order.
+  struct Event {
+    double t_s;
+    std::size_t sensor;
+    int index;
+  };
+  std::vector<Event> events;
+  for (std::size_t i = 0; i < simulators.size(); ++i) {
+    for (int k = 0; k < scenario.sensors[i].frames; ++k) events.push_back({simulators[i].FrameTime(k), i, k});
+  }
+  std::stable_sort(events.begin(), events.end(), [](const Event& a, const Event& b) { return a.t_s < b.t_s; });
+  if (events.empty()) return 0;
+
+  const auto wall_start = std::chrono::steady_clock::now();
+  const double t_first = events.front().t_s;
+  double last_state_s = -1e9;
+  long late = 0;
+  ProgressBar progress("publish", static_cast<long>(events.size()));
+  for (std::size_t e = 0; e < events.size(); ++e) {
+    const Event& event = events[e];
+    const SensorSimulator& simulator = simulators[event.sensor];
+    const SimulatedFrame frame = simulator.Frame(event.index);
+    std::mt19937_64 rng = simulator.ImageRng(event.index);
+    const RenderedFrame rendered = RenderFrame(frame.render, scenario.imaging, rng);
+
+    const auto due = wall_start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                      std::chrono::duration<double>((event.t_s - t_first) / rate));
+    if (std::chrono::steady_clock::now() > due + std::chrono::milliseconds(50)) ++late;
+    std::this_thread::sleep_until(due);
+
+    if (event.t_s - last_state_s >= 1.0) {  // slow-changing state once per simulated second
+      last_state_s = event.t_s;
+      msg::Weather w;
+      w.station_id(1);
+      w.utc_unix_ns(frame.utc_unix_ns);
+      w.temperature_c(scenario.weather.temperature_c);
+      w.pressure_hpa(scenario.weather.pressure_hpa);
+      w.relative_humidity(scenario.weather.relative_humidity);
+      (void)weather.Write(w);
+      if (scenario.dock) {
+        msg::ReferenceAttitude r;
+        r.reference_id(1);
+        r.utc_unix_ns(frame.utc_unix_ns);
+        dds::SetAngles(ShipAttitudeAngles{scenario.attitude.heading_deg * kDegToRad,
+                                          scenario.attitude.pitch_deg * kDegToRad,
+                                          scenario.attitude.roll_deg * kDegToRad},
+                       &r);
+        (void)reference.Write(r);
+      }
+    }
+    if (!scenario.dock || event.t_s - last_state_s == 0.0) {
+      msg::ShipPosition p;
+      p.source_id(1);
+      p.utc_unix_ns(frame.utc_unix_ns);
+      p.latitude_deg(frame.position.latitude_deg);
+      p.longitude_deg(frame.position.longitude_deg);
+      p.height_m(frame.position.height_m);
+      const double course = scenario.track.course_deg * kDegToRad;
+      p.velocity_north_mps(scenario.track.speed_mps * std::cos(course));
+      p.velocity_east_mps(scenario.track.speed_mps * std::sin(course));
+      p.velocity_up_mps(0.0);
+      (void)positions.Write(p);
+    }
+    msg::RawImage image;
+    image.sensor_id(static_cast<std::uint32_t>(scenario.sensors[event.sensor].sensor.id));
+    image.frame_seq(static_cast<std::uint64_t>(event.index));
+    image.utc_unix_ns(frame.utc_unix_ns);
+    image.exposure_s(scenario.exposure_s);
+    dds::SetImage(rendered.image, &image);
+    if (!images.Write(image)) std::fprintf(stderr, "astrodeck simulate: warning: frame %d not sent\n", event.index);
+    progress.Update(static_cast<long>(e + 1));
+  }
+  progress.Finish();
+  for (const bool acknowledged : {images.WaitForAcknowledgments(std::chrono::seconds(5)),
+                                  positions.WaitForAcknowledgments(std::chrono::seconds(2)),
+                                  weather.WaitForAcknowledgments(std::chrono::seconds(2)),
+                                  reference.WaitForAcknowledgments(std::chrono::seconds(2))}) {
+    if (!acknowledged) std::fprintf(stderr, "astrodeck simulate: warning: not every reader acknowledged the last samples\n");
+  }
+  std::printf("published %zu frames from %zu sensors at %gx real time (%ld late by > 50 ms)\n", events.size(),
+              simulators.size(), rate, late);
+  return 0;
+}
+
+}  // namespace
+
+int RunSimulate(const std::vector<std::string>& argv) {
+  const ParsedArgs args("simulate", kOptions, argv);
+  if (args.help()) {
+    std::printf("usage: astrodeck simulate SCENARIO.yaml (--out DIR | --publish) [options]\n\n"
+                "Scenarios: config/scenarios/paper-dock.yaml, config/scenarios/at-sea.yaml.\n\n%s",
+                FormatOptions(kOptions).c_str());
+    return 0;
+  }
+  if (args.positionals().size() != 1) throw UsageError("simulate: expected one SCENARIO.yaml");
+  const bool publish = args.Flag("publish");
+  const auto out_dir = args.Value("out");
+  if (publish == out_dir.has_value()) throw UsageError("simulate: give exactly one of --out DIR and --publish");
+  const double rate = args.Number("rate", 0.01, 100.0).value_or(1.0);
+  const auto domain = static_cast<std::uint32_t>(args.Number("domain", 0, 232).value_or(0));
+  const auto frames_limit = args.Number("frames", 1, 1e6);
+
+  io::Loaded<ScenarioConfig> scenario = io::LoadScenarioConfig(args.positionals()[0]);
+  if (!scenario.ok()) {
+    std::fputs(scenario.ErrorText().c_str(), stderr);
+    return 1;
+  }
+  if (frames_limit) {
+    for (SimulatedSensorConfig& sensor : scenario.value.sensors) {
+      sensor.frames = std::min(sensor.frames, static_cast<int>(*frames_limit));
+    }
+  }
+  const std::string catalog_path = args.Value("catalog").value_or(DefaultCatalogPath());
+  const io::Loaded<StarCatalog> catalog = io::LoadCatalog(catalog_path);
+  if (!catalog.ok()) {
+    std::fputs(catalog.ErrorText().c_str(), stderr);
+    return 1;
+  }
+  if (publish) {
+    return Publish(scenario.value, catalog.value, rate, domain,
+                   args.Value("dds-profile").value_or(dds::kParticipantProfile),
+                   static_cast<int>(args.Number("wait-for-readers", 0, 100).value_or(0)));
+  }
+  return WriteFolders(scenario.value, catalog.value, *out_dir);
+}
+
+}  // namespace astrodeck::cli

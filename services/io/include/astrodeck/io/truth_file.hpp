@@ -1,0 +1,54 @@
+// The simulator's truth file (YAML), one per run. ONLY tests and benchmarks read it: the
+// estimator never does. Target astrodeck::sim_truth, linked by the simulator, tests and
+// benchmarks only.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "astrodeck/core/config.hpp"
+#include "astrodeck/core/frames.hpp"
+#include "astrodeck/core/time.hpp"
+#include "astrodeck/io/config_loader.hpp"
+#include "astrodeck/io/frame_folder.hpp"
+
+namespace astrodeck::io {
+
+struct TruthStarRecord {
+  std::uint32_t hip = 0;
+  double col_px = 0.0;  // mid-exposure, seeing included
+  double row_px = 0.0;
+  double v_mag = 0.0;
+};
+
+struct TruthFrameRecord {
+  int index = 0;
+  std::string file;
+  UtcTime utc;
+  ReferenceAttitudeDeg ship_attitude;  // true heading, pitch, roll at mid-exposure
+  SiteConfig position;
+  bool clouded = false;
+  int false_objects = 0;
+  std::vector<TruthStarRecord> stars;
+};
+
+struct TruthSensorRecord {
+  SensorId sensor = SensorId::kA1;
+  std::string folder;  // relative to the run directory
+  InstallationAnglesDeg true_installation;
+  Mat3 R_deck_from_sensor = Mat3::Identity();
+  std::vector<TruthFrameRecord> frames;
+};
+
+struct TruthRun {
+  std::string scenario;
+  bool dock = true;
+  std::string truth_refraction_model;
+  std::vector<TruthSensorRecord> sensors;
+};
+
+std::string FormatTruthYaml(const TruthRun& run);
+bool WriteTruthFile(const std::string& path, const TruthRun& run, std::string* error);
+Loaded<TruthRun> ReadTruthFile(const std::string& path);
+
+}  // namespace astrodeck::io

@@ -1,0 +1,287 @@
+#include "astrodeck/io/frame_folder.hpp"
+
+#include <sys/stat.h>
+
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <opencv2/imgcodecs.hpp>
+#include <sstream>
+
+#include "astrodeck/io/atomic_file.hpp"
+#include "yaml_reader.hpp"
+
+namespace astrodeck::io {
+namespace {
+
+using detail::LoadDocument;
+using detail::MapReader;
+using detail::YamlContext;
+
+constexpr const char* kCsvHeaderDock = "file,utc,exposure_s";
+constexpr const char* kCsvHeaderSea = "file,utc,exposure_s,latitude_deg,longitude_deg,height_m";
+
+std::string Number(double value, int precision = 10) {
+  std::ostringstream out;
+  out.precision(precision);
+  out << value;
+  return out.str();
+}
+
+// Fixed decimals: 1e-10 deg of latitude is 0.01 mm.
+std::string Fixed(double value, int decimals) {
+  std::ostringstream out;
+  out.setf(std::ios::fixed);
+  out.precision(decimals);
+  out << value;
+  return out.str();
+}
+
+void ReadSession(YamlContext* context, const YAML::Node& root, SessionInfo* out) {
+  MapReader map(context, root, "");
+  std::string sensor;
+  if (map.Read("sensor", &sensor, true) && !ParseSensorId(sensor, &out->sensor)) {
+    context->AddError(map.MarkOf("sensor"), "sensor", sensor, "unknown sensor id", kSensorIdAllowed);
+  }
+  MapReader site = map.Map("site", true);
+  site.Read("latitude_deg", &out->site.latitude_deg, true);
+  site.Read("longitude_deg", &out->site.longitude_deg, true);
+  site.Read("height_m", &out->site.height_m, true);
+  site.Finish();
+  MapReader weather = map.Map("weather", true);
+  weather.Read("temperature_c", &out->weather.temperature_c, true);
+  weather.Read("pressure_hpa", &out->weather.pressure_hpa, true);
+  weather.Read("relative_humidity", &out->weather.relative_humidity, true);
+  weather.Finish();
+  MapReader eop = map.Map("earth_orientation", true);
+  eop.Read("dut1_s", &out->earth_orientation.dut1_s, true);
+  eop.Read("xp_arcsec", &out->earth_orientation.xp_arcsec, true);
+  eop.Read("yp_arcsec", &out->earth_orientation.yp_arcsec, true);
+  eop.Finish();
+  if (map.Has("reference_attitude")) {
+    MapReader reference = map.Map("reference_attitude", true);
+    ReferenceAttitudeDeg angles;
+    reference.Read("heading_deg", &angles.heading_deg, true);
+    reference.Read("pitch_deg", &angles.pitch_deg, true);
+    reference.Read("roll_deg", &angles.roll_deg, true);
+    reference.Finish();
+    out->reference_attitude = angles;
+  } else {
+    map.Map("reference_attitude", false);  // declare the key as known
+  }
+  map.Finish();
+  context->AddValidationIssues(out->site.Validate(), "site");
+  context->AddValidationIssues(out->weather.Validate(), "weather");
+  context->AddValidationIssues(out->earth_orientation.Validate(), "earth_orientation");
+  if (out->reference_attitude) {
+    const ReferenceAttitudeDeg& r = *out->reference_attitude;
+    ConfigIssues issues;
+    if (!(r.heading_deg >= 0.0 && r.heading_deg < 360.0)) issues.push_back({"heading_deg", Number(r.heading_deg), "[0, 360) deg"});
+    if (!(r.pitch_deg >= -90.0 && r.pitch_deg <= 90.0)) issues.push_back({"pitch_deg", Number(r.pitch_deg), "[-90, 90] deg"});
+    if (!(r.roll_deg > -180.0 && r.roll_deg <= 180.0)) issues.push_back({"roll_deg", Number(r.roll_deg), "(-180, 180] deg"});
+    context->AddValidationIssues(issues, "reference_attitude");
+  }
+}
+
+ConfigError CsvError(const std::string& file, int line, const std::string& column,
+                     const std::string& value, const std::string& problem, const std::string& allowed) {
+  ConfigError error;
+  error.file = file;
+  error.line = line;
+  error.key = column;
+  error.value = value;
+  error.problem = problem;
+  error.allowed = allowed;
+  return error;
+}
+
+bool ParseDouble(const std::string& text, double* out) {
+  if (text.empty()) return false;
+  char* end = nullptr;
+  errno = 0;
+  *out = std::strtod(text.c_str(), &end);
+  return errno == 0 && end != nullptr && *end == '\0';
+}
+
+void ReadFramesCsv(const std::string& path, FrameFolder* folder, std::vector<ConfigError>* errors) {
+  std::ifstream in(path);
+  if (!in) {
+    errors->push_back(CsvError(path, 0, "", "", std::string("cannot open: ") + std::strerror(errno), ""));
+    return;
+  }
+  std::string line;
+  int number = 0;
+  bool at_sea = false;
+  while (std::getline(in, line)) {
+    ++number;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (number == 1) {
+      if (line == kCsvHeaderSea) {
+        at_sea = true;
+      } else if (line != kCsvHeaderDock) {
+        errors->push_back(CsvError(path, 1, "header", "\"" + line + "\"", "unexpected header",
+                                   std::string(kCsvHeaderDock) + " or " + kCsvHeaderSea));
+        return;
+      }
+      continue;
+    }
+    if (line.empty()) continue;
+    std::vector<std::string> cells;
+    std::stringstream fields(line);
+    for (std::string cell; std::getline(fields, cell, ',');) cells.push_back(cell);
+    const std::size_t expected = at_sea ? 6 : 3;
+    if (cells.size() != expected) {
+      errors->push_back(CsvError(path, number, "", std::to_string(cells.size()) + " columns",
+                                 "wrong number of columns", std::to_string(expected)));
+      continue;
+    }
+    FrameRecord frame;
+    frame.line = number;
+    frame.file = cells[0];
+    if (frame.file.empty() || frame.file.find('/') != std::string::npos) {
+      errors->push_back(CsvError(path, number, "file", "\"" + cells[0] + "\"", "not a file name in the folder", ""));
+      continue;
+    }
+    const UtcParseResult utc = ParseIso8601Utc(cells[1]);
+    if (utc.status == TimeStatus::kInvalid) {
+      errors->push_back(CsvError(path, number, "utc", cells[1], "not a UTC time", "ISO 8601 like 2013-03-15T13:00:00.100Z"));
+      continue;
+    }
+    frame.utc = utc.utc;
+    if (!ParseDouble(cells[2], &frame.exposure_s) || !(frame.exposure_s > 0.0 && frame.exposure_s <= 10.0)) {
+      errors->push_back(CsvError(path, number, "exposure_s", cells[2], "out of range", "(0, 10] s"));
+      continue;
+    }
+    if (at_sea) {
+      SiteConfig position;
+      if (!ParseDouble(cells[3], &position.latitude_deg) || !ParseDouble(cells[4], &position.longitude_deg) ||
+          !ParseDouble(cells[5], &position.height_m) || !position.Validate().empty()) {
+        errors->push_back(CsvError(path, number, "latitude_deg,longitude_deg,height_m",
+                                   cells[3] + "," + cells[4] + "," + cells[5], "not a valid position",
+                                   "latitude [-90, 90], longitude [-180, 360], height [-500, 10000]"));
+        continue;
+      }
+      frame.position = position;
+    }
+    folder->frames.push_back(frame);
+  }
+  if (number == 0) errors->push_back(CsvError(path, 0, "", "", "empty file", kCsvHeaderDock));
+}
+
+}  // namespace
+
+bool MakeDirectories(const std::string& dir, std::string* error) {
+  std::string partial;
+  std::stringstream parts(dir);
+  if (!dir.empty() && dir[0] == '/') partial = "/";
+  for (std::string part; std::getline(parts, part, '/');) {
+    if (part.empty()) continue;
+    partial += part + "/";
+    if (::mkdir(partial.c_str(), 0755) != 0 && errno != EEXIST) {
+      if (error != nullptr) *error = partial + ": cannot create directory: " + std::strerror(errno);
+      return false;
+    }
+  }
+  return true;
+}
+
+Loaded<FrameFolder> ReadFrameFolder(const std::string& dir) {
+  Loaded<FrameFolder> result;
+  result.value.dir = dir;
+  YamlContext context(dir + "/session.yaml");
+  YAML::Node root;
+  if (LoadDocument(&context, nullptr, &root)) ReadSession(&context, root, &result.value.session);
+  result.errors = context.TakeErrors();
+  if (!result.errors.empty()) return result;  // a bad session stops the run
+  ReadFramesCsv(dir + "/frames.csv", &result.value, &result.errors);
+  return result;
+}
+
+FrameImage LoadFrameImage(const FrameFolder& folder, const FrameRecord& frame) {
+  FrameImage out;
+  const std::string path = folder.PathOf(frame);
+  try {
+    out.image = cv::imread(path, cv::IMREAD_UNCHANGED);
+  } catch (const cv::Exception& e) {
+    out.error = path + ": unreadable image: " + e.what();
+    return out;
+  }
+  if (out.image.empty()) {
+    struct stat info {};
+    out.error = path + (::stat(path.c_str(), &info) != 0 ? ": missing" : ": unreadable or corrupt image");
+    return out;
+  }
+  if (out.image.type() != CV_16UC1 && out.image.type() != CV_8UC1) {
+    out.error = path + ": not a single-channel 8- or 16-bit image (OpenCV type " +
+                std::to_string(out.image.type()) + ")";
+    out.image.release();
+    return out;
+  }
+  out.ok = true;
+  return out;
+}
+
+std::string FormatSessionYaml(const SessionInfo& session) {
+  std::ostringstream out;
+  out.precision(12);
+  out << "# astrodeck frame folder session (docs/frame-folder.md)\n";
+  out << "sensor: " << SensorIdName(session.sensor) << "\n";
+  out << "site: {latitude_deg: " << session.site.latitude_deg << ", longitude_deg: "
+      << session.site.longitude_deg << ", height_m: " << session.site.height_m << "}\n";
+  out << "weather: {temperature_c: " << session.weather.temperature_c << ", pressure_hpa: "
+      << session.weather.pressure_hpa << ", relative_humidity: " << session.weather.relative_humidity << "}\n";
+  out << "earth_orientation: {dut1_s: " << session.earth_orientation.dut1_s << ", xp_arcsec: "
+      << session.earth_orientation.xp_arcsec << ", yp_arcsec: " << session.earth_orientation.yp_arcsec << "}\n";
+  if (session.reference_attitude) {
+    const ReferenceAttitudeDeg& r = *session.reference_attitude;
+    out << "reference_attitude: {heading_deg: " << r.heading_deg << ", pitch_deg: " << r.pitch_deg
+        << ", roll_deg: " << r.roll_deg << "}\n";
+  }
+  return out.str();
+}
+
+bool FrameFolderWriter::Open(const std::string& dir, const SessionInfo& session, bool at_sea,
+                             std::string* error) {
+  dir_ = dir;
+  at_sea_ = at_sea;
+  if (!MakeDirectories(dir, error)) return false;
+  if (!WriteFileAtomic(dir + "/session.yaml", FormatSessionYaml(session), error)) return false;
+  csv_ = std::string(at_sea ? kCsvHeaderSea : kCsvHeaderDock) + "\n";
+  open_ = true;
+  return true;
+}
+
+bool FrameFolderWriter::WriteFrame(const std::string& file, const UtcTime& utc, double exposure_s,
+                                   const SiteConfig* position, const cv::Mat& image, std::string* error) {
+  const std::string path = dir_ + "/" + file;
+  bool written = false;
+  try {
+    written = cv::imwrite(path, image, {cv::IMWRITE_PNG_COMPRESSION, 1});
+  } catch (const cv::Exception& e) {
+    if (error != nullptr) *error = path + ": cannot write PNG: " + e.what();
+    return false;
+  }
+  if (!written) {
+    if (error != nullptr) *error = path + ": cannot write PNG";
+    return false;
+  }
+  std::ostringstream line;
+  line << file << "," << FormatIso8601Utc(utc, 3) << "," << Number(exposure_s);
+  if (at_sea_ && position != nullptr) {
+    line << "," << Fixed(position->latitude_deg, 10) << "," << Fixed(position->longitude_deg, 10) << ","
+         << Fixed(position->height_m, 4);
+  }
+  csv_ += line.str() + "\n";
+  return true;
+}
+
+bool FrameFolderWriter::Close(std::string* error) {
+  if (!open_) return true;
+  open_ = false;
+  // frames.csv is written last and atomically: a folder with a frames.csv is complete.
+  return WriteFileAtomic(dir_ + "/frames.csv", csv_, error);
+}
+
+FrameFolderWriter::~FrameFolderWriter() { Close(nullptr); }
+
+}  // namespace astrodeck::io

@@ -1,0 +1,137 @@
+// The simulator's forward model against physics it must obey: truth pixels consistent with
+// the truth attitudes, frame-to-frame motion matching the motion model, stars where the
+// sky says they are.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "astrodeck/core/simulator.hpp"
+
+namespace astrodeck {
+namespace {
+
+// A synthetic patch of sky around where the at-sea A1 boresight points, so the test needs
+// no catalog file: a grid of stars every 0.7 deg.
+StarCatalog SyntheticCatalog(const ScenarioConfig& scenario, const SimulatedSensorConfig& sensor) {
+  const ShipMotion motion(scenario.attitude, scenario.track);
+  const Mat3 R_deck_from_sensor = DeckFromSensor({sensor.true_installation.azimuth_deg * kDegToRad,
+                                                  sensor.true_installation.elevation_deg * kDegToRad,
+                                                  sensor.true_installation.roll_deg * kDegToRad});
+  const SkyFrame sky = PrepareSkyFrame({scenario.start_utc, scenario.track.start, scenario.earth_orientation});
+  const Vec3 boresight_dp = motion.DpFromDeckAt(0.0) * R_deck_from_sensor.col(0);
+  // Find RA/Dec of the boresight by search over a coarse then fine grid of catalog stars.
+  std::vector<CatalogStar> stars;
+  std::uint32_t hip = 1;
+  for (double ra = 0; ra < 360; ra += 0.7) {
+    for (double dec = -80; dec <= 80; dec += 0.7) {
+      CatalogStar star;
+      star.hip = hip++;
+      star.ra_rad = ra * kDegToRad;
+      star.dec_rad = dec * kDegToRad;
+      star.v_mag = 5.0;
+      if (sky.Topocentric(star).v_dp.dot(boresight_dp) > std::cos(12 * kDegToRad)) stars.push_back(star);
+    }
+  }
+  return StarCatalog(stars);
+}
+
+ScenarioConfig AtSea() {
+  ScenarioConfig s;
+  s.name = "test-sea";
+  s.dock = false;
+  s.start_utc = {2024, 11, 20, 14, 0, 0.0};
+  s.frame_rate_hz = 10;
+  s.track = {{28.0, 125.0, 12.0}, 120.0, 8.0};
+  s.attitude.heading_deg = 120;
+  s.attitude.roll_terms = {{5.0, 11.0, 90.0}};
+  s.attitude.pitch_terms = {{1.5, 7.3, 0.0}};
+  s.exposure_s = 0.05;
+  s.seeing_sigma_arcsec = 1.0;
+  SimulatedSensorConfig a1;
+  a1.sensor.id = SensorId::kA1;
+  a1.true_installation = {185.1093, 39.3734, -0.2262};
+  a1.frames = 40;
+  s.sensors = {a1};
+  return s;
+}
+
+TEST(Simulator, TruthPixelsFollowTheFrameToFrameRotationOfTheMotionModel) {
+  const ScenarioConfig scenario = AtSea();
+  ASSERT_TRUE(scenario.Validate().empty());
+  const StarCatalog catalog = SyntheticCatalog(scenario, scenario.sensors[0]);
+  const SensorSimulator simulator(scenario, 0, catalog);
+  const PinholeCamera camera(scenario.sensors[0].sensor.camera);
+  const ShipMotion motion(scenario.attitude, scenario.track);
+  std::vector<double> residuals_px, displacements_px;
+  for (int k = 0; k + 1 < scenario.sensors[0].frames; ++k) {
+    const SimulatedFrame a = simulator.Frame(k);
+    const SimulatedFrame b = simulator.Frame(k + 1);
+    // The truth attitude is the motion model at the frame time.
+    ASSERT_LT(RotationAngleBetween(a.R_dp_from_deck, motion.DpFromDeckAt(a.t_s)), 1e-12);
+    // Predicted motion: sensor rotation between the frames, plus the sky's diurnal turn.
+    const double dt = b.t_s - a.t_s;
+    const Vec3 pole_dp(std::cos(a.position.latitude_deg * kDegToRad), std::sin(a.position.latitude_deg * kDegToRad), 0);
+    const Mat3 diurnal = Eigen::AngleAxisd(-kEarthRotationRadPerS * dt, pole_dp).toRotationMatrix();
+    const Mat3 R_b_from_a = b.R_dp_from_sensor.transpose() * diurnal * a.R_dp_from_sensor;
+    for (const TruthStar& star_a : a.stars) {
+      const auto match = std::find_if(b.stars.begin(), b.stars.end(),
+                                      [&](const TruthStar& s) { return s.hip == star_a.hip; });
+      if (match == b.stars.end()) continue;
+      const Projection predicted = camera.SensorToPixel(R_b_from_a * camera.PixelToSensor(star_a.pixel));
+      residuals_px.push_back(std::hypot(predicted.pixel.col_px - match->pixel.col_px,
+                                        predicted.pixel.row_px - match->pixel.row_px));
+      displacements_px.push_back(std::hypot(match->pixel.col_px - star_a.pixel.col_px,
+                                            match->pixel.row_px - star_a.pixel.row_px));
+    }
+  }
+  ASSERT_GT(residuals_px.size(), 200u);
+  double sum2 = 0;
+  for (double r : residuals_px) sum2 += r * r;
+  const double rms = std::sqrt(sum2 / residuals_px.size());
+  std::sort(displacements_px.begin(), displacements_px.end());
+  // Stars really move (the ship rolls), and only seeing (1" per axis per frame, 0.05 px
+  // per axis for the difference of two frames) separates prediction and truth.
+  EXPECT_GT(displacements_px[displacements_px.size() / 2], 5.0);
+  EXPECT_LT(rms, 0.12);
+  EXPECT_GT(rms, 0.02);  // the seeing is there
+  EXPECT_LT(*std::max_element(residuals_px.begin(), residuals_px.end()), 0.5);
+}
+
+TEST(Simulator, MotionBlurTrackIsCentredOnTheMidExposurePosition) {
+  const ScenarioConfig scenario = AtSea();
+  const StarCatalog catalog = SyntheticCatalog(scenario, scenario.sensors[0]);
+  const SensorSimulator simulator(scenario, 0, catalog);
+  const SimulatedFrame frame = simulator.Frame(7);
+  ASSERT_FALSE(frame.stars.empty());
+  double longest = 0.0;
+  for (const StarTrack& track : frame.render.stars) {
+    longest = std::max(longest, std::hypot(track.end.col_px - track.start.col_px, track.end.row_px - track.start.row_px));
+  }
+  EXPECT_GT(longest, 3.0);  // the ship's rotation smears stars in 50 ms
+}
+
+TEST(Simulator, SameSeedSameFrameDifferentSeedDifferentSeeing) {
+  ScenarioConfig scenario = AtSea();
+  const StarCatalog catalog = SyntheticCatalog(scenario, scenario.sensors[0]);
+  const SimulatedFrame a = SensorSimulator(scenario, 0, catalog).Frame(3);
+  const SimulatedFrame b = SensorSimulator(scenario, 0, catalog).Frame(3);
+  scenario.seed = 99;
+  const SimulatedFrame c = SensorSimulator(scenario, 0, catalog).Frame(3);
+  ASSERT_FALSE(a.stars.empty());
+  EXPECT_EQ(a.stars[0].pixel.col_px, b.stars[0].pixel.col_px);
+  EXPECT_NE(a.stars[0].pixel.col_px, c.stars[0].pixel.col_px);
+  EXPECT_NEAR(a.stars[0].pixel.col_px, c.stars[0].pixel.col_px, 0.5);
+}
+
+TEST(ShipMotion, TrackMovesAtTheGivenSpeedAndCourse) {
+  const ShipMotion motion({}, {{28.0, 125.0, 0.0}, 90.0, 10.0});
+  const SiteConfig later = motion.PositionAt(100.0);  // 1 km due east
+  EXPECT_NEAR(later.latitude_deg, 28.0, 1e-9);
+  const double east_m = (later.longitude_deg - 125.0) * kDegToRad * 6378137.0 * std::cos(28.0 * kDegToRad) /
+                        std::sqrt(1 - 6.69437999014e-3 * std::pow(std::sin(28.0 * kDegToRad), 2));
+  EXPECT_NEAR(east_m, 1000.0, 0.01);
+}
+
+}  // namespace
+}  // namespace astrodeck

@@ -1,0 +1,462 @@
+// astrodeck-make-catalog: builds data/hipparcos_nav_v75.csv from the Hipparcos-based star
+// files of Debian's stellarium-data package, with the epoch of each position checked (and
+// corrected where it is ~J1991.25) against Debian's kstars-data files. See docs/catalog.md.
+//
+//   apt-get install stellarium-data
+//   apt-get download kstars-data && dpkg -x kstars-data_*.deb /tmp/kstars-data
+//   build/tools/catalog/astrodeck-make-catalog
+//       --stellarium-dir /usr/share/stellarium/stars/default
+//       --kstars-dir /tmp/kstars-data/usr/share/kstars --out data/hipparcos_nav_v75.csv
+//   (one command line)
+//
+// Output is deterministic (sorted by HIP and component, no time stamp): regenerating from the
+// same package version gives the same bytes.
+#include <sys/stat.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <unordered_map>
+#include <utility>
+#include <vector>
+
+#include "astrodeck/core/catalog.hpp"
+#include "astrodeck/io/catalog_file.hpp"
+#include "epoch_check.hpp"
+#include "kstars_stars.hpp"
+#include "stellarium_stars.hpp"
+
+namespace {
+
+using astrodeck::CatalogStar;
+using astrodeck::StarCatalog;
+using astrodeck::tools::CorrectionSource;
+using astrodeck::tools::EpochVerdict;
+using astrodeck::tools::ProperMotion;
+using astrodeck::tools::StellariumFile;
+using astrodeck::tools::StellariumStar;
+
+constexpr const char* kUsage =
+    "usage: astrodeck-make-catalog --stellarium-dir DIR --kstars-dir KDIR --out FILE\n"
+    "                              [--mag-limit V] [--list-corrections]\n"
+    "\n"
+    "Reads DIR/stars_L_0v0_8.cat (L = 0, 1, 2 ...: each file whose magnitude range starts at\n"
+    "or below the limit) and DIR/hip_pm.dat, checks the epoch of every position against\n"
+    "KDIR/stars.dat and corrects the stale ones with KDIR/namedstars.dat and\n"
+    "KDIR/unnamedstars.dat, and writes the HIP stars with V <= limit (default 7.5) to FILE as\n"
+    "the astrodeck catalog CSV (see docs/catalog.md).\n"
+    "DIR is /usr/share/stellarium/stars/default after `apt-get install stellarium-data`;\n"
+    "KDIR is usr/share/kstars of the unpacked kstars-data package (or /usr/share/kstars).\n"
+    "--list-corrections prints one line per corrected star.\n";
+
+bool FileExists(const std::string& path) {
+  struct stat st {};
+  return ::stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode);
+}
+
+// The installed version of a Debian package from dpkg's status file, or "" when not installed.
+std::string PackageVersion(const std::string& package) {
+  std::ifstream in("/var/lib/dpkg/status");
+  std::string line;
+  bool in_package = false;
+  while (std::getline(in, line)) {
+    if (line.rfind("Package: ", 0) == 0) in_package = line == "Package: " + package;
+    if (in_package && line.rfind("Version: ", 0) == 0) return line.substr(9);
+  }
+  return "";
+}
+
+std::string Basename(const std::string& path) {
+  const auto slash = path.find_last_of('/');
+  return slash == std::string::npos ? path : path.substr(slash + 1);
+}
+
+// Per-V-bin counts of the epoch check. Bins (lo, hi]; the first is V <= 2.
+constexpr double kBinEdges[] = {2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 7.5};
+constexpr std::size_t kBins = sizeof(kBinEdges) / sizeof(kBinEdges[0]) + 1;  // + fainter
+std::size_t BinOf(double v_mag) {
+  for (std::size_t i = 0; i + 1 < kBins; ++i) {
+    if (v_mag <= kBinEdges[i] + 1e-9) return i;
+  }
+  return kBins - 1;
+}
+std::string BinName(std::size_t i) {
+  if (i == 0) return "<= 2";
+  if (i + 1 == kBins) return "> 7.5";
+  char buffer[32];
+  std::snprintf(buffer, sizeof(buffer), "%g-%g", kBinEdges[i - 1], kBinEdges[i]);
+  return buffer;
+}
+
+struct EpochStats {
+  // [verdict][bin], verdicts in EpochVerdict order plus one for "not checked" (no motion).
+  std::size_t verdicts[6][kBins] = {};
+  std::size_t sources[4][kBins] = {};
+};
+
+std::string Fixed(double value, int decimals) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof(buffer), "%.*f", decimals, value);
+  return buffer;
+}
+
+std::string Hex64(std::uint64_t value) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof(buffer), "%016llx", static_cast<unsigned long long>(value));
+  return buffer;
+}
+
+struct Options {
+  std::string stellarium_dir;
+  std::string kstars_dir;
+  std::string out;
+  bool list_corrections = false;
+  double mag_limit = 7.5;
+  std::string command_line;
+};
+
+bool ParseOptions(int argc, char** argv, Options* options) {
+  std::ostringstream command;
+  command << "astrodeck-make-catalog";
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    auto value = [&](std::string* out) {
+      if (i + 1 >= argc) {
+        std::fprintf(stderr, "astrodeck-make-catalog: %s needs a value\n%s", arg.c_str(), kUsage);
+        return false;
+      }
+      *out = argv[++i];
+      return true;
+    };
+    if (arg == "--help" || arg == "-h") {
+      std::fputs(kUsage, stdout);
+      std::exit(0);
+    } else if (arg == "--stellarium-dir") {
+      if (!value(&options->stellarium_dir)) return false;
+      command << " --stellarium-dir " << options->stellarium_dir;
+    } else if (arg == "--kstars-dir") {
+      if (!value(&options->kstars_dir)) return false;
+      command << " --kstars-dir " << options->kstars_dir;
+    } else if (arg == "--list-corrections") {
+      options->list_corrections = true;
+    } else if (arg == "--out") {
+      if (!value(&options->out)) return false;
+      command << " --out " << options->out;
+    } else if (arg == "--mag-limit") {
+      std::string text;
+      if (!value(&text)) return false;
+      char* end = nullptr;
+      options->mag_limit = std::strtod(text.c_str(), &end);
+      if (end == text.c_str() || *end != '\0' || !(options->mag_limit >= -2.0) ||
+          !(options->mag_limit <= 9.0)) {
+        std::fprintf(stderr,
+                     "astrodeck-make-catalog: --mag-limit: bad value \"%s\" (allowed "
+                     "[-2, 9]: the type-0 files end at V 9)\n",
+                     text.c_str());
+        return false;
+      }
+      command << " --mag-limit " << text;
+    } else {
+      std::fprintf(stderr, "astrodeck-make-catalog: unknown argument \"%s\"\n%s", arg.c_str(),
+                   kUsage);
+      return false;
+    }
+  }
+  if (options->stellarium_dir.empty() || options->kstars_dir.empty() || options->out.empty()) {
+    std::fprintf(
+        stderr, "astrodeck-make-catalog: --stellarium-dir, --kstars-dir and --out are required\n%s",
+        kUsage);
+    return false;
+  }
+  options->command_line = command.str();
+  return true;
+}
+
+int Run(const Options& options) {
+  const int limit_millimag = static_cast<int>(std::lround(options.mag_limit * 1000.0));
+  std::vector<StellariumFile> files;
+  for (int level = 0; level <= 7; ++level) {
+    const std::string path =
+        options.stellarium_dir + "/stars_" + std::to_string(level) + "_0v0_8.cat";
+    if (!FileExists(path)) {
+      if (level <= 1) {
+        std::fprintf(stderr, "astrodeck-make-catalog: %s: missing (install stellarium-data)\n",
+                     path.c_str());
+        return 1;
+      }
+      break;
+    }
+    StellariumFile file;
+    std::string error;
+    if (!astrodeck::tools::ReadStellariumFile(path, level, &file, &error)) {
+      std::fprintf(stderr, "astrodeck-make-catalog: %s\n", error.c_str());
+      return 1;
+    }
+    const bool needed = file.header.mag_min_millimag <= limit_millimag;
+    std::printf("read %s: level %d, V from %.2f, %zu stars%s\n", path.c_str(), level,
+                file.header.mag_min_millimag / 1000.0, file.stars.size(),
+                needed ? "" : " (all fainter than the limit: not used)");
+    if (!needed) break;
+    files.push_back(std::move(file));
+  }
+
+  const std::string pm_path = options.stellarium_dir + "/hip_pm.dat";
+  std::unordered_map<std::uint32_t, ProperMotion> proper_motions;
+  {
+    std::string error;
+    if (!astrodeck::tools::ReadProperMotionTable(pm_path, &proper_motions, &error)) {
+      std::fprintf(stderr, "astrodeck-make-catalog: %s\n", error.c_str());
+      return 1;
+    }
+  }
+  std::printf("read %s: %zu proper motions\n", pm_path.c_str(), proper_motions.size());
+
+  // KStars' files: the J2000.0 reference for the epoch check and the finer binary positions.
+  astrodeck::tools::KStarsTextFile kstars_text;
+  std::vector<astrodeck::tools::KStarsBinaryFile> kstars_binary(2);
+  {
+    std::string error;
+    const std::string base = options.kstars_dir + "/";
+    if (!astrodeck::tools::ReadKStarsTextFile(base + "stars.dat", &kstars_text, &error) ||
+        !astrodeck::tools::ReadKStarsBinaryFile(base + "namedstars.dat", &kstars_binary[0],
+                                                &error) ||
+        !astrodeck::tools::ReadKStarsBinaryFile(base + "unnamedstars.dat", &kstars_binary[1],
+                                                &error)) {
+      std::fprintf(stderr,
+                   "astrodeck-make-catalog: %s (unpack Debian's kstars-data, see "
+                   "docs/catalog.md)\n",
+                   error.c_str());
+      return 1;
+    }
+  }
+  std::printf("read %s: %zu stars (%zu declinations printed with seconds \"00.0\")\n",
+              kstars_text.path.c_str(), kstars_text.stars.size(), kstars_text.rolled_declinations);
+  std::vector<astrodeck::tools::KStarsBinaryStar> binary_stars;
+  for (const auto& file : kstars_binary) {
+    std::printf("read %s: %zu stars, HTM level %d, V to %.2f\n", file.path.c_str(),
+                file.stars.size(), file.htm_level, file.faint_v_mag);
+    binary_stars.insert(binary_stars.end(), file.stars.begin(), file.stars.end());
+  }
+  const astrodeck::tools::KStarsReference reference(kstars_text.stars, binary_stars);
+
+  // How many records carry each HIP number, over every file read.
+  std::unordered_map<std::uint32_t, int> records_per_hip;
+  for (const StellariumFile& file : files) {
+    for (const StellariumStar& s : file.stars) {
+      if (s.hip != 0) ++records_per_hip[s.hip];
+    }
+  }
+
+  std::vector<CatalogStar> stars;
+  EpochStats epoch;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> corrected;  // (hip, component)
+  std::size_t non_hip = 0;
+  std::size_t too_faint = 0;
+  for (const StellariumFile& file : files) {
+    for (const StellariumStar& s : file.stars) {
+      if (s.hip == 0) {
+        ++non_hip;
+        continue;
+      }
+      if (s.v_millimag > limit_millimag) {
+        ++too_faint;
+        continue;
+      }
+      CatalogStar star;
+      star.hip = s.hip;
+      star.component = s.component;
+      star.ra_rad = astrodeck::WrapTwoPi(std::atan2(s.unit_icrs.y(), s.unit_icrs.x()));
+      star.dec_rad = std::atan2(s.unit_icrs.z(), std::hypot(s.unit_icrs.x(), s.unit_icrs.y()));
+      star.v_mag = s.v_millimag / 1000.0;
+      star.b_v = s.b_v;
+      star.parallax_mas = s.parallax_mas > 0.0 ? s.parallax_mas : 0.0;
+      if (s.parallax_mas <= 0.0) star.flags |= astrodeck::kStarFlagNoParallax;
+      const auto pm = proper_motions.find(s.hip);
+      if (pm != proper_motions.end()) {
+        star.pm_ra_cosdec_mas_per_yr = pm->second.pm_ra_cosdec_mas_per_yr;
+        star.pm_dec_mas_per_yr = pm->second.pm_dec_mas_per_yr;
+      } else {
+        star.pm_ra_cosdec_mas_per_yr = s.approx_pm_ra_cosdec_mas_per_yr;
+        star.pm_dec_mas_per_yr = s.approx_pm_dec_mas_per_yr;
+        star.flags |= astrodeck::kStarFlagNoProperMotion;
+      }
+      if (s.component != 0) star.flags |= astrodeck::kStarFlagComponent;
+      if (records_per_hip[s.hip] > 1) star.flags |= astrodeck::kStarFlagSharedHip;
+
+      // Epoch check (docs/catalog.md): needs the motion, so not for stars without one.
+      const std::size_t bin = BinOf(star.v_mag);
+      if (star.Has(astrodeck::kStarFlagNoProperMotion)) {
+        ++epoch.verdicts[5][bin];
+      } else {
+        astrodeck::tools::EpochInput input;
+        input.unit_icrs = s.unit_icrs;
+        input.v_mag = star.v_mag;
+        input.pm_ra_cosdec_mas_per_yr = star.pm_ra_cosdec_mas_per_yr;
+        input.pm_dec_mas_per_yr = star.pm_dec_mas_per_yr;
+        input.parallax_mas = star.parallax_mas;
+        const astrodeck::tools::EpochResult r = reference.Check(input);
+        ++epoch.verdicts[static_cast<int>(r.verdict)][bin];
+        if (r.verdict == EpochVerdict::kStale) {
+          ++epoch.sources[static_cast<int>(r.source)][bin];
+          const astrodeck::Vec3& u = r.corrected_icrs;
+          const astrodeck::Vec3 before = star.UnitVectorIcrs();
+          star.ra_rad = astrodeck::WrapTwoPi(std::atan2(u.y(), u.x()));
+          star.dec_rad = std::atan2(u.z(), std::hypot(u.x(), u.y()));
+          star.flags |= astrodeck::kStarFlagEpochCorrected;
+          corrected.push_back({star.hip, star.component});
+          if (options.list_corrections) {
+            const char* source_names[] = {"none", "kstars-j1991", "kstars-j2000", "stellarium"};
+            std::printf(
+                "corrected HIP %u component %u V %.2f: moved %.0f mas (%s; stars.dat "
+                "line %d, fit J2000 %.2f, fit stale %.2f)\n",
+                star.hip, star.component, star.v_mag,
+                std::atan2(before.cross(u).norm(), before.dot(u)) * astrodeck::kRadToArcsec * 1e3,
+                source_names[static_cast<int>(r.source)], r.text_line, r.fit_j2000, r.fit_stale);
+          }
+        }
+      }
+      stars.push_back(star);
+    }
+  }
+  std::sort(stars.begin(), stars.end(), [](const CatalogStar& a, const CatalogStar& b) {
+    return a.hip != b.hip ? a.hip < b.hip : a.component < b.component;
+  });
+  // Secondary: not the brightest record of its HIP (the one StarCatalog::FindHip returns).
+  {
+    const StarCatalog index(stars);
+    for (std::size_t i = 0; i < stars.size(); ++i) {
+      if (index.IndexOfHip(stars[i].hip) != i) stars[i].flags |= astrodeck::kStarFlagSecondary;
+    }
+  }
+  const StarCatalog catalog(std::move(stars));
+
+  std::map<std::uint32_t, std::size_t> flag_counts;
+  for (const CatalogStar& s : catalog) {
+    for (std::uint32_t bit = 1; bit <= astrodeck::kStarFlagsKnown; bit <<= 1) {
+      if (s.flags & bit) ++flag_counts[bit];
+    }
+  }
+
+  const std::string stellarium_version = PackageVersion("stellarium-data");
+  const std::string kstars_version = PackageVersion("kstars-data");
+  std::size_t corrected_by_source[4] = {};
+  for (int src = 0; src < 4; ++src) {
+    for (std::size_t b = 0; b < kBins; ++b) corrected_by_source[src] += epoch.sources[src][b];
+  }
+  std::sort(corrected.begin(), corrected.end());
+
+  std::ostringstream header;
+  header << "astrodeck star catalog: Hipparcos stars with V <= " << Fixed(options.mag_limit, 2)
+         << " for star identification and attitude\n"
+         << "source: Debian package stellarium-data "
+         << (stellarium_version.empty() ? "(version unknown: not installed)" : stellarium_version)
+         << " (Stellarium's Hipparcos-based star files):\n";
+  for (const StellariumFile& file : files) {
+    header << "  " << Basename(file.path) << " (" << file.size_bytes << " bytes, "
+           << file.stars.size() << " stars from V " << Fixed(file.header.mag_min_millimag / 1e3, 2)
+           << "): positions, V, B-V, parallax, component index\n";
+  }
+  header << "  hip_pm.dat (" << proper_motions.size()
+         << " stars): proper motions (van Leeuwen 2007 for the bright stars, see docs/catalog.md)\n"
+         << "epoch check: Debian package kstars-data "
+         << (kstars_version.empty() ? "(files unpacked from the .deb, named by size and FNV-1a 64)"
+                                    : kstars_version)
+         << ":\n"
+         << "  " << Basename(kstars_text.path) << " (" << kstars_text.size_bytes
+         << " bytes, fnv1a64 " << Hex64(kstars_text.fnv1a64) << ", " << kstars_text.stars.size()
+         << " stars): J2000.0 reference positions (0.01 s, 0.1\")\n";
+  for (const auto& file : kstars_binary) {
+    header << "  " << Basename(file.path) << " (" << file.size_bytes << " bytes, fnv1a64 "
+           << Hex64(file.fnv1a64) << ", " << file.stars.size()
+           << " stars): positions of the corrected stars (1e-6 h, 1e-5 deg)\n";
+  }
+  header
+      << "regenerate (from the repository root, see docs/catalog.md): apt-get install "
+         "stellarium-data && apt-get download kstars-data && dpkg -x kstars-data_*.deb "
+         "/tmp/kstars-data && build/tools/catalog/"
+      << options.command_line << "\n"
+      << "stars: " << catalog.size() << " records (" << records_per_hip.size()
+      << " HIP numbers in the files read; records of other HIP numbers are fainter than the "
+         "limit)\n"
+      << "columns:\n"
+      << "  hip: Hipparcos number\n"
+      << "  component: component index of a multiple star in the source, 0 = single\n"
+      << "  ra_deg, dec_deg: ICRS right ascension and declination, epoch J2000.0, degrees\n"
+      << "  pm_ra_cosdec_mas_per_yr: mu_alpha* = mu_alpha cos(dec), mas/yr\n"
+      << "  pm_dec_mas_per_yr: mu_delta, mas/yr\n"
+      << "  parallax_mas: mas (0 when the source has none)\n"
+      << "  v_mag: Johnson V, magnitudes, in the source's 0.05 mag steps\n"
+      << "  b_v: B-V, magnitudes, in the source's 4/127 mag steps\n"
+      << "  flags: bit set: 1 component != 0, 2 HIP shared by several source records,\n"
+      << "         4 not the brightest record of its HIP, 8 HIP not in hip_pm.dat (proper\n"
+      << "         motion from the binary, position of unknown accuracy), 16 no parallax,\n"
+      << "         32 position epoch-corrected (below)\n"
+      << "caveat: positions are Stellarium's (the epoch-corrected ones KStars'), not re-derived\n"
+      << "        from Hipparcos; see docs/catalog.md (\"Accuracy\") for the measured differences\n"
+      << "epoch-corrected: " << corrected.size()
+      << " records whose Stellarium position was of epoch ~J1991.25 (detected with stars.dat)\n"
+      << "  now hold a J2000.0 position: " << corrected_by_source[1]
+      << " KStars binary J1991.25 positions carried to J2000.0 with hip_pm.dat (eraPmsafe), "
+      << corrected_by_source[2] << " KStars binary J2000.0 positions, " << corrected_by_source[3]
+      << " Stellarium positions carried 8.75 yr\n"
+      << "  (flag 32; the records, as hip:component, follow)";
+  std::string line = "\n ";
+  for (const auto& [hip, component] : corrected) {
+    const std::string item = " " + std::to_string(hip) + ":" + std::to_string(component);
+    if (line.size() + item.size() > 92) {
+      header << line;
+      line = "\n ";
+    }
+    line += item;
+  }
+  if (line.size() > 2) header << line;
+
+  std::string error;
+  if (!astrodeck::io::WriteCatalog(options.out, catalog, header.str(), &error)) {
+    std::fprintf(stderr, "astrodeck-make-catalog: %s\n", error.c_str());
+    return 1;
+  }
+  std::printf(
+      "epoch check per V bin (checked stars; stale ones corrected):\n"
+      "  %-6s %7s %7s %9s %7s %12s %8s %10s\n",
+      "V", "J2000", "stale", "undecided", "neither", "no-reference", "no-pm", "records");
+  for (std::size_t b = 0; b < kBins; ++b) {
+    std::size_t total = 0;
+    for (int v = 0; v < 6; ++v) total += epoch.verdicts[v][b];
+    if (total == 0) continue;
+    std::printf("  %-6s %7zu %7zu %9zu %7zu %12zu %8zu %10zu\n", BinName(b).c_str(),
+                epoch.verdicts[static_cast<int>(EpochVerdict::kJ2000)][b],
+                epoch.verdicts[static_cast<int>(EpochVerdict::kStale)][b],
+                epoch.verdicts[static_cast<int>(EpochVerdict::kUndecided)][b],
+                epoch.verdicts[static_cast<int>(EpochVerdict::kInconsistent)][b],
+                epoch.verdicts[static_cast<int>(EpochVerdict::kNoReference)][b],
+                epoch.verdicts[5][b], total);
+  }
+  std::printf(
+      "corrected %zu records: %zu from KStars J1991.25 positions, %zu from KStars "
+      "J2000.0 positions, %zu from Stellarium's own\n",
+      corrected.size(), corrected_by_source[1], corrected_by_source[2], corrected_by_source[3]);
+  std::printf("skipped %zu non-HIP records and %zu HIP records fainter than V %.2f\n", non_hip,
+              too_faint, options.mag_limit);
+  std::printf(
+      "wrote %s: %zu stars; flags: component %zu, shared HIP %zu, secondary %zu, "
+      "not in hip_pm %zu, no parallax %zu, epoch-corrected %zu\n",
+      options.out.c_str(), catalog.size(), flag_counts[astrodeck::kStarFlagComponent],
+      flag_counts[astrodeck::kStarFlagSharedHip], flag_counts[astrodeck::kStarFlagSecondary],
+      flag_counts[astrodeck::kStarFlagNoProperMotion], flag_counts[astrodeck::kStarFlagNoParallax],
+      flag_counts[astrodeck::kStarFlagEpochCorrected]);
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options options;
+  if (!ParseOptions(argc, argv, &options)) return 2;
+  return Run(options);
+}
