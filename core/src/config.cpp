@@ -1,49 +1,19 @@
 #include "astrodeck/core/config.hpp"
 
+#include "validation.hpp"
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <set>
-#include <sstream>
 
 namespace astrodeck {
 namespace {
 
-std::string Text(double value) {
-  std::ostringstream out;
-  out.precision(10);
-  out << value;
-  return out.str();
-}
-
-// Each check appends one issue when the value is outside the range; NaN always fails.
-void CheckClosed(ConfigIssues& issues, const char* key, double value, double lo, double hi,
-                 const char* unit = "") {
-  if (!(value >= lo && value <= hi)) {
-    issues.push_back({key, Text(value), "[" + Text(lo) + ", " + Text(hi) + "]" + unit});
-  }
-}
-
-void CheckPositive(ConfigIssues& issues, const char* key, double value, double hi,
-                   const char* unit = "") {
-  if (!(value > 0.0 && value <= hi)) {
-    issues.push_back({key, Text(value), "(0, " + Text(hi) + "]" + unit});
-  }
-}
-
-void CheckHalfOpen(ConfigIssues& issues, const char* key, double value, double lo, double hi,
-                   const char* unit = "") {
-  if (!(value >= lo && value < hi)) {
-    issues.push_back({key, Text(value), "[" + Text(lo) + ", " + Text(hi) + ")" + unit});
-  }
-}
-
-void CheckOpenClosed(ConfigIssues& issues, const char* key, double value, double lo, double hi,
-                     const char* unit = "") {
-  if (!(value > lo && value <= hi)) {
-    issues.push_back({key, Text(value), "(" + Text(lo) + ", " + Text(hi) + "]" + unit});
-  }
-}
+using detail::CheckClosed;
+using detail::CheckHalfOpen;
+using detail::CheckOpenClosed;
+using detail::CheckPositive;
 
 std::string Lower(std::string text) {
   std::transform(text.begin(), text.end(), text.begin(),

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "astrodeck/core/frames.hpp"
+#include "validation.hpp"
 
 namespace astrodeck {
 namespace {
@@ -16,28 +17,8 @@ namespace {
 constexpr double kSqrtHalf = 0.70710678118654752440;   // 1 / sqrt(2)
 constexpr double kInvSqrtTwoPi = 0.39894228040143267794;  // 1 / sqrt(2 pi)
 
-// ---- Validate() helpers, same wording as core/src/config.cpp ------------------------------
-
-std::string Text(double value) {
-  std::ostringstream out;
-  out.precision(10);
-  out << value;
-  return out.str();
-}
-
-void CheckClosed(ConfigIssues& issues, const char* key, double value, double lo, double hi,
-                 const char* unit = "") {
-  if (!(value >= lo && value <= hi)) {
-    issues.push_back({key, Text(value), "[" + Text(lo) + ", " + Text(hi) + "]" + unit});
-  }
-}
-
-void CheckPositive(ConfigIssues& issues, const char* key, double value, double hi,
-                   const char* unit = "") {
-  if (!(value > 0.0 && value <= hi)) {
-    issues.push_back({key, Text(value), "(0, " + Text(hi) + "]" + unit});
-  }
-}
+using detail::CheckClosed;
+using detail::CheckPositive;
 
 // ---- random numbers -------------------------------------------------------------------------
 

@@ -8,6 +8,7 @@
 #include "astrodeck/core/apparent_place.hpp"
 #include "astrodeck/io/catalog_file.hpp"
 #include "commands.hpp"
+#include "defaults.hpp"
 
 namespace astrodeck::cli {
 namespace {
@@ -29,11 +30,6 @@ const std::vector<OptionSpec> kOptions = {
     {"catalog", "FILE", "catalog file, default $ASTRODECK_CATALOG or the bundled one"},
     {"json", "", "print one JSON object"},
 };
-
-std::string DefaultCatalogPath() {
-  const char* env = std::getenv("ASTRODECK_CATALOG");
-  return env != nullptr && *env != '\0' ? env : ASTRODECK_DEFAULT_CATALOG;
-}
 
 }  // namespace
 

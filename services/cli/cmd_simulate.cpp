@@ -18,6 +18,7 @@
 #include "astrodeck/io/frame_folder.hpp"
 #include "astrodeck/io/truth_file.hpp"
 #include "commands.hpp"
+#include "defaults.hpp"
 #include "progress.hpp"
 
 namespace astrodeck::cli {
@@ -33,11 +34,6 @@ const std::vector<OptionSpec> kOptions = {
     {"frames", "N", "limit every sensor to its first N frames"},
     {"catalog", "FILE", "catalog file, default $ASTRODECK_CATALOG or the bundled one"},
 };
-
-std::string DefaultCatalogPath() {
-  const char* env = std::getenv("ASTRODECK_CATALOG");
-  return env != nullptr && *env != '\0' ? env : ASTRODECK_DEFAULT_CATALOG;
-}
 
 io::SessionInfo SessionFor(const ScenarioConfig& scenario, const SimulatedSensorConfig& sensor) {
   io::SessionInfo session;

@@ -10,6 +10,9 @@ namespace {
 using detail::LoadDocument;
 using detail::MapReader;
 using detail::YamlContext;
+using detail::ReadEarthOrientation;
+using detail::ReadSite;
+using detail::ReadWeather;
 
 // --- one reader per struct; each records what it read, validation happens afterwards ------
 
@@ -66,27 +69,6 @@ void ReadSensor(MapReader root, SensorConfig* out) {
   }
   root.Read("magnitude_limit", &out->magnitude_limit, false);
   root.Finish();
-}
-
-void ReadSite(MapReader& site, SiteConfig* out) {
-  site.Read("latitude_deg", &out->latitude_deg, true);
-  site.Read("longitude_deg", &out->longitude_deg, true);
-  site.Read("height_m", &out->height_m, false);
-}
-
-void ReadWeather(MapReader weather, WeatherConfig* out) {
-  weather.Read("temperature_c", &out->temperature_c, false);
-  weather.Read("pressure_hpa", &out->pressure_hpa, false);
-  weather.Read("relative_humidity", &out->relative_humidity, false);
-  weather.Read("max_age_s", &out->max_age_s, false);
-  weather.Finish();
-}
-
-void ReadEarthOrientation(MapReader eop, EarthOrientationConfig* out) {
-  eop.Read("dut1_s", &out->dut1_s, false);
-  eop.Read("xp_arcsec", &out->xp_arcsec, false);
-  eop.Read("yp_arcsec", &out->yp_arcsec, false);
-  eop.Finish();
 }
 
 void ReadEnvironment(MapReader root, EnvironmentConfig* out) {
@@ -318,6 +300,31 @@ void ValidateScenario(YamlContext& context, const ScenarioConfig& config) {
 }
 
 }  // namespace
+
+namespace detail {
+
+void ReadSite(MapReader& site, SiteConfig* out, bool all_required) {
+  site.Read("latitude_deg", &out->latitude_deg, true);
+  site.Read("longitude_deg", &out->longitude_deg, true);
+  site.Read("height_m", &out->height_m, all_required);
+}
+
+void ReadWeather(MapReader weather, WeatherConfig* out, bool all_required) {
+  weather.Read("temperature_c", &out->temperature_c, all_required);
+  weather.Read("pressure_hpa", &out->pressure_hpa, all_required);
+  weather.Read("relative_humidity", &out->relative_humidity, all_required);
+  weather.Read("max_age_s", &out->max_age_s, false);
+  weather.Finish();
+}
+
+void ReadEarthOrientation(MapReader eop, EarthOrientationConfig* out, bool all_required) {
+  eop.Read("dut1_s", &out->dut1_s, all_required);
+  eop.Read("xp_arcsec", &out->xp_arcsec, all_required);
+  eop.Read("yp_arcsec", &out->yp_arcsec, all_required);
+  eop.Finish();
+}
+
+}  // namespace detail
 
 Loaded<SensorConfig> LoadSensorConfig(const std::string& path) {
   return Load<SensorConfig>(path, nullptr, ReadSensor, ValidateSensor);

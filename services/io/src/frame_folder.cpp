@@ -44,20 +44,10 @@ void ReadSession(YamlContext* context, const YAML::Node& root, SessionInfo* out)
     context->AddError(map.MarkOf("sensor"), "sensor", sensor, "unknown sensor id", kSensorIdAllowed);
   }
   MapReader site = map.Map("site", true);
-  site.Read("latitude_deg", &out->site.latitude_deg, true);
-  site.Read("longitude_deg", &out->site.longitude_deg, true);
-  site.Read("height_m", &out->site.height_m, true);
+  detail::ReadSite(site, &out->site, true);
   site.Finish();
-  MapReader weather = map.Map("weather", true);
-  weather.Read("temperature_c", &out->weather.temperature_c, true);
-  weather.Read("pressure_hpa", &out->weather.pressure_hpa, true);
-  weather.Read("relative_humidity", &out->weather.relative_humidity, true);
-  weather.Finish();
-  MapReader eop = map.Map("earth_orientation", true);
-  eop.Read("dut1_s", &out->earth_orientation.dut1_s, true);
-  eop.Read("xp_arcsec", &out->earth_orientation.xp_arcsec, true);
-  eop.Read("yp_arcsec", &out->earth_orientation.yp_arcsec, true);
-  eop.Finish();
+  detail::ReadWeather(map.Map("weather", true), &out->weather, true);
+  detail::ReadEarthOrientation(map.Map("earth_orientation", true), &out->earth_orientation, true);
   if (map.Has("reference_attitude")) {
     MapReader reference = map.Map("reference_attitude", true);
     ReferenceAttitudeDeg angles;

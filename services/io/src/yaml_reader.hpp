@@ -69,6 +69,14 @@ class MapReader {
   std::set<std::string> known_;
 };
 
+// Readers of the structs that several files share (config/site.yaml, scenarios, a frame
+// folder's session.yaml). `all_required`: every key must be present (session.yaml) rather
+// than only the ones without a sensible default. ReadSite leaves Finish() to the caller,
+// whose map may hold more keys (a scenario's track).
+void ReadSite(MapReader& site, SiteConfig* out, bool all_required = false);
+void ReadWeather(MapReader weather, WeatherConfig* out, bool all_required = false);
+void ReadEarthOrientation(MapReader eop, EarthOrientationConfig* out, bool all_required = false);
+
 // Loads the document or reports why not (file missing, syntax error, not a map).
 bool LoadDocument(YamlContext* context, const std::string* yaml_text, YAML::Node* root);
 
