@@ -10,3 +10,7 @@ target_link_libraries(astrodeck_bench_render PRIVATE astrodeck::core benchmark::
 add_executable(astrodeck_bench_simulator bench_simulator.cpp)
 target_link_libraries(astrodeck_bench_simulator PRIVATE astrodeck::core astrodeck::io benchmark::benchmark_main astrodeck::warnings)
 target_compile_definitions(astrodeck_bench_simulator PRIVATE ASTRODECK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(astrodeck_bench_attitude bench_attitude.cpp)
+target_link_libraries(astrodeck_bench_attitude PRIVATE astrodeck::core benchmark::benchmark_main astrodeck::warnings)
+

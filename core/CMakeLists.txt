@@ -12,6 +12,7 @@ add_library(astrodeck_core
   src/scenario.cpp
   src/ship_motion.cpp
   src/simulator.cpp
+  src/attitude.cpp
 )
 add_library(astrodeck::core ALIAS astrodeck_core)
 target_include_directories(astrodeck_core PUBLIC

@@ -17,4 +17,5 @@ camera:
 design_installation: {azimuth_deg: 185.0, elevation_deg: 40.0, roll_deg: 0.0}
 effective_wavelength_um: 0.65
 refraction_model: erfa        # none | paper | erfa
-magnitude_limit: 6.5
+magnitude_limit: 6.5           # faintest V used for identification
+blend_separation_px: 2.0       # navigation stars with a neighbour closer than this are dropped

@@ -115,6 +115,7 @@ ConfigIssues SensorConfig::Validate() const {
   // eraRefco's optical formula is calibrated for 0.3-2 um.
   CheckClosed(issues, "effective_wavelength_um", effective_wavelength_um, 0.3, 2.0, " um");
   CheckClosed(issues, "magnitude_limit", magnitude_limit, -2.0, 9.0, " mag");
+  CheckClosed(issues, "blend_separation_px", blend_separation_px, 0.0, 50.0, " px");
   return issues;
 }
 

@@ -5,5 +5,6 @@ astrodeck_add_gtest(astrodeck_core_tests
           test_catalog.cpp
           test_render.cpp
           test_simulator.cpp
+          test_attitude.cpp
   LIBS astrodeck::core
   LABELS core)

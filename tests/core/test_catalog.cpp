@@ -37,6 +37,22 @@ TEST(CatalogStar, UnitVectorFollowsRaAndDec) {
   EXPECT_NEAR(Star(1, 123, -33, 1).UnitVectorIcrs().norm(), 1.0, 1e-15);
 }
 
+TEST(CatalogStar, FlagBitsAreDistinctAndAllKnown) {
+  const std::uint32_t flags[] = {kStarFlagComponent,      kStarFlagSharedHip,
+                                 kStarFlagSecondary,      kStarFlagNoProperMotion,
+                                 kStarFlagNoParallax,     kStarFlagEpochCorrected,
+                                 kStarFlagMergedComponents};
+  std::uint32_t all = 0;
+  for (std::uint32_t f : flags) {
+    EXPECT_EQ(f & (f - 1), 0u) << f;  // one bit
+    EXPECT_EQ(all & f, 0u) << f;      // not used twice
+    all |= f;
+  }
+  EXPECT_EQ(kStarFlagMergedComponents, 64u);
+  EXPECT_EQ(all, kStarFlagsKnown);
+  EXPECT_EQ(kStarFlagsKnown, 127u);
+}
+
 TEST(StarCatalog, FindHipReturnsTheBrightestRecordOfAHip) {
   const StarCatalog catalog({Star(10, 1, 1, 4.0), Star(20, 2, 2, 3.2, 2), Star(20, 2, 2, 1.1, 1),
                              Star(20, 2, 2, 5.0, 3), Star(30, 3, 3, 6.0)});

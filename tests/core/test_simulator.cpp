@@ -58,7 +58,7 @@ ScenarioConfig AtSea() {
 
 TEST(Simulator, TruthPixelsFollowTheFrameToFrameRotationOfTheMotionModel) {
   const ScenarioConfig scenario = AtSea();
-  ASSERT_TRUE(scenario.Validate().empty());
+  for (const ConfigIssue& issue : scenario.Validate()) ADD_FAILURE() << issue.key << " = " << issue.value << " not in " << issue.allowed;
   const StarCatalog catalog = SyntheticCatalog(scenario, scenario.sensors[0]);
   const SensorSimulator simulator(scenario, 0, catalog);
   const PinholeCamera camera(scenario.sensors[0].sensor.camera);

@@ -5,6 +5,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -102,13 +103,88 @@ const std::vector<Reference> kHipparcosBright = {
     {90496, "Nunki", 276.99278955, -25.42124732, -44.81, -186.29},
 };
 
-TEST(CommittedCatalog, LoadsWithoutErrors) {
+// Counted once with Python directly on the three binary files of stellarium-data 0.22.2-1 (no
+// project code involved): the records with HIP != 0 and V <= 7.5, their HIP numbers, and the
+// HIP numbers with several such records and the records those have:
+//   python3 -c "import struct,collections;c=collections.Counter()
+//   for L in (0,1,2):
+//    d=open(f'/usr/share/stellarium/stars/default/stars_{L}_0v0_8.cat','rb').read()
+//    h=struct.unpack('<8i',d[:32]);o=32+4*20*4**L
+//    for i in range(o,len(d),28):
+//     if d[i:i+3]!=b'\0\0\0' and h[5]+d[i+13]*h[6]//h[7]<=7500: c[d[i:i+3]]+=1
+//   g=[n for n in c.values() if n>1]
+//   print(sum(c.values()),len(c),len(g),sum(g))"
+// printed 26913 26381 529 1061. (Per file: 4955 in stars_0, V -1.45 .. 5.95; 20473 in stars_1,
+// V 6.00 .. 7.45; 1485 in stars_2, whose range starts at V 7.50: the V = 7.50 stars.)
+constexpr std::size_t kSourceRecords = 26913;
+constexpr std::size_t kSourceHips = 26381;
+constexpr std::size_t kSourceSharedHips = 529;
+constexpr std::size_t kSourceSharedHipRecords = 1061;
+
+// The "merged components" line of the file's header comment: "# merged components (flag 64):
+// G HIP numbers whose R records all lie within ..." gives G and R.
+struct MergeHeader {
+  std::size_t merged_hips = 0;
+  std::size_t merged_records = 0;
+  std::size_t stated_source_records = 0;  // "#   = N source records with V <= 7.50 minus M"
+  std::size_t stated_merged_away = 0;
+};
+MergeHeader ReadMergeHeader() {
+  std::ifstream in(kCommittedCatalog);
+  MergeHeader h;
+  std::string line;
+  while (std::getline(in, line) && !line.empty() && line[0] == '#') {
+    unsigned long a = 0, b = 0;
+    if (std::sscanf(line.c_str(), "# merged components (flag 64): %lu HIP numbers whose %lu", &a,
+                    &b) == 2) {
+      h.merged_hips = a;
+      h.merged_records = b;
+    } else if (std::sscanf(line.c_str(), "#   = %lu source records with V <= 7.50 minus %lu", &a,
+                           &b) == 2) {
+      h.stated_source_records = a;
+      h.stated_merged_away = b;
+    }
+  }
+  return h;
+}
+
+// Merging removes records, never HIP numbers: the catalog holds the independently counted
+// source records minus those merged into another record (R records of G merged HIP numbers
+// became G records), and the HIP numbers still with several records are the others.
+TEST(CommittedCatalog, LoadsWithoutErrorsAndHoldsTheSourceRecordsMinusTheMergedOnes) {
   const auto loaded = LoadCatalog(kCommittedCatalog);
   ASSERT_TRUE(loaded.ok()) << loaded.ErrorText();
-  EXPECT_EQ(loaded.value.size(), 26913u);
-  std::set<std::uint32_t> hips;
-  for (const CatalogStar& s : loaded.value) hips.insert(s.hip);
-  EXPECT_EQ(hips.size(), 26381u);
+  const MergeHeader header = ReadMergeHeader();
+  ASSERT_GT(header.merged_hips, 0u) << "no \"merged components\" line in the header";
+  ASSERT_GE(header.merged_records, 2 * header.merged_hips);
+  const std::size_t merged_away = header.merged_records - header.merged_hips;
+  EXPECT_EQ(header.stated_source_records, kSourceRecords);
+  EXPECT_EQ(header.stated_merged_away, merged_away);
+  EXPECT_EQ(loaded.value.size(), kSourceRecords - merged_away);
+
+  std::map<std::uint32_t, std::size_t> per_hip;
+  std::size_t merged = 0;
+  for (const CatalogStar& s : loaded.value) {
+    ++per_hip[s.hip];
+    if (s.Has(kStarFlagMergedComponents)) ++merged;
+  }
+  EXPECT_EQ(merged, header.merged_hips);
+  EXPECT_EQ(per_hip.size(), kSourceHips);
+  std::size_t shared = 0, shared_records = 0;
+  for (const auto& [hip, n] : per_hip) {
+    if (n < 2) continue;
+    ++shared;
+    shared_records += n;
+  }
+  EXPECT_EQ(shared, kSourceSharedHips - header.merged_hips);
+  EXPECT_EQ(shared_records, kSourceSharedHipRecords - header.merged_records);
+  // Measured with the committed file (merge radius 2"): 408 pairs merged, 121 HIP numbers keep
+  // several records.
+  EXPECT_EQ(header.merged_hips, 408u);
+  EXPECT_EQ(merged_away, 408u);
+  std::printf("%zu records = %zu source records - %zu merged away (%zu HIP numbers, %zu records)\n",
+              loaded.value.size(), kSourceRecords, merged_away, header.merged_hips,
+              header.merged_records);
 }
 
 TEST(CommittedCatalog, WellKnownStarsMatchHipparcosAtJ2000) {
@@ -132,30 +208,16 @@ TEST(CommittedCatalog, WellKnownStarsMatchHipparcosAtJ2000) {
               worst_mas, worst.c_str());
 }
 
-// Arcturus: Hipparcos (1997) solved it as a double (a companion 0.25" away, 3.3 mag fainter,
-// never confirmed); Stellarium keeps the two components, and the brighter one sits 10.2 mas
-// from the system position above. Its fake companion is dropped by the blending rule.
-TEST(CommittedCatalog, ArcturusIsTheBrightComponentOfTheHipparcosDoubleSolution) {
-  const Reference arcturus{69673, "Arcturus", 213.91811403, 19.18726997, -1093.45, -1999.4};
-  const CatalogStar* a = Committed().FindHip(arcturus.hip);
-  ASSERT_NE(a, nullptr);
-  EXPECT_EQ(a->component, 1u);
-  EXPECT_TRUE(a->Has(kStarFlagComponent));
-  EXPECT_TRUE(a->Has(kStarFlagSharedHip));
-  EXPECT_FALSE(a->Has(kStarFlagSecondary));
-  EXPECT_LE(ResidualMas(arcturus, kHipparcosToJ2000Years), 12.0);
-}
-
-// The project's requirement: these five within 0.01" of Hipparcos at J2000. Arcturus is the
-// stated exception: its catalog record is the bright component of Hipparcos' (unconfirmed)
-// double solution, 10.2 mas from the system position (see the test above and
-// docs/catalog.md); the other sources on this machine (KStars, PyEphem) give the system
-// position itself, i.e. this reference.
+// The project's requirement: these five within 0.01" of Hipparcos at J2000. Arcturus is one
+// record now, the photocentre of the two components of Hipparcos' (unconfirmed) double
+// solution that Stellarium keeps: 1.4 mas from the hip_main position (the bright component
+// alone, the record before the merge, was 10.2 mas off). See the test below.
 TEST(CommittedCatalog, RequiredStarsMatchHipparcosToTenMilliarcseconds) {
   const std::vector<Reference> required = {
       {32349, "Sirius", 101.28854105, -16.71314306, -546.01, -1223.08},
       {91262, "Vega", 279.23410832, 38.78299311, 201.02, 287.46},
       {11767, "Polaris", 37.94614689, 89.26413805, 44.22, -11.74},
+      {69673, "Arcturus", 213.91811403, 19.18726997, -1093.45, -1999.4},
       {30438, "Canopus", 95.98787763, -52.69571799, 19.99, 23.67},
   };
   for (const Reference& r : required) {
@@ -163,12 +225,93 @@ TEST(CommittedCatalog, RequiredStarsMatchHipparcosToTenMilliarcseconds) {
     EXPECT_LE(residual, 10.0) << r.name << " (HIP " << r.hip << ")";
     std::printf("%-8s HIP %6u: %5.1f mas from Hipparcos at J2000\n", r.name, r.hip, residual);
   }
-  const Reference arcturus{69673, "Arcturus", 213.91811403, 19.18726997, -1093.45, -1999.4};
-  const double arcturus_mas = ResidualMas(arcturus, kHipparcosToJ2000Years);
-  EXPECT_GT(arcturus_mas, 9.0) << "Arcturus moved: revisit the stated exception";
-  EXPECT_LE(arcturus_mas, 11.0);
-  std::printf("Arcturus HIP  69673: %5.1f mas (exception: bright component of a double solution)\n",
-              arcturus_mas);
+}
+
+// Merged components (docs/catalog.md, "Merged components"): a record with
+// kStarFlagMergedComponents is the flux-weighted photocentre of the source records it replaced,
+// with their combined magnitude. The source records are the rows of these HIP numbers in the
+// catalog before the merge (data/hipparcos_nav_v75.csv as of git commit 30e3d8d, built from
+// stellarium-data 0.22.2-1; none of them epoch-corrected): hip, component, ra_deg, dec_deg,
+// v_mag, b_v.
+//
+// Against Hipparcos: the hip_main J2000 positions in PyEphem (Debian python3-ephem 4.1.4,
+// ephem/stars.py: Arcturus 14.26102001 h +19.18241038, Mintaka 5.53344464 h -0.29909204,
+// Dubhe 11.06213019 h +61.75103324, Hadar 14.06372347 h -60.37303932 deg). For Arcturus and
+// Mintaka hip_main is the photocentre of the components: the merged record is within 2 mas of
+// it (before: 9.9 and 60.5 mas, the bright component). For Dubhe and Hadar hip_main is the
+// bright component itself (0.9, 1.1 mas before): the merged record now lies the photocentre
+// shift (49, 37 mas) from it. That is where the sensor sees the unresolved pair, 0.002 px.
+TEST(CommittedCatalog, MergedRecordsAreThePhotocentreAndCombinedMagnitudeOfTheirComponents) {
+  struct Component {
+    std::uint32_t hip, component;
+    double ra_deg, dec_deg, v_mag, b_v;
+  };
+  const std::vector<Component> components = {
+      {69673, 1, 213.9153009977, 19.1824130007, 0.15, 0.823},
+      {69673, 2, 213.9152780036, 19.1823459987, 3.45, 0.004},
+      {25930, 1, 83.0016590060, -0.2990790003, 2.40, -0.028},
+      {25930, 4, 83.0017069984, -0.2991359955, 3.75, 0.004},
+      {54061, 1, 165.9319529941, 61.7510329944, 2.00, 0.602},
+      {54061, 2, 165.9316619953, 61.7508729942, 4.90, 0.004},
+      {68702, 1, 210.9558520022, -60.3730390019, 0.55, -0.028},
+      {68702, 2, 210.9554579951, -60.3731830090, 3.95, 0.004},
+  };
+  struct HipMain {
+    std::uint32_t hip;
+    const char* name;
+    double ra_hours, dec_deg;
+    bool is_bright_component;  // hip_main gives the bright component, not the photocentre
+  };
+  const std::vector<HipMain> hip_main = {{69673, "Arcturus", 14.26102001, 19.18241038, false},
+                                         {25930, "Mintaka", 5.53344464, -0.29909204, false},
+                                         {54061, "Dubhe", 11.06213019, 61.75103324, true},
+                                         {68702, "Hadar", 14.06372347, -60.37303932, true}};
+  for (const HipMain& ref : hip_main) {
+    Vec3 sum = Vec3::Zero();
+    double flux = 0.0;
+    const Component* bright = nullptr;
+    std::uint32_t lowest = 1000;
+    for (const Component& c : components) {
+      if (c.hip != ref.hip) continue;
+      const double f = std::pow(10.0, -0.4 * c.v_mag);
+      sum += f * UnitFromRaDecDeg(c.ra_deg, c.dec_deg);
+      flux += f;
+      if (bright == nullptr || c.v_mag < bright->v_mag) bright = &c;
+      lowest = std::min(lowest, c.component);
+    }
+    ASSERT_NE(bright, nullptr);
+    const Vec3 photocentre = sum.normalized();
+    const CatalogStar* star = Committed().FindHip(ref.hip);
+    ASSERT_NE(star, nullptr) << ref.name;
+    EXPECT_TRUE(star->Has(kStarFlagMergedComponents)) << ref.name;
+    EXPECT_FALSE(star->Has(kStarFlagSecondary)) << ref.name;
+    EXPECT_FALSE(star->Has(kStarFlagSharedHip)) << ref.name << ": no other source record";
+    EXPECT_EQ(star->component, lowest) << ref.name;
+    EXPECT_NEAR(star->v_mag, -2.5 * std::log10(flux), 0.005) << ref.name;  // 0.01 mag steps
+    EXPECT_EQ(star->b_v, bright->b_v) << ref.name << ": the brightest's B-V";
+    std::size_t records = 0;
+    for (const CatalogStar& s : Committed()) records += s.hip == ref.hip ? 1 : 0;
+    EXPECT_EQ(records, 1u) << ref.name;
+    // The file keeps 1e-10 deg; the photocentre of the rows above is exact to ~1 uas.
+    EXPECT_LT(AngleMas(star->UnitVectorIcrs(), photocentre), 0.01) << ref.name;
+
+    const Vec3 hipparcos = UnitFromRaDecDeg(ref.ra_hours * 15.0, ref.dec_deg);
+    const Vec3 bright_unit = UnitFromRaDecDeg(bright->ra_deg, bright->dec_deg);
+    const double shift = AngleMas(bright_unit, photocentre);
+    const double before = AngleMas(bright_unit, hipparcos);
+    const double after = AngleMas(star->UnitVectorIcrs(), hipparcos);
+    if (ref.is_bright_component) {
+      EXPECT_LE(before, 2.0) << ref.name;
+      EXPECT_NEAR(after, shift, 2.0) << ref.name;
+    } else {
+      EXPECT_LE(after, 2.0) << ref.name;
+      EXPECT_NEAR(before, shift, 2.0) << ref.name;
+    }
+    std::printf(
+        "%-8s HIP %6u: V %.2f, %4.1f mas from hip_main (bright component: %4.1f mas; "
+        "photocentre shift %4.1f mas)\n",
+        ref.name, ref.hip, star->v_mag, after, before, shift);
+  }
 }
 
 // The "epoch-corrected" block of the file's header comment: "hip:component" items after the
@@ -311,13 +454,17 @@ TEST(CommittedCatalog, CorrectedStarsAgreeWithPyEphemHipparcosJ2000) {
   std::printf("%zu corrected bright stars vs PyEphem (hip_main at J2000): rms %.1f mas\n",
               stars.size(), std::sqrt(sum2 / static_cast<double>(stars.size())));
   // Sabik (eta Oph, HIP 84012), a close binary, was corrected too (1.02" -> 0.16" from
-  // PyEphem's 17.17296871 h, -15.72491023 deg): the record is component 1, and Stellarium and
-  // KStars both place it 0.15" from the Hipparcos (hip_main) position of the pair.
+  // PyEphem's 17.17296871 h, -15.72491023 deg): its component 1, and Stellarium and KStars both
+  // place that component 0.15" from the Hipparcos (hip_main) position of the pair. Its
+  // component 2 (V 5.65, not testable) was carried with it and the two merged (0.78" from their
+  // photocentre): the record is their photocentre, 41 mas from component 1 and 197 mas from
+  // hip_main (docs/catalog.md, "Merged components").
   const CatalogStar* sabik = Committed().FindHip(84012);
   ASSERT_NE(sabik, nullptr);
   EXPECT_EQ(corrected.count({84012u, sabik->component}), 1u);
+  EXPECT_TRUE(sabik->Has(kStarFlagMergedComponents));
   EXPECT_LE(AngleMas(sabik->UnitVectorIcrs(), UnitFromRaDecDeg(17.17296871 * 15.0, -15.72491023)),
-            200.0);
+            210.0);
 }
 
 TEST(CommittedCatalog, EpochCorrectedRecordsAreListedInTheHeader) {
@@ -340,7 +487,10 @@ TEST(CommittedCatalog, EpochCorrectedRecordsAreListedInTheHeader) {
     while (bin + 1 < edges.size() && found->v_mag > edges[bin] + 1e-9) ++bin;
     ++per_bin[bin];
   }
-  EXPECT_EQ(per_bin, (std::vector<std::size_t>{3, 51, 69, 77, 52, 44, 35}));
+  // The epoch check corrected 331 source records, per V bin 3, 51, 69, 77, 52, 44, 35. Each
+  // is one record here; 34 of them are merged records, brighter than their corrected
+  // component, so they count in the bin of the combined magnitude.
+  EXPECT_EQ(per_bin, (std::vector<std::size_t>{3, 54, 68, 76, 57, 46, 27}));
   // The flag marks exactly the listed records.
   std::size_t flagged = 0;
   for (const CatalogStar& s : catalog) {
@@ -473,56 +623,84 @@ TEST(CommittedCatalog, ParallaxesMatchHipparcos2ForBrightStars) {
       ++without;
     }
   }
-  EXPECT_EQ(without, 43u);
+  // 43 source records; the two of HIP 56769 are one merged record now.
+  EXPECT_EQ(without, 43u - 1u);
 }
 
 TEST(CommittedCatalog, CountsPerMagnitudeBin) {
-  // Bins (lo, hi]; the first is V <= 2. Catalog magnitudes come in 0.05 mag steps.
+  // Bins (lo, hi]; the first is V <= 2. Source magnitudes come in 0.05 mag steps, merged
+  // records' combined magnitudes in 0.01 mag steps.
   const std::vector<std::pair<double, double>> bins = {
       {-10, 2}, {2, 3}, {3, 4}, {4, 5}, {5, 6}, {6, 7}, {7, 7.5}};
-  const std::vector<std::size_t> expected = {51, 130, 355, 1171, 3568, 10986, 10652};
+  // Before merging (the 26913 source records): 51, 130, 355, 1171, 3568, 10986, 10652. A
+  // merged pair leaves the bins of its two records and counts once in the bin of its combined
+  // magnitude, at least 0.75 mag brighter than the fainter record: merged records per bin
+  // 5, 13, 31, 75, 161, 123, 0.
+  const std::vector<std::size_t> expected = {52, 132, 359, 1161, 3587, 10786, 10428};
+  const std::vector<std::size_t> expected_merged = {5, 13, 31, 75, 161, 123, 0};
   std::vector<std::size_t> counts(bins.size(), 0);
+  std::vector<std::size_t> merged(bins.size(), 0);
   std::size_t total = 0;
   for (const CatalogStar& s : Committed()) {
     for (std::size_t i = 0; i < bins.size(); ++i) {
-      if (s.v_mag > bins[i].first + 1e-9 && s.v_mag <= bins[i].second + 1e-9) ++counts[i];
+      if (s.v_mag > bins[i].first + 1e-9 && s.v_mag <= bins[i].second + 1e-9) {
+        ++counts[i];
+        if (s.Has(kStarFlagMergedComponents)) ++merged[i];
+      }
     }
     EXPECT_LE(s.v_mag, 7.5);
+    if (!s.Has(kStarFlagMergedComponents)) {
+      EXPECT_NEAR(s.v_mag * 20.0, std::round(s.v_mag * 20.0), 1e-9) << s.hip;
+    }
     ++total;
   }
   EXPECT_EQ(counts, expected);
-  // Independent count of the records with HIP != 0 and V <= 7.5 in the three binary files,
-  // done once with Python on stellarium-data 0.22.2-1 (no project code involved):
-  //   python3 -c "import struct;t=0
-  //   for L in (0,1,2):
-  //    d=open(f'/usr/share/stellarium/stars/default/stars_{L}_0v0_8.cat','rb').read()
-  //    h=struct.unpack('<8i',d[:32]);o=32+4*20*4**L
-  //    n=sum(1 for i in range(o,len(d),28) if d[i:i+3]!=b'\0\0\0'
-  //          and h[5]+d[i+13]*h[6]//h[7]<=7500)
-  //    print(L,n);t+=n
-  //   print(t)"
-  // printed 4955 (stars_0, V -1.45 .. 5.95), 20473 (stars_1, V 6.00 .. 7.45) and 1485
-  // (stars_2, whose range starts at V 7.50: the V = 7.50 stars), total 26913.
-  EXPECT_EQ(total, 26913u);
+  EXPECT_EQ(merged, expected_merged);
+  std::size_t binned = 0;
+  for (std::size_t n : counts) binned += n;
+  EXPECT_EQ(binned, total);
+  // The 1485 source records at V = 7.50 (stars_2) less the 22 of them merged into a brighter
+  // record.
   std::size_t at_limit = 0;
   for (const CatalogStar& s : Committed()) at_limit += s.v_mag == 7.5 ? 1 : 0;
-  EXPECT_EQ(at_limit, 1485u);
+  EXPECT_EQ(at_limit, 1485u - 22u);
 }
 
+// The multiplicity flags after merging (docs/catalog.md, "Columns"): component index != 0;
+// the HIP number has a source record (any V) that this record does not hold; not the record
+// FindHip returns. A merged record is the only record of its HIP number here.
 TEST(CommittedCatalog, FlagsAreConsistent) {
   const StarCatalog& catalog = Committed();
   std::map<std::uint32_t, int> per_hip;
   for (const CatalogStar& s : catalog) ++per_hip[s.hip];
   std::size_t approx_pm = 0;
+  std::map<std::uint32_t, std::size_t> flag_counts;
   for (std::size_t i = 0; i < catalog.size(); ++i) {
     const CatalogStar& s = catalog[i];
     EXPECT_EQ(s.Has(kStarFlagComponent), s.component != 0) << s.hip;
     EXPECT_EQ(s.Has(kStarFlagSecondary), catalog.IndexOfHip(s.hip) != i) << s.hip;
     if (per_hip[s.hip] > 1) {
       EXPECT_TRUE(s.Has(kStarFlagSharedHip)) << s.hip;
+      EXPECT_FALSE(s.Has(kStarFlagMergedComponents)) << s.hip;
+    }
+    if (s.Has(kStarFlagMergedComponents)) {
+      EXPECT_EQ(per_hip[s.hip], 1) << s.hip;
+      EXPECT_FALSE(s.Has(kStarFlagSecondary)) << s.hip;
     }
     if (s.Has(kStarFlagNoProperMotion)) ++approx_pm;
+    for (std::uint32_t bit = 1; bit <= kStarFlagsKnown; bit <<= 1) {
+      if (s.flags & bit) ++flag_counts[bit];
+    }
   }
+  // Before merging: component 3154, shared HIP 2823, secondary 532. Each of the 408 merged
+  // pairs (all of components >= 1) left one record with kStarFlagComponent and no secondary;
+  // 124 secondaries remain in the 121 HIP numbers kept apart (118 pairs, 3 triples). Only 14
+  // merged records keep kStarFlagSharedHip: their HIP numbers have source records fainter
+  // than V 7.5.
+  EXPECT_EQ(flag_counts[kStarFlagComponent], 3154u - 408u);
+  EXPECT_EQ(flag_counts[kStarFlagSecondary], 532u - 408u);
+  EXPECT_EQ(flag_counts[kStarFlagSharedHip], 2823u - 816u + 14u);
+  EXPECT_EQ(flag_counts[kStarFlagMergedComponents], 408u);
   // HIP numbers absent from hip_pm.dat, e.g. xi UMa (55203): the binary has no motion for
   // them either (xi UMa really moves by ~0.7"/yr), so they are flagged and not used.
   EXPECT_EQ(approx_pm, 10u);
@@ -541,18 +719,26 @@ TEST(CommittedCatalog, NavigationStarsForSensorA1) {
               "flags, %zu blended (%zu close pairs)\n",
               nav.indices.size(), nav.dropped_magnitude, nav.dropped_flags, nav.dropped_blended,
               nav.close_pairs);
-  // 9,323 records have V <= 6.5; a few percent are in close pairs (doubles, components).
-  EXPECT_EQ(nav.indices.size() + nav.dropped_blended + nav.dropped_flags, 9323u);
-  EXPECT_EQ(nav.dropped_magnitude, catalog.size() - 9323u);
+  // 9,289 records have V <= 6.5 (9,323 before merging); a few percent are in close pairs.
+  EXPECT_EQ(nav.indices.size() + nav.dropped_blended + nav.dropped_flags, 9289u);
+  EXPECT_EQ(nav.dropped_magnitude, catalog.size() - 9289u);
   EXPECT_EQ(nav.dropped_flags, 4u);  // kStarFlagNoProperMotion with V <= 6.5
-  // Measured with this catalog: 8,696 kept, 623 blended in 469 close pairs. Loose bounds:
-  // a rebuilt catalog may move a few, a broken pair search moves hundreds.
-  EXPECT_GT(nav.indices.size(), 8500u);
-  EXPECT_LT(nav.indices.size(), 9000u);
-  EXPECT_GT(nav.dropped_blended, 400u);
-  EXPECT_LT(nav.dropped_blended, 800u);
-  // The bright stars everyone knows stay; Arcturus' fake companion does not stop it.
+  // Measured with this catalog: 9,046 kept, 239 blended in 178 close pairs. Before merging,
+  // 8,696 kept and 623 blended in 469 pairs: the 350 stars gained are all merged records whose
+  // components used to blend with each other. Loose bounds: a rebuilt catalog may move a few,
+  // a broken pair search moves hundreds.
+  EXPECT_GT(nav.indices.size(), 8900u);
+  EXPECT_LT(nav.indices.size(), 9200u);
+  EXPECT_GT(nav.dropped_blended, 150u);
+  EXPECT_LT(nav.dropped_blended, 350u);
+  // The bright stars everyone knows stay; Arcturus is one record with its (fake) companion.
   for (std::uint32_t hip : {32349u, 91262u, 11767u, 69673u, 30438u, 27989u, 24436u}) {
+    EXPECT_NE(std::find(nav.hips.begin(), nav.hips.end(), hip), nav.hips.end()) << hip;
+  }
+  // Stars that blended with their own components (within 2.5 mag) and were dropped before
+  // merging: Mintaka (25930, V 2.40 + 3.75, 0.27" apart), Avior (41037, 2.15 + 4.10) and
+  // Porrima (61941, 3.40 + 3.45).
+  for (std::uint32_t hip : {25930u, 41037u, 61941u}) {
     EXPECT_NE(std::find(nav.hips.begin(), nav.hips.end(), hip), nav.hips.end()) << hip;
   }
   // No two kept stars are closer than the separation (brute force on the kept set).
@@ -619,7 +805,7 @@ TEST(CatalogFile, MalformedLineNamesFileLineColumnAndValue) {
 TEST(CatalogFile, OutOfRangeValuesNameTheColumnAndRange) {
   const auto loaded = ParseCatalog(
       Csv({"32349,0,360.0,-16.7,-546.01,-1223.07,379.21,-1.45,0.004,0",
-           "32350,0,10.0,-91.5,0,0,1,5,0.5,0", "32351,0,10.0,10.0,0,0,1,5,0.5,64",
+           "32350,0,10.0,-91.5,0,0,1,5,0.5,0", "32351,0,10.0,10.0,0,0,1,5,0.5,128",
            "0,0,10.0,10.0,0,0,1,5,0.5,0"}),
       "range.csv");
   ASSERT_EQ(loaded.errors.size(), 4u) << loaded.ErrorText();

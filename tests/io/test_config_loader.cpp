@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "astrodeck/core/catalog.hpp"
 #include "astrodeck/io/config_loader.hpp"
 
 namespace astrodeck::io {
@@ -43,6 +44,22 @@ TEST(SensorConfigFile, BundledA1HasTableOneValues) {
   EXPECT_DOUBLE_EQ(c.design_installation.azimuth_deg, 185.0);
   EXPECT_DOUBLE_EQ(c.design_installation.elevation_deg, 40.0);
   EXPECT_DOUBLE_EQ(c.design_installation.roll_deg, 0.0);
+  EXPECT_DOUBLE_EQ(c.magnitude_limit, 6.5);
+  EXPECT_DOUBLE_EQ(c.blend_separation_px, 2.0);
+}
+
+TEST(SensorConfigFile, NavigationSelectionFollowsTheSensorConfig) {
+  const auto loaded = ParseSensorConfig(SensorYaml() + "magnitude_limit: 5.5\nblend_separation_px: 3\n", "s.yaml");
+  ASSERT_TRUE(loaded.ok()) << loaded.ErrorText();
+  const SensorConfig& c = loaded.value;
+  const NavigationStarParams params = NavigationStarParamsFor(c.magnitude_limit, c.camera.pixel_pitch_mm,
+                                                              c.camera.focal_length_mm, c.blend_separation_px);
+  EXPECT_DOUBLE_EQ(params.magnitude_limit, 5.5);
+  // 3 px at 13 um / 94.938 mm = 3 x 28.244".
+  EXPECT_NEAR(params.min_separation_rad / kArcsecToRad, 3 * 28.244, 0.01);
+  const auto bad = ParseSensorConfig(SensorYaml() + "blend_separation_px: -1\n", "s.yaml");
+  ASSERT_EQ(bad.errors.size(), 1u);
+  EXPECT_EQ(bad.errors[0].key, "blend_separation_px");
 }
 
 TEST(SensorConfigFile, BundledA2HasTableOneValues) {

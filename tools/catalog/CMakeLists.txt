@@ -1,7 +1,8 @@
 # astrodeck-make-catalog: regenerates data/hipparcos_nav_v75.csv from Debian's
 # stellarium-data files, with the epoch check against Debian's kstars-data files
 # (docs/catalog.md). Only running it needs the packages, not building.
-add_library(astrodeck_catalog_sources STATIC stellarium_stars.cpp kstars_stars.cpp epoch_check.cpp)
+add_library(astrodeck_catalog_sources STATIC
+  stellarium_stars.cpp kstars_stars.cpp epoch_check.cpp merge_components.cpp)
 target_include_directories(astrodeck_catalog_sources PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(astrodeck_catalog_sources
   PUBLIC astrodeck::core ERFA::erfa PRIVATE astrodeck::warnings)

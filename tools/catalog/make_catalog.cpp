@@ -1,6 +1,8 @@
 // astrodeck-make-catalog: builds data/hipparcos_nav_v75.csv from the Hipparcos-based star
 // files of Debian's stellarium-data package, with the epoch of each position checked (and
-// corrected where it is ~J1991.25) against Debian's kstars-data files. See docs/catalog.md.
+// corrected where it is ~J1991.25) against Debian's kstars-data files, and with the close
+// component records of a HIP number merged into one photocentre record (merge_components.hpp).
+// See docs/catalog.md.
 //
 //   apt-get install stellarium-data
 //   apt-get download kstars-data && dpkg -x kstars-data_*.deb /tmp/kstars-data
@@ -29,6 +31,7 @@
 #include "astrodeck/io/catalog_file.hpp"
 #include "epoch_check.hpp"
 #include "kstars_stars.hpp"
+#include "merge_components.hpp"
 #include "stellarium_stars.hpp"
 
 namespace {
@@ -37,13 +40,16 @@ using astrodeck::CatalogStar;
 using astrodeck::StarCatalog;
 using astrodeck::tools::CorrectionSource;
 using astrodeck::tools::EpochVerdict;
+using astrodeck::tools::GroupOutcome;
+using astrodeck::tools::GroupReport;
 using astrodeck::tools::ProperMotion;
 using astrodeck::tools::StellariumFile;
 using astrodeck::tools::StellariumStar;
 
 constexpr const char* kUsage =
     "usage: astrodeck-make-catalog --stellarium-dir DIR --kstars-dir KDIR --out FILE\n"
-    "                              [--mag-limit V] [--list-corrections]\n"
+    "                              [--mag-limit V] [--merge-arcsec R] [--list-corrections]\n"
+    "                              [--list-merges]\n"
     "\n"
     "Reads DIR/stars_L_0v0_8.cat (L = 0, 1, 2 ...: each file whose magnitude range starts at\n"
     "or below the limit) and DIR/hip_pm.dat, checks the epoch of every position against\n"
@@ -52,7 +58,10 @@ constexpr const char* kUsage =
     "the astrodeck catalog CSV (see docs/catalog.md).\n"
     "DIR is /usr/share/stellarium/stars/default after `apt-get install stellarium-data`;\n"
     "KDIR is usr/share/kstars of the unpacked kstars-data package (or /usr/share/kstars).\n"
-    "--list-corrections prints one line per corrected star.\n";
+    "The records of a HIP number that all lie within R arcsec (default 2) of their flux-weighted\n"
+    "photocentre become one record there, with the combined magnitude (R = 0: no merging).\n"
+    "--list-corrections prints one line per corrected star, --list-merges one per HIP number\n"
+    "with several records.\n";
 
 bool FileExists(const std::string& path) {
   struct stat st {};
@@ -99,6 +108,23 @@ struct EpochStats {
   std::size_t sources[4][kBins] = {};
 };
 
+// Counts of the component merge, per V bin of the merged record.
+constexpr double kSpreadLimitsArcsec[] = {0.5, 1.0, 2.0, 5.0, 10.0, 56.5};
+constexpr std::size_t kSpreadLimits = sizeof(kSpreadLimitsArcsec) / sizeof(kSpreadLimitsArcsec[0]);
+struct MergeStats {
+  std::size_t groups[kBins] = {};   // merged groups
+  std::size_t records[kBins] = {};  // source records in them
+  std::size_t merged_groups = 0;
+  std::size_t merged_records = 0;
+  std::size_t groups_within[kSpreadLimits] = {};  // any outcome, by spread
+  std::size_t partly_corrected = 0;
+  std::size_t partly_corrected_merged = 0;
+  std::size_t carried = 0;
+  std::size_t merged_only_when_carried = 0;
+  std::size_t apart_only_when_carried = 0;
+  std::size_t motion_differs = 0;
+};
+
 std::string Fixed(double value, int decimals) {
   char buffer[64];
   std::snprintf(buffer, sizeof(buffer), "%.*f", decimals, value);
@@ -116,7 +142,9 @@ struct Options {
   std::string kstars_dir;
   std::string out;
   bool list_corrections = false;
+  bool list_merges = false;
   double mag_limit = 7.5;
+  double merge_arcsec = 2.0;
   std::string command_line;
 };
 
@@ -144,6 +172,8 @@ bool ParseOptions(int argc, char** argv, Options* options) {
       command << " --kstars-dir " << options->kstars_dir;
     } else if (arg == "--list-corrections") {
       options->list_corrections = true;
+    } else if (arg == "--list-merges") {
+      options->list_merges = true;
     } else if (arg == "--out") {
       if (!value(&options->out)) return false;
       command << " --out " << options->out;
@@ -161,6 +191,20 @@ bool ParseOptions(int argc, char** argv, Options* options) {
         return false;
       }
       command << " --mag-limit " << text;
+    } else if (arg == "--merge-arcsec") {
+      std::string text;
+      if (!value(&text)) return false;
+      char* end = nullptr;
+      options->merge_arcsec = std::strtod(text.c_str(), &end);
+      if (end == text.c_str() || *end != '\0' || !(options->merge_arcsec >= 0.0) ||
+          !(options->merge_arcsec <= 60.0)) {
+        std::fprintf(stderr,
+                     "astrodeck-make-catalog: --merge-arcsec: bad value \"%s\" (allowed [0, 60] "
+                     "arcsec)\n",
+                     text.c_str());
+        return false;
+      }
+      command << " --merge-arcsec " << text;
     } else {
       std::fprintf(stderr, "astrodeck-make-catalog: unknown argument \"%s\"\n%s", arg.c_str(),
                    kUsage);
@@ -252,9 +296,9 @@ int Run(const Options& options) {
     }
   }
 
-  std::vector<CatalogStar> stars;
+  std::vector<astrodeck::tools::ComponentRecord> records;
   EpochStats epoch;
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> corrected;  // (hip, component)
+  std::size_t corrected_records = 0;
   std::size_t non_hip = 0;
   std::size_t too_faint = 0;
   for (const StellariumFile& file : files) {
@@ -285,8 +329,9 @@ int Run(const Options& options) {
         star.pm_dec_mas_per_yr = s.approx_pm_dec_mas_per_yr;
         star.flags |= astrodeck::kStarFlagNoProperMotion;
       }
-      if (s.component != 0) star.flags |= astrodeck::kStarFlagComponent;
-      if (records_per_hip[s.hip] > 1) star.flags |= astrodeck::kStarFlagSharedHip;
+      // The multiplicity flags are set after merging (MergeComponents).
+      astrodeck::tools::ComponentRecord record;
+      record.source_icrs = s.unit_icrs;
 
       // Epoch check (docs/catalog.md): needs the motion, so not for stars without one.
       const std::size_t bin = BinOf(star.v_mag);
@@ -308,7 +353,7 @@ int Run(const Options& options) {
           star.ra_rad = astrodeck::WrapTwoPi(std::atan2(u.y(), u.x()));
           star.dec_rad = std::atan2(u.z(), std::hypot(u.x(), u.y()));
           star.flags |= astrodeck::kStarFlagEpochCorrected;
-          corrected.push_back({star.hip, star.component});
+          ++corrected_records;
           if (options.list_corrections) {
             const char* source_names[] = {"none", "kstars-j1991", "kstars-j2000", "stellarium"};
             std::printf(
@@ -320,20 +365,38 @@ int Run(const Options& options) {
           }
         }
       }
-      stars.push_back(star);
+      record.star = star;
+      records.push_back(record);
     }
   }
-  std::sort(stars.begin(), stars.end(), [](const CatalogStar& a, const CatalogStar& b) {
-    return a.hip != b.hip ? a.hip < b.hip : a.component < b.component;
-  });
-  // Secondary: not the brightest record of its HIP (the one StarCatalog::FindHip returns).
-  {
-    const StarCatalog index(stars);
-    for (std::size_t i = 0; i < stars.size(); ++i) {
-      if (index.IndexOfHip(stars[i].hip) != i) stars[i].flags |= astrodeck::kStarFlagSecondary;
+  const std::size_t input_records = records.size();
+
+  // Merge close components (docs/catalog.md, "Merged components"); this also sets the
+  // multiplicity flags of every record and sorts by HIP and component.
+  astrodeck::tools::MergeParams merge_params;
+  merge_params.radius_arcsec = options.merge_arcsec;
+  astrodeck::tools::MergeResult merged =
+      astrodeck::tools::MergeComponents(std::move(records), records_per_hip, merge_params);
+  const StarCatalog catalog(std::move(merged.stars));
+  const std::vector<GroupReport>& groups = merged.groups;
+
+  // The records whose position is epoch-corrected, as written (hip, component).
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> corrected;
+  for (const CatalogStar& s : catalog) {
+    if (s.Has(astrodeck::kStarFlagEpochCorrected)) corrected.push_back({s.hip, s.component});
+  }
+
+  if (options.list_merges) {
+    const char* outcome_names[] = {"merged", "too wide: kept apart"};
+    for (const GroupReport& g : groups) {
+      std::printf(
+          "group HIP %u: %zu records, V %.2f -> %.3f, spread %.3f\" (uncarried %.3f\"), brightest "
+          "to photocentre %.1f mas, %zu corrected, %zu carried%s: %s\n",
+          g.hip, g.records, g.v_brightest, g.v_combined, g.spread_arcsec, g.uncarried_spread_arcsec,
+          g.shift_mas, g.corrected, g.carried, g.motion_differs ? ", motions differ" : "",
+          outcome_names[static_cast<int>(g.outcome)]);
     }
   }
-  const StarCatalog catalog(std::move(stars));
 
   std::map<std::uint32_t, std::size_t> flag_counts;
   for (const CatalogStar& s : catalog) {
@@ -341,6 +404,35 @@ int Run(const Options& options) {
       if (s.flags & bit) ++flag_counts[bit];
     }
   }
+
+  // Merge statistics: per V bin of the merged record, and by the spread of every group.
+  MergeStats merge;
+  for (const GroupReport& g : groups) {
+    const bool partly_corrected = g.corrected > 0 && g.corrected < g.records;
+    if (partly_corrected) ++merge.partly_corrected;
+    if (g.motion_differs) ++merge.motion_differs;
+    for (std::size_t r = 0; r < kSpreadLimits; ++r) {
+      if (g.spread_arcsec <= kSpreadLimitsArcsec[r]) ++merge.groups_within[r];
+    }
+    if (g.outcome != GroupOutcome::kMerged) {
+      if (partly_corrected && options.merge_arcsec > 0.0 &&
+          g.uncarried_spread_arcsec <= options.merge_arcsec) {
+        ++merge.apart_only_when_carried;
+      }
+      continue;
+    }
+    const std::size_t bin = BinOf(std::round(g.v_combined * 100.0) / 100.0);
+    ++merge.groups[bin];
+    merge.records[bin] += g.records;
+    ++merge.merged_groups;
+    merge.merged_records += g.records;
+    if (partly_corrected) {
+      ++merge.partly_corrected_merged;
+      merge.carried += g.carried;
+      if (g.uncarried_spread_arcsec > options.merge_arcsec) ++merge.merged_only_when_carried;
+    }
+  }
+  const std::size_t kept_apart = groups.size() - merge.merged_groups;
 
   const std::string stellarium_version = PackageVersion("stellarium-data");
   const std::string kstars_version = PackageVersion("kstars-data");
@@ -383,27 +475,43 @@ int Run(const Options& options) {
       << "stars: " << catalog.size() << " records (" << records_per_hip.size()
       << " HIP numbers in the files read; records of other HIP numbers are fainter than the "
          "limit)\n"
+      << "  = " << input_records << " source records with V <= " << Fixed(options.mag_limit, 2)
+      << " minus " << merge.merged_records - merge.merged_groups << " merged into others (below)\n"
       << "columns:\n"
       << "  hip: Hipparcos number\n"
-      << "  component: component index of a multiple star in the source, 0 = single\n"
+      << "  component: component index of a multiple star in the source, 0 = single (merged\n"
+      << "             records: the lowest index of their components)\n"
       << "  ra_deg, dec_deg: ICRS right ascension and declination, epoch J2000.0, degrees\n"
       << "  pm_ra_cosdec_mas_per_yr: mu_alpha* = mu_alpha cos(dec), mas/yr\n"
       << "  pm_dec_mas_per_yr: mu_delta, mas/yr\n"
       << "  parallax_mas: mas (0 when the source has none)\n"
-      << "  v_mag: Johnson V, magnitudes, in the source's 0.05 mag steps\n"
-      << "  b_v: B-V, magnitudes, in the source's 4/127 mag steps\n"
-      << "  flags: bit set: 1 component != 0, 2 HIP shared by several source records,\n"
-      << "         4 not the brightest record of its HIP, 8 HIP not in hip_pm.dat (proper\n"
-      << "         motion from the binary, position of unknown accuracy), 16 no parallax,\n"
-      << "         32 position epoch-corrected (below)\n"
+      << "  v_mag: Johnson V, magnitudes, in the source's 0.05 mag steps (merged records: the\n"
+      << "         combined magnitude, rounded to 0.01)\n"
+      << "  b_v: B-V, magnitudes, in the source's 4/127 mag steps (merged: the brightest's)\n"
+      << "  flags: bit set: 1 component != 0, 2 the HIP number has a source record (any V) that\n"
+      << "         is not in this record, 4 not the brightest record of its HIP, 8 HIP not in\n"
+      << "         hip_pm.dat (proper motion from the binary, position of unknown accuracy),\n"
+      << "         16 no parallax, 32 position epoch-corrected (below), 64 merged components\n"
+      << "         (below)\n"
       << "caveat: positions are Stellarium's (the epoch-corrected ones KStars'), not re-derived\n"
       << "        from Hipparcos; see docs/catalog.md (\"Accuracy\") for the measured differences\n"
+      << "merged components (flag 64): " << merge.merged_groups << " HIP numbers whose "
+      << merge.merged_records << " records all lie within " << Fixed(options.merge_arcsec, 2)
+      << "\" of their\n"
+      << "  flux-weighted photocentre are one record each: position = the photocentre (unit\n"
+      << "  vectors weighted 10^(-0.4 V), J2000.0), V = -2.5 log10(sum 10^(-0.4 V_i)),\n"
+      << "  B-V, motion and parallax of the brightest (a HIP number's motions and parallaxes\n"
+      << "  agree),"
+      << " component = the lowest index; " << kept_apart
+      << " HIP numbers keep several records (farther apart)\n"
       << "epoch-corrected: " << corrected.size()
       << " records whose Stellarium position was of epoch ~J1991.25 (detected with stars.dat)\n"
       << "  now hold a J2000.0 position: " << corrected_by_source[1]
       << " KStars binary J1991.25 positions carried to J2000.0 with hip_pm.dat (eraPmsafe), "
       << corrected_by_source[2] << " KStars binary J2000.0 positions, " << corrected_by_source[3]
-      << " Stellarium positions carried 8.75 yr\n"
+      << " Stellarium positions carried 8.75 yr;\n"
+      << "  " << merge.partly_corrected_merged
+      << " are merged records: their other components were carried with the corrected one\n"
       << "  (flag 32; the records, as hip:component, follow)";
   std::string line = "\n ";
   for (const auto& [hip, component] : corrected) {
@@ -440,16 +548,46 @@ int Run(const Options& options) {
   std::printf(
       "corrected %zu records: %zu from KStars J1991.25 positions, %zu from KStars "
       "J2000.0 positions, %zu from Stellarium's own\n",
-      corrected.size(), corrected_by_source[1], corrected_by_source[2], corrected_by_source[3]);
+      corrected_records, corrected_by_source[1], corrected_by_source[2], corrected_by_source[3]);
+  std::printf(
+      "HIP numbers with several records: %zu; largest distance of a record from the "
+      "group's photocentre:\n ",
+      groups.size());
+  for (std::size_t r = 0; r < kSpreadLimits; ++r) {
+    std::printf(" <= %g\": %zu%s", kSpreadLimitsArcsec[r], merge.groups_within[r],
+                r + 1 < kSpreadLimits ? "," : "\n");
+  }
+  std::printf("merged within %.2f\" per V bin (of the merged record): groups / records\n",
+              options.merge_arcsec);
+  for (std::size_t b = 0; b < kBins; ++b) {
+    if (merge.groups[b] == 0) continue;
+    std::printf("  %-6s %5zu / %5zu\n", BinName(b).c_str(), merge.groups[b], merge.records[b]);
+  }
+  std::printf("merged %zu groups of %zu records into %zu records (-%zu); %zu groups kept apart\n",
+              merge.merged_groups, merge.merged_records, merge.merged_groups,
+              merge.merged_records - merge.merged_groups, kept_apart);
+  std::printf(
+      "partly epoch-corrected groups: %zu; merged %zu (%zu uncorrected records carried), kept "
+      "apart %zu;\n  %zu merged only because carried, %zu kept apart only because carried\n",
+      merge.partly_corrected, merge.partly_corrected_merged, merge.carried,
+      merge.partly_corrected - merge.partly_corrected_merged, merge.merged_only_when_carried,
+      merge.apart_only_when_carried);
+  if (merge.motion_differs > 0) {
+    std::printf(
+        "warning: %zu groups have records with different motions or parallaxes (the "
+        "brightest's are used)\n",
+        merge.motion_differs);
+  }
   std::printf("skipped %zu non-HIP records and %zu HIP records fainter than V %.2f\n", non_hip,
               too_faint, options.mag_limit);
   std::printf(
       "wrote %s: %zu stars; flags: component %zu, shared HIP %zu, secondary %zu, "
-      "not in hip_pm %zu, no parallax %zu, epoch-corrected %zu\n",
+      "not in hip_pm %zu, no parallax %zu, epoch-corrected %zu, merged %zu\n",
       options.out.c_str(), catalog.size(), flag_counts[astrodeck::kStarFlagComponent],
       flag_counts[astrodeck::kStarFlagSharedHip], flag_counts[astrodeck::kStarFlagSecondary],
       flag_counts[astrodeck::kStarFlagNoProperMotion], flag_counts[astrodeck::kStarFlagNoParallax],
-      flag_counts[astrodeck::kStarFlagEpochCorrected]);
+      flag_counts[astrodeck::kStarFlagEpochCorrected],
+      flag_counts[astrodeck::kStarFlagMergedComponents]);
   return 0;
 }
 

@@ -1,6 +1,6 @@
-// The catalog tool's readers for Debian's kstars-data files and its epoch check, on synthetic
-// data (the packages are not needed). The committed catalog itself is tested in
-// tests/io/test_catalog_file.cpp.
+// The catalog tool's readers for Debian's kstars-data files, its epoch check and its merge of
+// close components, on synthetic data (the packages are not needed). The committed catalog itself
+// is tested in tests/io/test_catalog_file.cpp.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -14,6 +14,7 @@
 
 #include "epoch_check.hpp"
 #include "kstars_stars.hpp"
+#include "merge_components.hpp"
 
 namespace astrodeck::tools {
 namespace {
@@ -391,6 +392,171 @@ TEST(EpochCheck, ReferenceMotionIsReplacedByStellariumsOwn) {
   const EpochResult r = ref.Check(s.Input(Offset(s.j2000, 0, 0)));
   EXPECT_EQ(r.verdict, EpochVerdict::kJ2000);
   EXPECT_LT(r.fit_j2000, 0.6);
+}
+
+// --- merging close components ------------------------------------------------------------
+
+CatalogStar StarRecord(std::uint32_t hip, std::uint32_t component, const Vec3& u, double v_mag) {
+  CatalogStar s;
+  s.hip = hip;
+  s.component = component;
+  s.ra_rad = WrapTwoPi(std::atan2(u.y(), u.x()));
+  s.dec_rad = std::atan2(u.z(), std::hypot(u.x(), u.y()));
+  s.v_mag = v_mag;
+  s.b_v = 0.5 + 0.1 * component;
+  s.pm_ra_cosdec_mas_per_yr = -1093.39;
+  s.pm_dec_mas_per_yr = -2000.06;
+  s.parallax_mas = 88.85;
+  return s;
+}
+
+ComponentRecord AsStored(const CatalogStar& s) {
+  ComponentRecord r;
+  r.star = s;
+  r.source_icrs = s.UnitVectorIcrs();
+  return r;
+}
+
+TEST(MergeComponents, CombinedMagnitudeAndPhotocentre) {
+  EXPECT_NEAR(CombinedMagnitude({5.0, 5.0}), 5.0 - 2.5 * std::log10(2.0), 1e-12);
+  EXPECT_NEAR(CombinedMagnitude({0.15, 3.45}),
+              -2.5 * std::log10(std::pow(10.0, -0.06) + std::pow(10.0, -1.38)), 1e-12);
+  EXPECT_NEAR(CombinedMagnitude({4.0}), 4.0, 1e-12);
+  // Two stars 1" apart, the second 2.5 mag (10x) fainter: the centroid lies 1/11 of the way.
+  const Vec3 a = Unit(100.0, 30.0);
+  const Vec3 b = Offset(a, 1000.0, 0.0);
+  const Vec3 c = FluxWeightedPhotocentre({a, b}, {3.0, 5.5});
+  EXPECT_NEAR(AngleMas(a, c), 1000.0 / 11.0, 1e-3);
+  EXPECT_NEAR(AngleMas(b, c), 10000.0 / 11.0, 1e-3);
+  EXPECT_NEAR(c.norm(), 1.0, 1e-15);
+}
+
+TEST(MergeComponents, ClosePairBecomesOneRecordAtThePhotocentre) {
+  // Arcturus-like: V 0.15 and 3.45, 0.24" apart; the HIP has no other source record.
+  const Vec3 a = Unit(213.9153, 19.1824);
+  const Vec3 b = Offset(a, -80.0, -226.0);
+  CatalogStar bright = StarRecord(69673, 1, a, 0.15);
+  bright.flags = kStarFlagComponent | kStarFlagSharedHip;
+  CatalogStar faint = StarRecord(69673, 2, b, 3.45);
+  faint.flags = kStarFlagComponent | kStarFlagSharedHip | kStarFlagSecondary;
+  faint.b_v = 0.004;  // Stellarium's placeholder colour of many companions
+  const MergeResult m = MergeComponents({AsStored(faint), AsStored(bright)}, {{69673, 2}}, {});
+  ASSERT_EQ(m.stars.size(), 1u);
+  const CatalogStar& s = m.stars[0];
+  EXPECT_EQ(s.component, 1u);
+  EXPECT_NEAR(s.v_mag, 0.10, 1e-12);  // 0.0992 rounded to 0.01
+  EXPECT_LT(AngleMas(s.UnitVectorIcrs(), FluxWeightedPhotocentre({a, b}, {0.15, 3.45})), 1e-6);
+  const double f = std::pow(10.0, -0.4 * (3.45 - 0.15));  // flux ratio
+  EXPECT_NEAR(AngleMas(s.UnitVectorIcrs(), a), std::hypot(80.0, 226.0) * f / (1.0 + f), 0.01);
+  EXPECT_EQ(s.b_v, bright.b_v);  // the brightest's colour
+  EXPECT_EQ(s.pm_ra_cosdec_mas_per_yr, -1093.39);
+  EXPECT_EQ(s.parallax_mas, 88.85);
+  EXPECT_EQ(s.flags, kStarFlagComponent | kStarFlagMergedComponents);
+  ASSERT_EQ(m.groups.size(), 1u);
+  EXPECT_EQ(m.groups[0].outcome, GroupOutcome::kMerged);
+  EXPECT_EQ(m.groups[0].records, 2u);
+  EXPECT_NEAR(m.groups[0].shift_mas, AngleMas(s.UnitVectorIcrs(), a), 1e-6);
+  EXPECT_FALSE(m.groups[0].motion_differs);
+}
+
+TEST(MergeComponents, WideGroupsStayApartWithConsistentFlags) {
+  const Vec3 a = Unit(10.0, -40.0);
+  // A pair 3" apart (equal: each 1.5" from the photocentre) and a single star.
+  const std::vector<ComponentRecord> in = {AsStored(StarRecord(7, 1, a, 5.0)),
+                                           AsStored(StarRecord(7, 2, Offset(a, 3000.0, 0.0), 5.0)),
+                                           AsStored(StarRecord(8, 0, Unit(11.0, -40.0), 6.0))};
+  MergeParams params;
+  params.radius_arcsec = 1.49;
+  const MergeResult apart = MergeComponents(in, {{7, 2}, {8, 1}}, params);
+  ASSERT_EQ(apart.stars.size(), 3u);
+  EXPECT_EQ(apart.stars[0].flags, kStarFlagComponent | kStarFlagSharedHip);
+  EXPECT_EQ(apart.stars[1].flags, kStarFlagComponent | kStarFlagSharedHip | kStarFlagSecondary);
+  EXPECT_EQ(apart.stars[2].flags, 0u);
+  ASSERT_EQ(apart.groups.size(), 1u);  // only HIP numbers with several records
+  EXPECT_EQ(apart.groups[0].outcome, GroupOutcome::kTooWide);
+  EXPECT_NEAR(apart.groups[0].spread_arcsec, 1.5, 1e-6);
+  // The radius is sharp; 0 merges nothing.
+  params.radius_arcsec = 1.51;
+  EXPECT_EQ(MergeComponents(in, {{7, 2}, {8, 1}}, params).stars.size(), 2u);
+  params.radius_arcsec = 0.0;
+  const CatalogStar same = StarRecord(9, 1, a, 5.0);
+  EXPECT_EQ(MergeComponents({AsStored(same), AsStored(StarRecord(9, 2, a, 5.0))}, {}, params)
+                .stars.size(),
+            2u);
+}
+
+TEST(MergeComponents, AllRecordsMustBeWithinTheRadius) {
+  // A triple: two 0.3" apart, a third 20" away. The photocentre is ~6.5" from the close pair,
+  // so nothing is merged (groups are merged whole, not in parts).
+  const Vec3 a = Unit(200.0, 10.0);
+  const MergeResult m = MergeComponents(
+      {AsStored(StarRecord(5, 1, a, 5.0)), AsStored(StarRecord(5, 2, Offset(a, 300.0, 0.0), 5.5)),
+       AsStored(StarRecord(5, 3, Offset(a, 0.0, 20000.0), 5.2))},
+      {{5, 3}}, {});
+  EXPECT_EQ(m.stars.size(), 3u);
+  ASSERT_EQ(m.groups.size(), 1u);
+  EXPECT_EQ(m.groups[0].outcome, GroupOutcome::kTooWide);
+}
+
+TEST(MergeComponents, SourceRecordsBeyondTheLimitKeepTheSharedHipFlag) {
+  // Two records within the limit and a third fainter one only in the source (3 in all).
+  const Vec3 a = Unit(50.0, 60.0);
+  const MergeResult m = MergeComponents({AsStored(StarRecord(3, 0, a, 6.0)),
+                                         AsStored(StarRecord(3, 1, Offset(a, 100.0, 100.0), 7.0))},
+                                        {{3, 3}}, {});
+  ASSERT_EQ(m.stars.size(), 1u);
+  EXPECT_EQ(m.stars[0].component, 0u);
+  EXPECT_EQ(m.stars[0].flags, kStarFlagSharedHip | kStarFlagMergedComponents);
+  EXPECT_NEAR(m.stars[0].v_mag, 5.64, 1e-12);  // 5.636 rounded
+}
+
+TEST(MergeComponents, DifferentMotionsAreReported) {
+  const Vec3 a = Unit(50.0, 60.0);
+  CatalogStar other = StarRecord(3, 2, Offset(a, 100.0, 0.0), 7.0);
+  other.pm_dec_mas_per_yr += 1.0;
+  const MergeResult m =
+      MergeComponents({AsStored(StarRecord(3, 1, a, 6.0)), AsStored(other)}, {{3, 2}}, {});
+  ASSERT_EQ(m.groups.size(), 1u);
+  EXPECT_TRUE(m.groups[0].motion_differs);
+  ASSERT_EQ(m.stars.size(), 1u);
+  EXPECT_EQ(m.stars[0].pm_dec_mas_per_yr, -2000.06);  // the brightest's
+}
+
+// A partly corrected group: the epoch check moved the bright component from its stored
+// (J1991.25) position by the motion over 8.75 yr but could not test the faint one. The faint
+// one is carried the same way before the group is judged and averaged.
+TEST(MergeComponents, UncorrectedComponentsAreCarriedWithTheCorrectedOne) {
+  const Vec3 stored_a = Unit(250.3215, 31.6027);          // zeta Her-like: 5" of motion in 8.75 yr
+  const Vec3 stored_b = Offset(stored_a, 1500.0, 500.0);  // 1.58" away, stored consistently
+  const Vec3 corrected_a = Offset(stored_a, -461.52 * 8.75, 342.28 * 8.75);
+  ComponentRecord a = AsStored(StarRecord(81693, 1, corrected_a, 2.85));
+  a.source_icrs = stored_a;
+  a.star.flags |= kStarFlagEpochCorrected;
+  const ComponentRecord b = AsStored(StarRecord(81693, 2, stored_b, 5.3));
+  const MergeResult m = MergeComponents({a, b}, {{81693, 2}}, {});
+  ASSERT_EQ(m.groups.size(), 1u);
+  const GroupReport& g = m.groups[0];
+  EXPECT_EQ(g.outcome, GroupOutcome::kMerged);
+  EXPECT_EQ(g.corrected, 1u);
+  EXPECT_EQ(g.carried, 1u);
+  EXPECT_GT(g.uncarried_spread_arcsec, 4.0);  // as the epoch check left them: 5" apart
+  EXPECT_LT(g.spread_arcsec, 1.5);
+  ASSERT_EQ(m.stars.size(), 1u);
+  const CatalogStar& s = m.stars[0];
+  EXPECT_EQ(s.flags, kStarFlagComponent | kStarFlagEpochCorrected | kStarFlagMergedComponents);
+  // The photocentre of the corrected pair: the stored one moved with the bright component.
+  const Vec3 carried_b = Offset(corrected_a, 1500.0, 500.0);
+  EXPECT_LT(
+      AngleMas(s.UnitVectorIcrs(), FluxWeightedPhotocentre({corrected_a, carried_b}, {2.85, 5.3})),
+      0.5);
+  // A corrected group that is wide once carried stays apart, as the epoch check left it.
+  ComponentRecord far_b = AsStored(StarRecord(81693, 2, Offset(stored_a, 4000.0, 0.0), 5.3));
+  far_b.star = StarRecord(81693, 2, Offset(corrected_a, 1000.0, 0.0), 5.3);  // close as written
+  const MergeResult apart = MergeComponents({a, far_b}, {{81693, 2}}, {});
+  ASSERT_EQ(apart.stars.size(), 2u);
+  EXPECT_EQ(apart.groups[0].outcome, GroupOutcome::kTooWide);
+  EXPECT_EQ(apart.groups[0].carried, 0u);
+  EXPECT_LT(AngleMas(apart.stars[1].UnitVectorIcrs(), Offset(corrected_a, 1000.0, 0.0)), 1e-3);
 }
 
 }  // namespace

@@ -68,6 +68,7 @@ void ReadSensor(MapReader root, SensorConfig* out) {
                              "unknown refraction model", kRefractionModelAllowed);
   }
   root.Read("magnitude_limit", &out->magnitude_limit, false);
+  root.Read("blend_separation_px", &out->blend_separation_px, false);
   root.Finish();
 }
 

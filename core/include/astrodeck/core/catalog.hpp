@@ -32,7 +32,11 @@ inline constexpr std::uint32_t kStarFlagNoParallax = 1u << 4;
 // The source stored this position at epoch ~J1991.25 though labelled J2000.0; it was
 // detected and replaced by a J2000.0 position (docs/catalog.md, "Epoch check").
 inline constexpr std::uint32_t kStarFlagEpochCorrected = 1u << 5;
-inline constexpr std::uint32_t kStarFlagsKnown = (1u << 6) - 1u;
+// The record is the merge of several source records of this HIP number (components closer
+// together than the sensor resolves): position = their flux-weighted photocentre, V = their
+// combined magnitude (docs/catalog.md, "Merged components").
+inline constexpr std::uint32_t kStarFlagMergedComponents = 1u << 6;
+inline constexpr std::uint32_t kStarFlagsKnown = (1u << 7) - 1u;
 
 struct CatalogStar {
   std::uint32_t hip = 0;        // Hipparcos number, > 0

@@ -76,6 +76,9 @@ struct SensorConfig {
   double effective_wavelength_um = 0.65;  // for refraction; sensor's effective passband
   RefractionModel refraction_model = RefractionModel::kErfa;
   double magnitude_limit = 6.5;  // faintest V magnitude used for identification
+  // Navigation stars closer than this to another star blend in the image and are dropped
+  // (core/catalog.hpp SelectNavigationStars), in pixels at this camera's plate scale.
+  double blend_separation_px = 2.0;
   ConfigIssues Validate() const;
 };
 

@@ -1,0 +1,172 @@
+// Sensor attitude from identified stars: Wahba's problem, solved by QUEST (Shuster & Oh
+// 1981) with the q-method (Davenport) and the SVD method (Markley 1988) as cross-checks;
+// per-star residuals, iterative outlier rejection and the Shuster attitude covariance.
+//
+// MEASUREMENT MODEL (source paper eq. 16)
+//
+//   w_i = R_sensor_from_dp * v_i + noise,   i = 1..N
+//
+//   w_i  unit observation vector of star i in the SENSOR frame (camera model)
+//   v_i  unit reference vector of the same star in DP, refraction corrected (sky model)
+//   the noise is perpendicular to w_i with standard deviation sigma_i per axis (radians),
+//   i.e. covariance sigma_i^2 (I - w_i w_i^T): the QUEST measurement model.
+//
+//   Wahba's loss, minimised over rotations:  L(R) = 1/2 sum_i a_i |w_i - R v_i|^2, with
+//   a_i = 1 / sigma_i^2 (1/rad^2). The solvers normalise the weights to sum 1 internally;
+//   AttitudeDiagnostics::loss is reported with the unnormalised a_i, so for correct sigmas
+//   2 * loss is chi-square distributed with 2N - 3 degrees of freedom.
+//
+// RETURNED ATTITUDE (frame names are the convention)
+//
+//   R_sensor_from_dp  maps DP components to sensor components: w = R_sensor_from_dp * v.
+//   R_dp_from_sensor  its transpose: v = R_dp_from_sensor * w. The first column is the
+//                     boresight in DP; SensorPointingFromMatrix() gives azimuth/elevation/roll.
+//   q_dp_from_sensor  Hamilton quaternion (Eigen), q_dp_from_sensor.toRotationMatrix() ==
+//                     R_dp_from_sensor; sign chosen with w >= 0. Its (w, x, y, z) components
+//                     equal Shuster's (q4, q1, q2, q3) for his attitude matrix A =
+//                     R_sensor_from_dp (Shuster's quaternions follow the JPL convention).
+//
+// COVARIANCE (Shuster)
+//
+//   P = [ sum_i sigma_i^-2 (I - w_i w_i^T) ]^-1 over the used stars, rad^2, with the
+//   observation vectors w_i in the SENSOR frame. P is the covariance of the small-angle
+//   error d in the sensor frame, defined by
+//       R_dp_from_sensor_true = R_dp_from_sensor_est * (I + [d]x)
+//   (the convention of idl/sensor.idl SensorAttitude.covariance_sensor). d.x() is roll
+//   about the boresight (sensor X); d.y(), d.z() are the cross-boresight errors.
+//
+// STATUSES
+//
+//   Programmer errors (non-finite or non-unit vectors, sigma <= 0, an invalid config) are
+//   asserted. Data failures return a status; an estimate is present only for kOk and
+//   kHighResidual (never a sentinel attitude).
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "astrodeck/core/config.hpp"
+#include "astrodeck/core/frames.hpp"
+
+namespace astrodeck {
+
+// One identified star: observation, reference and the direction's 1 sigma per axis.
+struct AttitudeStar {
+  std::uint32_t id = 0;   // e.g. the Hipparcos number; reported back in the diagnostics
+  Vec3 w_sensor = Vec3::UnitX();  // unit observation vector, sensor frame
+  Vec3 v_dp = Vec3::UnitX();      // unit reference vector, DP frame, refraction corrected
+  double sigma_rad = 0.0;         // > 0; weight a_i = 1 / sigma_rad^2
+};
+
+struct AttitudeInput {
+  std::vector<AttitudeStar> stars;
+};
+
+enum class WahbaMethod {
+  kQuest,    // Shuster & Oh: Newton on the characteristic equation, sequential rotations
+  kQMethod,  // Davenport: largest eigenvector of the 4x4 K matrix (SelfAdjointEigenSolver)
+  kSvd,      // Markley: SVD of the attitude profile matrix B
+};
+const char* WahbaMethodName(WahbaMethod method);
+
+struct AttitudeConfig {
+  WahbaMethod method = WahbaMethod::kQuest;
+  // Fewer stars than this: kTooFewStars. Rejection never goes below it. >= 2.
+  int min_stars = 3;
+  // Outlier test: a used star with residual > outlier_k_sigma * its own sigma_rad is an
+  // outlier. The worst one (largest residual / sigma) is rejected and the attitude solved
+  // again, while at least min_stars would remain.
+  bool reject_outliers = true;
+  double outlier_k_sigma = 5.0;
+  // QUEST Newton iterations on the characteristic equation, per solve.
+  int max_newton_iterations = 20;
+  // Degenerate geometry: smallest / largest eigenvalue of the information matrix
+  // sum sigma_i^-2 (I - w_i w_i^T) below this. Two stars rho apart give rho^2 / 4: the
+  // default 1e-10 is rho ~ 4 arcsec. Collinear or identical directions give ~0.
+  double degenerate_information_ratio = 1e-10;
+  ConfigIssues Validate() const;
+};
+
+enum class AttitudeStatus {
+  kOk,
+  kTooFewStars,          // fewer input stars than min_stars (or than 2)
+  kDegenerateGeometry,   // used directions (nearly) collinear: the covariance is singular
+  kNoConvergence,        // QUEST Newton iteration did not converge
+  kHighResidual,         // a used star is still above outlier_k_sigma: rejection disabled
+                         // or stopped at min_stars. Estimate present but not trustworthy.
+};
+// Short machine-friendly reason, e.g. "too_few_stars".
+const char* AttitudeStatusReason(AttitudeStatus status);
+
+struct AttitudeEstimate {
+  Mat3 R_sensor_from_dp = Mat3::Identity();
+  Mat3 R_dp_from_sensor = Mat3::Identity();
+  Quat q_dp_from_sensor = Quat::Identity();
+  // Shuster covariance of d (see the header comment), rad^2, sensor frame.
+  Mat3 covariance_sensor = Mat3::Zero();
+  // Cross-boresight 1 sigma, RMS of the two cross axes: sqrt((P_yy + P_zz) / 2), arcsec.
+  // This is the expected per-axis error of the boresight direction ("each cross axis").
+  double sigma_cross_arcsec = 0.0;
+  // Worst cross-boresight direction: sqrt of the larger eigenvalue of the YZ block, arcsec.
+  double sigma_cross_max_arcsec = 0.0;
+  // Roll about the boresight (sensor X), marginal 1 sigma: sqrt(P_xx), arcsec.
+  double sigma_roll_arcsec = 0.0;
+};
+
+struct StarResidual {
+  std::uint32_t id = 0;
+  // Angle between w_i and R_sensor_from_dp * v_i with the final attitude, arcsec.
+  double residual_arcsec = 0.0;
+  double normalized = 0.0;  // residual / sigma_i
+  bool rejected = false;
+};
+
+struct AttitudeDiagnostics {
+  int stars_input = 0;
+  int stars_used = 0;
+  int stars_rejected = 0;
+  std::vector<std::uint32_t> rejected_ids;  // in rejection order
+  // One entry per input star, in input order (empty when no attitude was solved).
+  std::vector<StarResidual> residuals;
+  double residual_rms_arcsec = 0.0;  // RMS residual over the used stars
+  // Wahba loss 1/2 sum a_i |w_i - R v_i|^2 over the used stars, a_i = sigma_i^-2.
+  double loss = 0.0;
+  double lambda_max = 0.0;        // largest eigenvalue of K, normalised weights (<= 1)
+  int newton_iterations = 0;      // QUEST, last solve
+  int solves = 0;                 // Wahba solutions computed (1 + rejections)
+  int sequential_rotation_axis = -1;  // QUEST, last solve: -1 none, else 0/1/2 = X/Y/Z
+};
+
+struct AttitudeResult {
+  AttitudeStatus status = AttitudeStatus::kTooFewStars;
+  std::optional<AttitudeEstimate> estimate;  // kOk and kHighResidual only
+  AttitudeDiagnostics diagnostics;
+  bool ok() const { return status == AttitudeStatus::kOk; }
+};
+
+// The whole step: geometry check, solve, residuals, outlier rejection, covariance.
+// `config` must be valid (asserted).
+AttitudeResult EstimateAttitude(const AttitudeInput& input, const AttitudeConfig& config = {});
+
+// --- Wahba solvers on their own (all stars used, no rejection, no covariance) -------------
+
+struct WahbaSolution {
+  bool converged = false;          // false only for QUEST Newton failure
+  Mat3 R_sensor_from_dp = Mat3::Identity();
+  Quat q_dp_from_sensor = Quat::Identity();  // w >= 0
+  double lambda_max = 0.0;         // normalised weights
+  int newton_iterations = 0;       // QUEST only
+  int sequential_rotation_axis = -1;  // QUEST only: -1 none, else 0/1/2
+};
+
+// Solve Wahba's problem for the given stars (at least 2, not collinear: the caller checks;
+// degenerate input gives an arbitrary but finite rotation or converged = false).
+WahbaSolution SolveWahba(const std::vector<AttitudeStar>& stars, WahbaMethod method,
+                         int max_newton_iterations = 20);
+
+// Shuster information matrix F = sum_i sigma_i^-2 (I - w_i w_i^T), 1/rad^2, sensor frame;
+// the covariance is F^-1. F is singular for collinear directions.
+Mat3 ShusterInformationMatrix(const std::vector<AttitudeStar>& stars);
+
+}  // namespace astrodeck
