@@ -14,3 +14,5 @@ target_compile_definitions(astrodeck_bench_simulator PRIVATE ASTRODECK_SOURCE_DI
 add_executable(astrodeck_bench_attitude bench_attitude.cpp)
 target_link_libraries(astrodeck_bench_attitude PRIVATE astrodeck::core benchmark::benchmark_main astrodeck::warnings)
 
+add_executable(astrodeck_bench_extraction bench_extraction.cpp)
+target_link_libraries(astrodeck_bench_extraction PRIVATE astrodeck::core benchmark::benchmark_main astrodeck::warnings)

@@ -9,6 +9,7 @@ add_library(astrodeck_core
   src/refraction.cpp
   src/apparent_place.cpp
   src/render.cpp
+  src/extraction.cpp
   src/scenario.cpp
   src/ship_motion.cpp
   src/simulator.cpp

@@ -4,6 +4,7 @@ astrodeck_add_gtest(astrodeck_core_tests
           test_apparent_place.cpp
           test_catalog.cpp
           test_render.cpp
+          test_extraction.cpp
           test_simulator.cpp
           test_attitude.cpp
   LIBS astrodeck::core

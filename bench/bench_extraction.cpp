@@ -1,0 +1,88 @@
+// Star extraction cost per frame: a realistic 1024 x 1024 16-bit frame (30 stars of mixed
+// magnitudes, a few smeared by ship rotation, full noise model, 20 hot pixels, a few cosmic
+// rays), rendered once outside the timing loop. Target: well under 20 ms on one core, so
+// OpenCV's own threads (sepFilter2D, connectedComponents) are switched off except in the
+// *Threaded variant. Run with --benchmark_repetitions=10 for the median.
+#include <benchmark/benchmark.h>
+
+#include <opencv2/core.hpp>
+
+#include <random>
+
+#include "astrodeck/core/extraction.hpp"
+#include "astrodeck/core/render.hpp"
+#include "bench_frames.hpp"
+
+namespace astrodeck {
+namespace {
+
+cv::Mat RealisticFrame(const ImagingConfig& imaging) {
+  std::mt19937_64 rng(1);
+  return RenderFrame(bench::ThirtyStarFrame(imaging, false, 5), imaging, rng).image;
+}
+
+// OpenCV's thread count for one benchmark (0 = no threads), restored afterwards.
+class OpenCvThreads {
+ public:
+  explicit OpenCvThreads(int n) : saved_(cv::getNumThreads()) { cv::setNumThreads(n); }
+  ~OpenCvThreads() { cv::setNumThreads(saved_); }
+  OpenCvThreads(const OpenCvThreads&) = delete;
+  OpenCvThreads& operator=(const OpenCvThreads&) = delete;
+
+ private:
+  int saved_;
+};
+
+ExtractionConfig BenchConfig(const ImagingConfig& imaging) {
+  ExtractionConfig config;
+  config.gain_e_per_adu = imaging.gain_e_per_adu;
+  config.saturation_adu = imaging.bias_adu + 0.99 * imaging.full_well_e / imaging.gain_e_per_adu;
+  return config;
+}
+
+void RunExtraction(benchmark::State& state, bool gaussian_fit, bool with_map, int threads = 0) {
+  const OpenCvThreads scoped(threads);
+  const ImagingConfig imaging;
+  const cv::Mat image = RealisticFrame(imaging);
+  ExtractionConfig config = BenchConfig(imaging);
+  config.gaussian_fit = gaussian_fit;
+  const std::vector<cv::Point> hot =
+      with_map ? HotPixelPositions(imaging, image.cols, image.rows) : std::vector<cv::Point>{};
+  StarExtractor extractor(config);
+  std::size_t stars = 0;
+  for (auto _ : state) {
+    ExtractionResult result = extractor.Extract(image, hot);
+    stars = result.stars.size();
+    benchmark::DoNotOptimize(result.stars.data());
+  }
+  state.counters["stars"] = static_cast<double>(stars);
+}
+
+void BM_Extract1024(benchmark::State& state) { RunExtraction(state, false, false); }
+BENCHMARK(BM_Extract1024)->Unit(benchmark::kMillisecond);
+
+void BM_Extract1024WithHotPixelMap(benchmark::State& state) { RunExtraction(state, false, true); }
+BENCHMARK(BM_Extract1024WithHotPixelMap)->Unit(benchmark::kMillisecond);
+
+void BM_Extract1024GaussianFit(benchmark::State& state) { RunExtraction(state, true, true); }
+BENCHMARK(BM_Extract1024GaussianFit)->Unit(benchmark::kMillisecond);
+
+// OpenCV free to use its default threads (this machine: 2 cores).
+void BM_Extract1024Threaded(benchmark::State& state) { RunExtraction(state, false, false, -1); }
+BENCHMARK(BM_Extract1024Threaded)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// A fresh extractor each frame: includes allocating the work images.
+void BM_ExtractStarsOneShot1024(benchmark::State& state) {
+  const OpenCvThreads scoped(0);
+  const ImagingConfig imaging;
+  const cv::Mat image = RealisticFrame(imaging);
+  const ExtractionConfig config = BenchConfig(imaging);
+  for (auto _ : state) {
+    ExtractionResult result = ExtractStars(image, config);
+    benchmark::DoNotOptimize(result.stars.data());
+  }
+}
+BENCHMARK(BM_ExtractStarsOneShot1024)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace astrodeck
