@@ -16,3 +16,7 @@ target_link_libraries(astrodeck_bench_attitude PRIVATE astrodeck::core benchmark
 
 add_executable(astrodeck_bench_extraction bench_extraction.cpp)
 target_link_libraries(astrodeck_bench_extraction PRIVATE astrodeck::core benchmark::benchmark_main astrodeck::warnings)
+
+add_executable(astrodeck_bench_identification bench_identification.cpp)
+target_link_libraries(astrodeck_bench_identification PRIVATE astrodeck::core astrodeck::io astrodeck::warnings)
+target_compile_definitions(astrodeck_bench_identification PRIVATE ASTRODECK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

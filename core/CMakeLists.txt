@@ -14,6 +14,7 @@ add_library(astrodeck_core
   src/ship_motion.cpp
   src/simulator.cpp
   src/attitude.cpp
+  src/identification.cpp
 )
 add_library(astrodeck::core ALIAS astrodeck_core)
 target_include_directories(astrodeck_core PUBLIC

@@ -9,3 +9,10 @@ astrodeck_add_gtest(astrodeck_core_tests
           test_attitude.cpp
   LIBS astrodeck::core
   LABELS core)
+
+# Identification against the real catalog: needs astrodeck::io to load data/, so it is kept
+# out of the core-only astrodeck_core_tests.
+astrodeck_add_gtest(astrodeck_identification_tests
+  SOURCES test_identification.cpp
+  LIBS astrodeck::core astrodeck::io
+  LABELS core)
