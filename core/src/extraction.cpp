@@ -423,6 +423,153 @@ bool WeightedCentroid(const cv::Mat& residual, const cv::Mat& labels, int label,
   return false;
 }
 
+// Levenberg-Marquardt fit of a motion-blurred star: a uniform line segment of half-length h
+// through (col, row) at angle phi (from +column toward +row), blurred by the PSF, plus an
+// offset b. With s = sqrt(psf^2 + 1/12) (pixel integration folded into the PSF), a the
+// coordinate along the segment and t across it, the model at a pixel centre is
+//     m = b + F / (2h) * N(t; s) * [Phi((a + h) / s) - Phi((a - h) / s)],
+// N the normal density and Phi its integral. Parameters (col, row, h, phi, F, b); the
+// Jacobian is analytic. The weighted centroid of a flat-topped streak has almost no
+// restoring force along it (noise moves it freely); the fit uses the two ends, where the
+// position information is. On success returns the centre, the fitted length and the 1-sigma
+// along-streak error from the fit's covariance (pixel noise `noise`, shot noise with `gain`).
+struct StreakFitResult {
+  double col = 0.0, row = 0.0;
+  double length_px = 0.0;
+  double sigma_along_px = 0.0;
+  double sigma_across_px = 0.0;
+};
+
+bool StreakFit(const cv::Mat& residual, const cv::Mat& labels, int label, double psf_sigma, double noise,
+               double gain, int max_iterations, double col0, double row0, double sigma_major, double angle,
+               double flux, StreakFitResult* out) {
+  const double s = std::sqrt(psf_sigma * psf_sigma + 1.0 / 12.0);
+  const double s2 = s * s;
+  using Vec6 = Eigen::Matrix<double, 6, 1>;
+  using Mat6 = Eigen::Matrix<double, 6, 6>;
+  // A uniform segment of half-length h has variance h^2 / 3 along it, plus the PSF's.
+  const double h0 = std::sqrt(3.0 * std::max(sigma_major * sigma_major - s2, 0.25));
+  Vec6 p;
+  p << col0, row0, h0, angle, std::max(flux, 1.0), 0.0;
+  const double reach = h0 * 1.5 + 4.0 * s + 2.0;
+  const Box b = ClipBox(static_cast<int>(std::floor(col0 - reach)), static_cast<int>(std::floor(row0 - reach)),
+                        static_cast<int>(std::ceil(col0 + reach)), static_cast<int>(std::ceil(row0 + reach)),
+                        residual.cols, residual.rows);
+  struct Sample {
+    double c, r, value, weight;
+  };
+  std::vector<Sample> samples;
+  const double ca0 = std::cos(angle), sa0 = std::sin(angle);
+  for (int r = b.y0; r <= b.y1; ++r) {
+    const float* res = residual.ptr<float>(r);
+    const int* lab = labels.ptr<int>(r);
+    for (int c = b.x0; c <= b.x1; ++c) {
+      if (!Usable(lab, c, label)) continue;
+      const double dx = c - col0, dy = r - row0;
+      const double along = dx * ca0 + dy * sa0, across = -dx * sa0 + dy * ca0;
+      if (std::abs(along) > h0 * 1.5 + 4.0 * s || std::abs(across) > 4.0 * s + 1.0) continue;
+      const double v = res[c];
+      const double var = noise * noise + (gain > 0.0 ? std::max(v, 0.0) / gain : 0.0);
+      samples.push_back({static_cast<double>(c), static_cast<double>(r), v, 1.0 / var});
+    }
+  }
+  if (samples.size() < 20) return false;
+
+  const double inv_sqrt2_s = kSqrtHalf / s;
+  const double norm = kInvSqrtTwoPi / s;
+  // Model and Jacobian at one sample.
+  auto evaluate = [&](const Vec6& q, const Sample& x, Vec6* jacobian) {
+    const double cphi = std::cos(q[3]), sphi = std::sin(q[3]);
+    const double dx = x.c - q[0], dy = x.r - q[1];
+    const double a = dx * cphi + dy * sphi;
+    const double t = -dx * sphi + dy * cphi;
+    const double h = q[2];
+    const double g = norm * std::exp(-0.5 * t * t / s2);
+    const double e = 0.5 * (std::erf((a + h) * inv_sqrt2_s) - std::erf((a - h) * inv_sqrt2_s));
+    const double n_plus = norm * std::exp(-0.5 * (a + h) * (a + h) / s2);
+    const double n_minus = norm * std::exp(-0.5 * (a - h) * (a - h) / s2);
+    const double k = q[4] / (2.0 * h);
+    const double model = q[5] + k * g * e;
+    if (jacobian != nullptr) {
+      const double de_da = n_plus - n_minus;
+      const double de_dh = n_plus + n_minus;
+      const double dg_dt = -t / s2 * g;
+      // da/dcol = -cos, da/drow = -sin, dt/dcol = sin, dt/drow = -cos, da/dphi = t, dt/dphi = -a
+      (*jacobian)[0] = k * (dg_dt * sphi * e + g * de_da * -cphi);
+      (*jacobian)[1] = k * (dg_dt * -cphi * e + g * de_da * -sphi);
+      (*jacobian)[2] = q[4] * g * (de_dh / (2.0 * h) - e / (2.0 * h * h));
+      (*jacobian)[3] = k * (dg_dt * -a * e + g * de_da * t);
+      (*jacobian)[4] = g * e / (2.0 * h);
+      (*jacobian)[5] = 1.0;
+    }
+    return model;
+  };
+  auto chi2_at = [&](const Vec6& q) {
+    double chi2 = 0.0;
+    for (const Sample& x : samples) {
+      const double d = x.value - evaluate(q, x, nullptr);
+      chi2 += x.weight * d * d;
+    }
+    return chi2;
+  };
+  double chi2 = chi2_at(p);
+  double lambda = 1e-3;
+  bool converged = false;
+  Mat6 normal = Mat6::Zero();
+  for (int iteration = 0; iteration < max_iterations && !converged; ++iteration) {
+    normal.setZero();
+    Vec6 gradient = Vec6::Zero();
+    for (const Sample& x : samples) {
+      Vec6 j;
+      const double d = x.value - evaluate(p, x, &j);
+      normal.noalias() += x.weight * j * j.transpose();
+      gradient.noalias() += x.weight * d * j;
+    }
+    bool improved = false;
+    for (int attempt = 0; attempt < 8 && !improved; ++attempt) {
+      Mat6 damped = normal;
+      damped.diagonal() *= 1.0 + lambda;
+      const Vec6 step = damped.ldlt().solve(gradient);
+      const Vec6 candidate = p + step;
+      if (!step.allFinite() || !(candidate[2] > 0.25) || !(candidate[4] > 0.0)) {
+        lambda *= 10.0;
+        continue;
+      }
+      const double candidate_chi2 = chi2_at(candidate);
+      if (candidate_chi2 <= chi2) {
+        improved = true;
+        converged = std::abs(step[0]) < 1e-4 && std::abs(step[1]) < 1e-4;
+        p = candidate;
+        chi2 = candidate_chi2;
+        lambda = std::max(lambda * 0.1, 1e-7);
+      } else {
+        lambda *= 10.0;
+      }
+    }
+    if (!improved) converged = true;
+  }
+  const bool plausible = std::hypot(p[0] - col0, p[1] - row0) < 2.0 + 0.5 * h0 && p[2] < 3.0 * h0 + 3.0;
+  if (!converged || !plausible) return false;
+  // Covariance of the centre from the Gauss-Newton normal matrix at the solution.
+  normal.setZero();
+  for (const Sample& x : samples) {
+    Vec6 j;
+    evaluate(p, x, &j);
+    normal.noalias() += x.weight * j * j.transpose();
+  }
+  const Mat6 covariance = normal.inverse();
+  if (!covariance.allFinite()) return false;
+  const double cphi = std::cos(p[3]), sphi = std::sin(p[3]);
+  const Eigen::Vector2d u(cphi, sphi), v(-sphi, cphi);
+  const Eigen::Matrix2d c2 = covariance.topLeftCorner<2, 2>();
+  out->col = p[0];
+  out->row = p[1];
+  out->length_px = 2.0 * p[2];
+  out->sigma_along_px = std::sqrt(std::max(u.dot(c2 * u), 0.0));
+  out->sigma_across_px = std::sqrt(std::max(v.dot(c2 * v), 0.0));
+  return true;
+}
+
 // Fraction of a unit Gaussian (centre mu, sigma s) in pixel [p - 0.5, p + 0.5] and its
 // derivatives with respect to mu and s.
 struct AxisProfile {
@@ -850,6 +997,17 @@ void ExtractTyped(const cv::Mat& image, const std::vector<cv::Point>& hot_pixels
         col = wc;
         row = wr;
         star.method = CentroidMethod::kWeighted;
+        StreakFitResult streak;
+        if (config.streak_fit && star.elongated &&
+            StreakFit(residual, labels, label, config.psf_sigma_px, noise_at(fp.peak_col, fp.peak_row),
+                      config.gain_e_per_adu, config.streak_fit_max_iterations, wc, wr, star.sigma_major_px,
+                      star.angle_rad, star.flux_adu, &streak)) {
+          col = streak.col;
+          row = streak.row;
+          star.method = CentroidMethod::kStreakFit;
+          star.streak_length_px = streak.length_px;
+          star.centroid_sigma_px = streak.sigma_along_px;
+        }
         if (config.gaussian_fit && !star.elongated &&
             GaussianFit(residual, labels, label, config.psf_sigma_px, noise_at(fp.peak_col, fp.peak_row),
                         config.gain_e_per_adu, config.gaussian_fit_max_iterations, &wc, &wr)) {
@@ -900,6 +1058,7 @@ ConfigIssues ExtractionConfig::Validate() const {
   CheckClosed(issues, "centroid_weight_scale", centroid_weight_scale, 0.5, 5.0);
   CheckClosed(issues, "elongation_limit", elongation_limit, 1.0, 100.0);
   CheckClosed(issues, "gaussian_fit_max_iterations", gaussian_fit_max_iterations, 1.0, 100.0);
+  CheckClosed(issues, "streak_fit_max_iterations", streak_fit_max_iterations, 1.0, 100.0);
   CheckClosed(issues, "saturation_adu", saturation_adu, 0.0, 65535.0, " ADU");
   CheckPositive(issues, "max_saturated_fraction", max_saturated_fraction, 1.0);
   CheckClosed(issues, "gain_e_per_adu", gain_e_per_adu, 0.0, 1.0e4, " e/ADU");

@@ -102,12 +102,18 @@ SimulatedFrame SensorSimulator::Frame(int index) const {
   frame.R_dp_from_deck = DpFromDeck(frame.ship_attitude);
   frame.R_dp_from_sensor = frame.R_dp_from_deck * R_deck_from_sensor_;
 
-  const double half_exposure = 0.5 * scenario_.exposure_s;
   const Mat3 R_sensor_from_dp_mid = frame.R_dp_from_sensor.transpose();
-  const Mat3 R_sensor_from_dp_start =
-      (motion_.DpFromDeckAt(frame.t_s - half_exposure) * R_deck_from_sensor_).transpose();
-  const Mat3 R_sensor_from_dp_end =
-      (motion_.DpFromDeckAt(frame.t_s + half_exposure) * R_deck_from_sensor_).transpose();
+  // The exposure in kBlurSegments equal parts: the star's path is rendered through the
+  // attitudes at their boundaries, so an accelerating roll bends and spaces the trail as it
+  // really does (one chord from start to end would move its centroid off the time-averaged
+  // position by a T^2 / 8, ~2" at sea).
+  constexpr int kBlurSegments = 4;
+  Mat3 R_sensor_from_dp_at[kBlurSegments + 1];
+  double dt_at[kBlurSegments + 1];
+  for (int j = 0; j <= kBlurSegments; ++j) {
+    dt_at[j] = scenario_.exposure_s * (static_cast<double>(j) / kBlurSegments - 0.5);
+    R_sensor_from_dp_at[j] = (motion_.DpFromDeckAt(frame.t_s + dt_at[j]) * R_deck_from_sensor_).transpose();
+  }
 
   RenderInput& render = frame.render;
   const CameraConfig& camera = sensor_.sensor.camera;
@@ -132,24 +138,34 @@ SimulatedFrame SensorSimulator::Frame(int index) const {
     const Vec3 v_dp = Jitter(place.v_dp, seeing_rad, rng);
     if ((R_sensor_from_dp_mid * v_dp).x() < 0.9) continue;  // > 25 deg off the boresight
     const Projection mid = camera_.SensorToPixel(R_sensor_from_dp_mid * v_dp);
-    const Projection start =
-        camera_.SensorToPixel(R_sensor_from_dp_start * DiurnalShift(v_dp, latitude_rad, -half_exposure));
-    const Projection end =
-        camera_.SensorToPixel(R_sensor_from_dp_end * DiurnalShift(v_dp, latitude_rad, half_exposure));
-    if (mid.status == ProjectionStatus::kBehindCamera || start.status == ProjectionStatus::kBehindCamera ||
-        end.status == ProjectionStatus::kBehindCamera) {
-      continue;
+    Projection path[kBlurSegments + 1];
+    bool behind = mid.status == ProjectionStatus::kBehindCamera;
+    bool near = false;
+    for (int j = 0; j <= kBlurSegments; ++j) {
+      path[j] = camera_.SensorToPixel(R_sensor_from_dp_at[j] * DiurnalShift(v_dp, latitude_rad, dt_at[j]));
+      behind = behind || path[j].status == ProjectionStatus::kBehindCamera;
     }
+    if (behind) continue;
     // Render anything whose light can reach the image (PSF tails near the edges).
     const double margin = 8.0;
     auto near_image = [&](const PixelCoord& p) {
       return p.col_px > -margin && p.col_px < camera.width_px + margin && p.row_px > -margin &&
              p.row_px < camera.height_px + margin;
     };
-    if (!near_image(start.pixel) && !near_image(end.pixel) && !near_image(mid.pixel)) continue;
+    for (const Projection& p : path) near = near || near_image(p.pixel);
+    if (!near && !near_image(mid.pixel)) continue;
     const double electrons = StarElectrons(scenario_.imaging, star.v_mag, Airmass(place.true_elevation_rad),
                                            scenario_.exposure_s);
-    render.stars.push_back({start.pixel, end.pixel, electrons * render.transparency});
+    const double rendered = electrons * render.transparency;
+    const PixelCoord& first = path[0].pixel;
+    const PixelCoord& last = path[kBlurSegments].pixel;
+    if (std::hypot(last.col_px - first.col_px, last.row_px - first.row_px) < 0.5) {
+      render.stars.push_back({first, last, rendered});  // short trail: one segment is exact enough
+    } else {
+      for (int j = 0; j < kBlurSegments; ++j) {
+        render.stars.push_back({path[j].pixel, path[j + 1].pixel, rendered / kBlurSegments});
+      }
+    }
     if (mid.status == ProjectionStatus::kOk) {
       frame.stars.push_back({star.hip, star.v_mag, mid.pixel, electrons, place.true_elevation_rad,
                              place.refraction_rad});

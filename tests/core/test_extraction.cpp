@@ -671,6 +671,53 @@ TEST(ExtractionSaturation, EightBitTopCodeIsTheDefaultLevel) {
 
 // ---- streaks -----------------------------------------------------------------------------------
 
+// Faint 20 px trails (SNR ~30-60, as at sea with a 2.9 deg/s roll in 50 ms): the weighted
+// centroid has almost no restoring force along a flat-topped trail, the segment fit uses its
+// ends. The fit must be clearly better along the trail, and its own sigma must be honest to
+// a factor of two.
+TEST(ExtractionStreaks, SegmentFitBeatsTheWeightedCentroidOnFaintTrails) {
+  const ImagingConfig imaging;
+  std::vector<StarTrack> tracks;
+  for (int i = 0; i < 48; ++i) {
+    const double c0 = 60.3 + 110.0 * (i % 8) + 0.37 * i, r0 = 60.8 + 150.0 * (i / 8) + 0.21 * i;
+    const double a = (20.0 + 7.0 * i) * kDegToRad;
+    tracks.push_back({{c0, r0}, {c0 + 20.0 * std::cos(a), r0 + 20.0 * std::sin(a)}, 2.5e4});
+  }
+  double sum2[2] = {0.0, 0.0};
+  double normalized2 = 0.0;
+  int n[2] = {0, 0};
+  for (int seed = 0; seed < 3; ++seed) {
+    std::mt19937_64 rng(300 + seed);
+    const RenderedFrame frame = RenderFrame(Input(1024, 1024, tracks), imaging, rng);
+    for (const bool fit : {false, true}) {
+      ExtractionConfig config = ConfigFor(imaging);
+      config.streak_fit = fit;
+      const ExtractionResult result = ExtractStars(frame.image, config, HotPixelPositions(imaging, 1024, 1024));
+      ASSERT_TRUE(result.Ok());
+      const Matching m = Match(result.stars, TruthPositions(tracks), 3.0);
+      for (std::size_t t = 0; t < tracks.size(); ++t) {
+        if (m.detection_of_truth[t] < 0) continue;
+        const DetectedStar& s = result.stars[static_cast<std::size_t>(m.detection_of_truth[t])];
+        if (fit && s.method != CentroidMethod::kStreakFit) continue;
+        const double d2 = std::pow(Distance(s.centroid, Midpoint(tracks[t])), 2);
+        sum2[fit] += d2;
+        ++n[fit];
+        if (fit) normalized2 += d2 / (s.centroid_sigma_px * s.centroid_sigma_px);
+      }
+    }
+  }
+  ASSERT_GT(n[0], 100);
+  ASSERT_GT(n[1], n[0] * 8 / 10);  // the fit converges on most trails
+  const double rms_weighted = std::sqrt(sum2[0] / n[0]);
+  const double rms_fit = std::sqrt(sum2[1] / n[1]);
+  const double normalized_rms = std::sqrt(normalized2 / n[1]);
+  EXPECT_LT(rms_fit, 0.75 * rms_weighted);
+  EXPECT_GT(normalized_rms, 0.5);
+  EXPECT_LT(normalized_rms, 2.0);
+  std::printf("[measured] 20 px trails: weighted centroid %.3f px RMS (%d), segment fit %.3f px RMS (%d), fit error / fit sigma %.2f\n",
+              rms_weighted, n[0], rms_fit, n[1], normalized_rms);
+}
+
 TEST(ExtractionStreaks, FifteenPixelTrackCentroidIsItsMidpoint) {
   const ImagingConfig imaging;
   const double angle = 30.0 * kDegToRad;
@@ -694,7 +741,11 @@ TEST(ExtractionStreaks, FifteenPixelTrackCentroidIsItsMidpoint) {
       const DetectedStar& s = result.stars[static_cast<std::size_t>(m.detection_of_truth[t])];
       EXPECT_LT(Distance(s.centroid, Midpoint(tracks[t])), 0.1) << t;
       EXPECT_TRUE(s.elongated);
-      EXPECT_EQ(s.method, CentroidMethod::kWeighted);  // elliptical weights, never the fit
+      // The blurred-segment fit (the Gaussian fit is for compact sources only).
+      EXPECT_EQ(s.method, CentroidMethod::kStreakFit);
+      EXPECT_NEAR(s.streak_length_px, 15.0, 1.0);
+      EXPECT_GT(s.centroid_sigma_px, 0.0);
+      EXPECT_LT(s.centroid_sigma_px, 0.1);
       // A uniform 15 px track has sigma^2 = 15^2 / 12 + PSF along it.
       EXPECT_NEAR(s.sigma_major_px, std::sqrt(15.0 * 15.0 / 12.0 + 0.72), 0.4);
       EXPECT_GT(s.Elongation(), 4.0);

@@ -104,10 +104,34 @@ TEST(Simulator, MotionBlurTrackIsCentredOnTheMidExposurePosition) {
   const SensorSimulator simulator(scenario, 0, catalog);
   const SimulatedFrame frame = simulator.Frame(7);
   ASSERT_FALSE(frame.stars.empty());
+  // A blurred star is a chain of equal-time segments (end of one = start of the next). The
+  // chain's centroid (the time-averaged position) must sit at the truth pixel, which is the
+  // position at mid-exposure: they differ only by the acceleration term a T^2 / 24.
+  const auto& tracks = frame.render.stars;
   double longest = 0.0;
-  for (const StarTrack& track : frame.render.stars) {
-    longest = std::max(longest, std::hypot(track.end.col_px - track.start.col_px, track.end.row_px - track.start.row_px));
+  int chains = 0;
+  for (std::size_t i = 0; i < tracks.size();) {
+    std::size_t j = i + 1;
+    while (j < tracks.size() && tracks[j].start.col_px == tracks[j - 1].end.col_px &&
+           tracks[j].start.row_px == tracks[j - 1].end.row_px) {
+      ++j;
+    }
+    double col = 0.0, row = 0.0;
+    for (std::size_t k = i; k < j; ++k) {
+      col += 0.5 * (tracks[k].start.col_px + tracks[k].end.col_px) / static_cast<double>(j - i);
+      row += 0.5 * (tracks[k].start.row_px + tracks[k].end.row_px) / static_cast<double>(j - i);
+    }
+    longest = std::max(longest, std::hypot(tracks[j - 1].end.col_px - tracks[i].start.col_px,
+                                           tracks[j - 1].end.row_px - tracks[i].start.row_px));
+    double nearest = 1e9;
+    for (const TruthStar& star : frame.stars) nearest = std::min(nearest, std::hypot(star.pixel.col_px - col, star.pixel.row_px - row));
+    if (col > 0 && row > 0 && col < 1023 && row < 1023) {
+      EXPECT_LT(nearest, 0.03) << "chain at " << col << ", " << row;
+      ++chains;
+    }
+    i = j;
   }
+  EXPECT_GT(chains, 5);
   EXPECT_GT(longest, 3.0);  // the ship's rotation smears stars in 50 ms
 }
 

@@ -108,6 +108,10 @@ struct ExtractionConfig {
   // sigmas, background offset) of a pixel-integrated Gaussian, Levenberg-Marquardt.
   bool gaussian_fit = false;
   int gaussian_fit_max_iterations = 10;
+  // Streaks: fit a PSF-blurred line segment (centre, length, angle, flux, offset) instead of
+  // the weighted centroid, which has almost no restoring force along a flat-topped streak.
+  bool streak_fit = true;
+  int streak_fit_max_iterations = 20;
 
   // --- detector ---------------------------------------------------------------------------
   // Pixels at or above this raw value are saturated; 0 = the type's top code (255 or 65535).
@@ -141,6 +145,7 @@ const char* BadImageReasonName(BadImageReason reason);
 enum class CentroidMethod {
   kWeighted,     // iterated Gaussian-weighted centroid (round or, for streaks, elliptical)
   kGaussianFit,  // 2-D Gaussian fit (config.gaussian_fit, compact unsaturated sources)
+  kStreakFit,    // blurred line-segment fit (config.streak_fit, unsaturated streaks)
   kMoments,      // plain intensity-weighted centroid over the window (saturated sources, or
                  // when the weighted centroid does not converge)
 };
@@ -162,6 +167,10 @@ struct DetectedStar {
   bool elongated = false;      // axis ratio above elongation_limit (treated as a streak)
   bool at_edge = false;        // the window was clipped by the image border
   CentroidMethod method = CentroidMethod::kWeighted;
+  // kStreakFit only: the fitted trail length and the fit's 1-sigma centroid error along the
+  // trail (the larger axis), pixels; 0 otherwise.
+  double streak_length_px = 0.0;
+  double centroid_sigma_px = 0.0;
   // Second moments of the footprint (background-subtracted values of the component's pixels):
   // sigmas along the major and minor axes and the major axis' angle from +column toward
   // +row, in (-pi/2, pi/2]. Thresholding truncates faint sources: smaller than the true spot.
