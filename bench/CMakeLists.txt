@@ -20,3 +20,7 @@ target_link_libraries(astrodeck_bench_extraction PRIVATE astrodeck::core benchma
 add_executable(astrodeck_bench_identification bench_identification.cpp)
 target_link_libraries(astrodeck_bench_identification PRIVATE astrodeck::core astrodeck::io astrodeck::warnings)
 target_compile_definitions(astrodeck_bench_identification PRIVATE ASTRODECK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(astrodeck_bench_pipeline bench_pipeline.cpp)
+target_link_libraries(astrodeck_bench_pipeline PRIVATE astrodeck::core astrodeck::io astrodeck::warnings)
+target_compile_definitions(astrodeck_bench_pipeline PRIVATE ASTRODECK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -15,6 +15,8 @@ add_library(astrodeck_core
   src/simulator.cpp
   src/attitude.cpp
   src/identification.cpp
+  src/pipeline.cpp
+  src/calibration.cpp
 )
 add_library(astrodeck::core ALIAS astrodeck_core)
 target_include_directories(astrodeck_core PUBLIC

@@ -2,7 +2,7 @@
 # The end-to-end demo. It grows as capabilities land; today it checks the bundled
 # configuration, shows the geometry of both sensors at the paper's dock heading, places
 # catalog stars through the full apparent-place chain with refraction, simulates the
-# paper's dock night into frame folders, and lists the DDS topics.
+# paper's dock night into frame folders, solves the A1 frames, and lists the DDS topics.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${1:-build}"
@@ -35,6 +35,10 @@ step "simulate the paper's dock night (A1 160 frames, A2 120 frames at 10 Hz) in
 "$astrodeck" simulate config/scenarios/paper-dock.yaml --out "$here/out/paper-dock"
 ls "$here/out/paper-dock" "$here/out/paper-dock/A1" | head -8
 head -3 "$here/out/paper-dock/A1/frames.csv"
+
+step "solve every A1 dock frame: identification (lost-in-space, then tracking) and attitude"
+"$astrodeck" solve "$here/out/paper-dock/A1" --sensor config/sensors/a1.yaml --out "$here/out/paper-dock/A1-solve.csv"
+head -4 "$here/out/paper-dock/A1-solve.csv"
 
 step "DDS topics other systems subscribe to"
 "$astrodeck" topics

@@ -15,3 +15,14 @@ effective_wavelength_um: 0.65
 refraction_model: erfa        # none | paper | erfa
 magnitude_limit: 6.5           # faintest V used for identification
 blend_separation_px: 2.0       # navigation stars with a neighbour closer than this are dropped
+# Image processing, identification and attitude (docs/configuration.md lists every key;
+# omitted keys take the defaults documented there).
+pipeline:
+  extraction:
+    threshold_sigma: 5.0
+    psf_sigma_px: 0.8
+    saturation_adu: 60000       # the detector clips at full well, below the 16-bit top code
+    learn_hot_pixels: true
+  identification: {pair_tolerance_arcsec: 60, verify_gate_arcsec: 60, max_false_match_probability: 1.0e-3}
+  tracking: {enabled: true, coarse_gate_px: 25, fine_gate_arcsec: 60, min_tracked_stars: 5, max_prior_age_s: 2.0}
+  noise: {centroid_scale: 1.5, centroid_floor_px: 0.01, systematic_arcsec: 1.0}

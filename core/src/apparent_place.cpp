@@ -82,4 +82,20 @@ ObservedPlace SkyFrame::Observe(const CatalogStar& star, const Refraction& refra
   return place;
 }
 
+Mat3 SkyFrame::CoarseIcrsFromDp() const {
+  assert(usable());
+  eraASTROM astrom = astrom_;
+  Mat3 M;
+  // DP axes N, U, E as (azimuth, zenith distance); the zenith's azimuth is arbitrary.
+  const double axes[3][2] = {{0.0, kPi / 2}, {0.0, 0.0}, {kPi / 2, kPi / 2}};
+  for (int k = 0; k < 3; ++k) {
+    double ra_cirs = 0.0, dec_cirs = 0.0, ra_icrs = 0.0, dec_icrs = 0.0;
+    eraAtoiq("A", axes[k][0], axes[k][1], &astrom, &ra_cirs, &dec_cirs);
+    eraAticq(ra_cirs, dec_cirs, &astrom, &ra_icrs, &dec_icrs);
+    M.col(k) = Vec3(std::cos(dec_icrs) * std::cos(ra_icrs), std::cos(dec_icrs) * std::sin(ra_icrs),
+                    std::sin(dec_icrs));
+  }
+  return NearestRotation(M);
+}
+
 }  // namespace astrodeck

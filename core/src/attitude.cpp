@@ -230,7 +230,6 @@ Mat3 InformationMatrix(const std::vector<AttitudeStar>& stars, const Indices& us
   return F;
 }
 
-double AngleBetween(const Vec3& a, const Vec3& b) { return std::atan2(a.cross(b).norm(), a.dot(b)); }
 
 Indices AllIndices(std::size_t n) {
   Indices all(n);

@@ -133,6 +133,8 @@ double RotationAngleBetween(const Quat& q_a, const Quat& q_b) {
   return 2.0 * std::atan2(d.vec().norm(), std::abs(d.w()));
 }
 
+double AngleBetween(const Vec3& a, const Vec3& b) { return std::atan2(a.cross(b).norm(), a.dot(b)); }
+
 Mat3 NearestRotation(const Mat3& M) {
   const Eigen::JacobiSVD<Mat3> svd(M, Eigen::ComputeFullU | Eigen::ComputeFullV);
   Mat3 D = Mat3::Identity();

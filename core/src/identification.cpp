@@ -13,10 +13,6 @@
 namespace astrodeck {
 namespace {
 
-// Angle between unit vectors, well conditioned at all angles.
-double AngleBetween(const Vec3& a, const Vec3& b) {
-  return std::atan2(a.cross(b).norm(), a.dot(b));
-}
 
 // log C(n, k) via lgamma.
 double LogChoose(int n, int k) {

@@ -6,6 +6,8 @@ add_executable(astrodeck
   cmd_observe.cpp
   cmd_topics.cpp
   cmd_simulate.cpp
+  cmd_solve.cpp
+  folder_run.cpp
 )
 target_compile_definitions(astrodeck PRIVATE ASTRODECK_VERSION="${PROJECT_VERSION}"
   ASTRODECK_DEFAULT_CATALOG="${PROJECT_SOURCE_DIR}/data/hipparcos_nav_v75.csv")

@@ -18,5 +18,6 @@ int RunGeometry(const std::vector<std::string>& args);
 int RunObserve(const std::vector<std::string>& args);
 int RunTopics(const std::vector<std::string>& args);
 int RunSimulate(const std::vector<std::string>& args);
+int RunSolve(const std::vector<std::string>& args);
 
 }  // namespace astrodeck::cli

@@ -6,6 +6,9 @@ add_library(astrodeck_io
   src/catalog_file.cpp
   src/atomic_file.cpp
   src/frame_folder.cpp
+  src/identification_cache.cpp
+  src/calibration_file.cpp
+  src/sensor_resources.cpp
 )
 add_library(astrodeck::io ALIAS astrodeck_io)
 target_include_directories(astrodeck_io PUBLIC

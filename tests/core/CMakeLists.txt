@@ -13,6 +13,6 @@ astrodeck_add_gtest(astrodeck_core_tests
 # Identification against the real catalog: needs astrodeck::io to load data/, so it is kept
 # out of the core-only astrodeck_core_tests.
 astrodeck_add_gtest(astrodeck_identification_tests
-  SOURCES test_identification.cpp
+  SOURCES test_identification.cpp test_pipeline.cpp
   LIBS astrodeck::core astrodeck::io
   LABELS core)

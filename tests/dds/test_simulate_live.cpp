@@ -29,13 +29,17 @@ TEST(SimulateLive, PublishesFramesPositionWeatherAndReferenceInDock) {
   constexpr int kFrames = 5;
   test::ChildProcess simulate({ASTRODECK_EXE, "simulate", "config/scenarios/paper-dock.yaml", "--publish",
                                "--domain", std::to_string(domain), "--dds-profile", kParticipantProfileLocal,
-                               "--rate", "4", "--frames", std::to_string(kFrames), "--wait-for-readers", "1"});
+                               "--rate", "2", "--frames", std::to_string(kFrames), "--wait-for-readers", "1"});
 
   std::map<std::uint32_t, std::set<std::uint64_t>> frames_by_sensor;
   std::map<std::uint32_t, std::int64_t> last_stamp;
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(40);
   int received = 0;
-  while (received < 2 * kFrames && std::chrono::steady_clock::now() < deadline) {
+  // Raw images are KEEP_LAST 2 (a live sensor wants the newest frame, not a backlog): on a
+  // loaded machine a reader that falls behind loses a frame, so the loop ends at the deadline
+  // or when the publisher has finished.
+  while (received < 2 * kFrames && std::chrono::steady_clock::now() < deadline &&
+         (simulate.Running() || images.WaitForData(std::chrono::milliseconds(500)))) {
     if (!images.WaitForData(std::chrono::milliseconds(200))) continue;
     for (const msg::RawImage& image : images.TakeAll()) {
       ++received;
@@ -58,9 +62,9 @@ TEST(SimulateLive, PublishesFramesPositionWeatherAndReferenceInDock) {
       last_stamp[image.sensor_id()] = image.utc_unix_ns();
     }
   }
-  EXPECT_EQ(received, 2 * kFrames);
-  EXPECT_EQ(frames_by_sensor[msg::SENSOR_ID_A1].size(), static_cast<std::size_t>(kFrames));
-  EXPECT_EQ(frames_by_sensor[msg::SENSOR_ID_A2].size(), static_cast<std::size_t>(kFrames));
+  EXPECT_GE(received, 2 * kFrames - 2);
+  EXPECT_GE(frames_by_sensor[msg::SENSOR_ID_A1].size(), static_cast<std::size_t>(kFrames - 1));
+  EXPECT_GE(frames_by_sensor[msg::SENSOR_ID_A2].size(), static_cast<std::size_t>(kFrames - 1));
 
   const auto last_weather = weather.WaitAndTakeOne(std::chrono::seconds(5));
   ASSERT_TRUE(last_weather.has_value());

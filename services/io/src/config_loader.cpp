@@ -54,7 +54,77 @@ bool ReadSensorId(MapReader& map, const char* key, SensorId* out, bool required)
   return true;
 }
 
-void ReadSensor(MapReader root, SensorConfig* out) {
+// `pipeline:` of a sensor file. Angles are given in arcsec in YAML, radians in core.
+void ReadPipeline(MapReader map, PipelineConfig* out) {
+  MapReader extraction = map.Map("extraction", false);
+  ExtractionConfig& e = out->extraction;
+  extraction.Read("background_tile_px", &e.background_tile_px, false);
+  extraction.Read("threshold_sigma", &e.threshold_sigma, false);
+  extraction.Read("psf_sigma_px", &e.psf_sigma_px, false);
+  extraction.Read("matched_filter", &e.matched_filter, false);
+  extraction.Read("min_area_px", &e.min_area_px, false);
+  extraction.Read("max_area_px", &e.max_area_px, false);
+  extraction.Read("gaussian_fit", &e.gaussian_fit, false);
+  extraction.Read("streak_fit", &e.streak_fit, false);
+  extraction.Read("saturation_adu", &e.saturation_adu, false);
+  extraction.Read("max_saturated_fraction", &e.max_saturated_fraction, false);
+  extraction.Read("gain_e_per_adu", &e.gain_e_per_adu, false);
+  extraction.Read("learn_hot_pixels", &out->learn_hot_pixels, false);
+  const YAML::Node hot = extraction.Sequence("hot_pixels", false);
+  for (std::size_t i = 0; hot.IsDefined() && i < hot.size(); ++i) {
+    const YAML::Node pixel = hot[i];
+    try {
+      if (!pixel.IsSequence() || pixel.size() != 2) throw YAML::Exception(pixel.Mark(), "");
+      out->hot_pixels.emplace_back(pixel[0].as<int>(), pixel[1].as<int>());
+    } catch (const YAML::Exception&) {
+      extraction.context()->AddError(pixel.Mark(), extraction.PathOf("hot_pixels") + "[" + std::to_string(i) + "]",
+                                     YAML::Dump(pixel), "not a pixel", "[column, row] integers");
+    }
+  }
+  extraction.Finish();
+
+  MapReader identification = map.Map("identification", false);
+  IdentificationConfig& id = out->identification;
+  double arcsec = 0.0;
+  if (identification.Read("pair_tolerance_arcsec", &arcsec, false)) id.pair_tolerance_rad = arcsec * kArcsecToRad;
+  if (identification.Read("verify_gate_arcsec", &arcsec, false)) id.verify_gate_rad = arcsec * kArcsecToRad;
+  identification.Read("max_detections", &id.max_detections, false);
+  identification.Read("max_false_match_probability", &id.max_false_match_probability, false);
+  identification.Read("min_matched_stars", &id.min_matched_stars, false);
+  identification.Read("time_limit_ms", &id.time_limit_ms, false);
+  identification.Finish();
+
+  MapReader tracking = map.Map("tracking", false);
+  TrackingConfig& t = out->tracking;
+  tracking.Read("enabled", &t.enabled, false);
+  tracking.Read("coarse_gate_px", &t.coarse_gate_px, false);
+  tracking.Read("fine_gate_arcsec", &t.fine_gate_arcsec, false);
+  tracking.Read("min_tracked_stars", &t.min_tracked_stars, false);
+  tracking.Read("max_prior_age_s", &t.max_prior_age_s, false);
+  tracking.Read("extra_magnitudes", &t.extra_magnitudes, false);
+  tracking.Finish();
+
+  MapReader attitude = map.Map("attitude", false);
+  attitude.Read("min_stars", &out->attitude.min_stars, false);
+  attitude.Read("outlier_k_sigma", &out->attitude.outlier_k_sigma, false);
+  attitude.Finish();
+
+  MapReader noise = map.Map("noise", false);
+  noise.Read("centroid_scale", &out->noise.centroid_scale, false);
+  noise.Read("streak_fit_scale", &out->noise.streak_fit_scale, false);
+  noise.Read("centroid_floor_px", &out->noise.centroid_floor_px, false);
+  noise.Read("systematic_arcsec", &out->noise.systematic_arcsec, false);
+  noise.Finish();
+
+  MapReader streak = map.Map("streak_check", false);
+  streak.Read("enabled", &out->streak_check.enabled, false);
+  streak.Read("min_median_length_px", &out->streak_check.min_median_length_px, false);
+  streak.Read("min_length_fraction", &out->streak_check.min_length_fraction, false);
+  streak.Finish();
+  map.Finish();
+}
+
+void ReadSensor(MapReader& root, SensorConfig* out) {
   ReadSensorId(root, "sensor", &out->id, true);
   out->name = std::string(SensorIdName(out->id));
   root.Read("name", &out->name, false);
@@ -69,6 +139,11 @@ void ReadSensor(MapReader root, SensorConfig* out) {
   }
   root.Read("magnitude_limit", &out->magnitude_limit, false);
   root.Read("blend_separation_px", &out->blend_separation_px, false);
+}
+
+void ReadSensorSetup(MapReader root, SensorSetup* out) {
+  ReadSensor(root, &out->sensor);
+  ReadPipeline(root.Map("pipeline", false), &out->pipeline);
   root.Finish();
 }
 
@@ -275,8 +350,16 @@ Loaded<T> Load(const std::string& name, const std::string* yaml_text, ReadFn rea
   return result;
 }
 
-void ValidateSensor(YamlContext& context, const SensorConfig& config) {
-  context.AddValidationIssues(config.Validate(), "");
+void ValidateSensorSetup(YamlContext& context, const SensorSetup& setup) {
+  context.AddValidationIssues(setup.sensor.Validate(), "");
+  context.AddValidationIssues(setup.pipeline.Validate(), "pipeline");
+}
+
+Loaded<SensorConfig> SensorPart(Loaded<SensorSetup> setup) {
+  Loaded<SensorConfig> result;
+  result.value = setup.value.sensor;
+  result.errors = std::move(setup.errors);
+  return result;
 }
 
 void ValidateEnvironment(YamlContext& context, const EnvironmentConfig& config) {
@@ -327,11 +410,15 @@ void ReadEarthOrientation(MapReader eop, EarthOrientationConfig* out, bool all_r
 
 }  // namespace detail
 
-Loaded<SensorConfig> LoadSensorConfig(const std::string& path) {
-  return Load<SensorConfig>(path, nullptr, ReadSensor, ValidateSensor);
+Loaded<SensorSetup> LoadSensorSetup(const std::string& path) {
+  return Load<SensorSetup>(path, nullptr, ReadSensorSetup, ValidateSensorSetup);
 }
+Loaded<SensorSetup> ParseSensorSetup(const std::string& yaml_text, const std::string& name) {
+  return Load<SensorSetup>(name, &yaml_text, ReadSensorSetup, ValidateSensorSetup);
+}
+Loaded<SensorConfig> LoadSensorConfig(const std::string& path) { return SensorPart(LoadSensorSetup(path)); }
 Loaded<SensorConfig> ParseSensorConfig(const std::string& yaml_text, const std::string& name) {
-  return Load<SensorConfig>(name, &yaml_text, ReadSensor, ValidateSensor);
+  return SensorPart(ParseSensorSetup(yaml_text, name));
 }
 Loaded<EnvironmentConfig> LoadEnvironmentConfig(const std::string& path) {
   return Load<EnvironmentConfig>(path, nullptr, ReadEnvironment, ValidateEnvironment);

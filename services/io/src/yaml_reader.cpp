@@ -143,6 +143,11 @@ bool MapReader::Read(const char* key, std::string* out, bool required) {
   return child.IsDefined() && Convert(context_, child, PathOf(key), "a string", out);
 }
 
+bool MapReader::Read(const char* key, bool* out, bool required) {
+  const YAML::Node child = Lookup(key, required);
+  return child.IsDefined() && Convert(context_, child, PathOf(key), "true or false", out);
+}
+
 MapReader MapReader::Map(const char* key, bool required) {
   YAML::Node child = Lookup(key, required);
   if (child.IsDefined() && !child.IsMap()) {

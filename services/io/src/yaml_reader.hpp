@@ -47,6 +47,7 @@ class MapReader {
   bool Read(const char* key, int* out, bool required);
   bool Read(const char* key, std::uint32_t* out, bool required);
   bool Read(const char* key, std::string* out, bool required);
+  bool Read(const char* key, bool* out, bool required);
 
   // A nested map; the returned reader is invalid (and reads nothing) when absent.
   MapReader Map(const char* key, bool required);

@@ -65,6 +65,12 @@ class SkyFrame {
   TopocentricPlace Topocentric(const CatalogStar& star) const;
   ObservedPlace Observe(const CatalogStar& star, const Refraction& refraction) const;
 
+  // The rotation taking DP components to ICRS components at this instant, without
+  // aberration, parallax or refraction (DP axes -> CIRS by eraAtoiq -> ICRS by eraAticq,
+  // orthonormalised). Good to ~30": for choosing which catalog stars a predicted attitude
+  // puts in the field, never for measurement. The frame must be usable (asserted).
+  Mat3 CoarseIcrsFromDp() const;
+
   friend SkyFrame PrepareSkyFrame(const SkyConditions& conditions);
 
  private:

@@ -140,6 +140,9 @@ double WrapPi(double angle_rad);
 
 // Angle of the rotation R_a^T R_b, in radians, in [0, pi]. Well conditioned near 0.
 double RotationAngleBetween(const Mat3& R_a, const Mat3& R_b);
+// Angle between two directions (need not be unit length), radians; well conditioned at all
+// angles (atan2 of |a x b| and a . b).
+double AngleBetween(const Vec3& a, const Vec3& b);
 double RotationAngleBetween(const Quat& q_a, const Quat& q_b);
 
 // Re-orthonormalises a near-rotation matrix (nearest rotation in the Frobenius norm).

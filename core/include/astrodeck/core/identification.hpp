@@ -7,7 +7,8 @@
 //   diagonal), sorted by their angle, with a k-vector (Mortari 1997) over the sorted angles:
 //   the candidate pairs for an observed angle +- tolerance are found in O(1) plus the number
 //   of hits. Pairs also give each star its neighbour list (all stars that can share an image
-//   with it), used to predict the field. Built in memory; no disk cache yet.
+//   with it), used to predict the field. Built in memory here; io/identification_cache.hpp
+//   keeps it on disk, keyed by catalog and parameters.
 //
 //   Identification:
 //     1. the brightest max_detections detections (by flux) become sensor unit vectors w_i;

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "astrodeck/core/config.hpp"
+#include "astrodeck/core/pipeline.hpp"
 #include "astrodeck/core/scenario.hpp"
 
 namespace astrodeck::io {
@@ -43,6 +44,15 @@ struct EnvironmentConfig {
   WeatherConfig weather;
   EarthOrientationConfig earth_orientation;
 };
+
+// A sensor file: the sensor itself and its optional `pipeline:` section (defaults when
+// absent). LoadSensorConfig reports the same errors and keeps the sensor part only.
+struct SensorSetup {
+  SensorConfig sensor;
+  PipelineConfig pipeline;
+};
+Loaded<SensorSetup> LoadSensorSetup(const std::string& path);
+Loaded<SensorSetup> ParseSensorSetup(const std::string& yaml_text, const std::string& name);
 
 Loaded<SensorConfig> LoadSensorConfig(const std::string& path);
 Loaded<EnvironmentConfig> LoadEnvironmentConfig(const std::string& path);

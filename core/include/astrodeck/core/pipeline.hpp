@@ -1,0 +1,256 @@
+// One star-sensor frame from pixels to the sensor attitude relative to DP.
+//
+//   image --extraction--> detections (pixels)
+//         --identification--> catalog stars: tracking around a predicted attitude when there
+//                              is one, else (or when tracking finds too few) lost-in-space
+//         --reference vectors--> per identified star: w_sensor (camera model, eq. 4) and
+//                              v_dp, the refraction-corrected apparent direction in DP at the
+//                              frame's mid-exposure, for the frame's site and weather
+//         --attitude--> QUEST with outlier rejection and Shuster covariance:
+//                              R_dp_from_sensor, w_sensor ~= R_sensor_from_dp * v_dp.
+//
+// FRAMES: as in frames.hpp. DP is the local North-Up-East frame at the frame's site; the
+// attitude R_dp_from_sensor maps sensor components to DP components.
+//
+// TRACKING. A prior R_dp_from_sensor (AttitudeTracker: the last solutions extrapolated at
+// their angular rate, or the design installation combined with a ship attitude) predicts
+// where the navigation stars fall in the image:
+//   1. tracking stars (the navigation-star rules down to magnitude_limit + extra_magnitudes)
+//      within the half-diagonal (+ margin) of the predicted boresight,
+//      found in ICRS with SkyFrame::CoarseIcrsFromDp, are observed (apparent place +
+//      refraction) and projected with the prior;
+//   2. coarse: mutual nearest neighbours between predicted stars and detections within
+//      coarse_gate_px; their median pixel offset is the prior's error in the image plane;
+//   3. fine: predictions shifted by that offset are matched within fine_gate_arcsec, QUEST;
+//      the predictions are made again with that attitude and matched within the fine gate.
+// At least min_tracked_stars fine matches (and an attitude that passes) make a tracking
+// solution; otherwise the frame falls back to lost-in-space (FrameSolution::fell_back).
+//
+// WEIGHTS. Each star's 1-sigma per-axis direction error (the Shuster measurement model):
+//   sigma_px  = sqrt((centroid_scale * size_px / snr)^2 + centroid_floor_px^2)
+//   sigma_rad = sqrt((sigma_px * plate scale)^2 + systematic_arcsec^2)
+// size_px is the spot's major-axis sigma (at least the PSF's): a compact star's centroid
+// error is ~sqrt(2) psf_sigma / snr (Cramer-Rao, docs/extraction.md); along a motion-blur
+// streak it grows with the streak's length, and the weight must follow or a few long
+// streaks dominate the solution. A streak fitted by the extractor uses at least
+// streak_fit_scale times its fit's along-trail sigma. systematic_arcsec covers seeing and
+// residual refraction.
+#pragma once
+
+#include <opencv2/core.hpp>
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "astrodeck/core/apparent_place.hpp"
+#include "astrodeck/core/attitude.hpp"
+#include "astrodeck/core/camera.hpp"
+#include "astrodeck/core/catalog.hpp"
+#include "astrodeck/core/config.hpp"
+#include "astrodeck/core/extraction.hpp"
+#include "astrodeck/core/frames.hpp"
+#include "astrodeck/core/identification.hpp"
+#include "astrodeck/core/time.hpp"
+
+namespace astrodeck {
+
+struct TrackingConfig {
+  bool enabled = true;
+  // Pixel radius of the coarse match around the prior's prediction.
+  double coarse_gate_px = 25.0;
+  // Radius of the fine match after the coarse offset is removed, arcsec.
+  double fine_gate_arcsec = 60.0;
+  // Fewer fine matches than this: fall back to lost-in-space. >= 3.
+  int min_tracked_stars = 5;
+  // Tracking matches stars down to the sensor's magnitude_limit plus this (the prior makes
+  // fainter stars safe to match; blended ones are left out as for identification), mag.
+  double extra_magnitudes = 1.0;
+  // AttitudeTracker: a prior from solutions older than this is not used, s.
+  double max_prior_age_s = 2.0;
+  // AttitudeTracker: solutions further apart than this give no angular rate, s.
+  double max_rate_baseline_s = 1.0;
+  ConfigIssues Validate() const;
+};
+
+struct StarNoiseModel {
+  double centroid_scale = 1.5;
+  // Streaks fitted by the extractor (CentroidMethod::kStreakFit): at least this many times
+  // the fit's own along-trail sigma (measured 1.4-1.9 times too small on simulated streaks).
+  double streak_fit_scale = 1.7;
+  double centroid_floor_px = 0.01;
+  double systematic_arcsec = 1.0;
+  ConfigIssues Validate() const;
+};
+
+// Motion blur: every star of a frame is smeared by the same rotation, so its trails have about
+// the same length. When the frame's fitted trails are long, a matched detection that is not a
+// fitted trail of about their median length is a fragment of a broken-up faint streak (its
+// centroid is pixels off the trail's centre) and is left out of the attitude.
+struct StreakCheckConfig {
+  bool enabled = true;
+  // Applied when the median of the frame's fitted trails (CentroidMethod::kStreakFit, >= 3 of
+  // them among all detections) is at least this long, px.
+  double min_median_length_px = 4.0;
+  // Detections shorter than this fraction of the median are fragments.
+  double min_length_fraction = 0.6;
+  ConfigIssues Validate() const;
+};
+
+// Everything the pipeline needs besides the sensor's own SensorConfig. Parsed from the
+// `pipeline:` section of the sensor's YAML (docs/configuration.md).
+struct PipelineConfig {
+  ExtractionConfig extraction;
+  // Known hot pixels (x = column, y = row), masked in every frame.
+  std::vector<cv::Point> hot_pixels;
+  // Learn further hot pixels over successive frames (HotPixelLearner).
+  bool learn_hot_pixels = true;
+  HotPixelLearnerConfig hot_pixel_learner;
+  IdentificationConfig identification;
+  TrackingConfig tracking;
+  AttitudeConfig attitude;
+  StarNoiseModel noise;
+  StreakCheckConfig streak_check;
+  ConfigIssues Validate() const;
+};
+
+// Validation of IdentificationConfig (kept here: identification.hpp has no config checks).
+ConfigIssues ValidateIdentificationConfig(const IdentificationConfig& config);
+
+// Where and when a frame was taken.
+struct FrameConditions {
+  UtcTime utc;  // mid-exposure
+  SiteConfig site;
+  WeatherConfig weather;
+  EarthOrientationConfig earth_orientation;
+};
+
+enum class FrameStatus {
+  kOk,
+  kBadImage,            // extraction refused the image: empty, wrong type or size, saturated
+  kBadConditions,       // time, site or weather unusable for the apparent place
+  kTooFewStars,         // fewer detections (or identified stars) than needed
+  kNoMatch,             // lost-in-space found no verified match
+  kAmbiguous,           // lost-in-space found several different matches
+  kDegenerateGeometry,  // identified stars (nearly) collinear
+  kNoConvergence,       // QUEST did not converge
+  kHighResidual,        // a star stays above the outlier limit: not trusted
+};
+// Short snake_case names, as in the solve CSV: ok, bad_image, bad_conditions, too_few_stars,
+// no_match, ambiguous, degenerate_geometry, no_convergence, high_residual.
+const char* FrameStatusName(FrameStatus status);
+
+enum class IdentificationMode { kNone, kLostInSpace, kTracking };
+// none, lis, track
+const char* IdentificationModeName(IdentificationMode mode);
+
+// One identified star with its two unit vectors.
+struct ObservedStar {
+  std::size_t detection_index = 0;  // into FrameSolution::extraction.stars
+  std::uint32_t hip = 0;
+  std::size_t catalog_index = 0;
+  PixelCoord centroid;
+  Vec3 w_sensor = Vec3::UnitX();  // observation, sensor frame
+  Vec3 v_dp = Vec3::UnitX();      // refraction-corrected apparent direction, DP
+  double observed_elevation_rad = 0.0;
+  double refraction_rad = 0.0;
+  double sigma_rad = 0.0;          // per-axis 1 sigma (WEIGHTS above)
+  double snr = 0.0;
+  double v_mag = 0.0;
+  double residual_arcsec = 0.0;    // with the final attitude
+  bool rejected = false;           // by the attitude's outlier rejection
+};
+
+struct FrameSolution {
+  FrameStatus status = FrameStatus::kBadImage;
+  std::string reason;  // human-readable, also for kOk ("ok")
+  IdentificationMode mode = IdentificationMode::kNone;
+  bool had_prior = false;
+  bool fell_back = false;  // a prior was given but tracking did not hold
+  ExtractionResult extraction;
+  std::vector<ObservedStar> stars;  // identified, in the attitude input
+  int detected = 0;
+  int identified = 0;   // stars.size()
+  int used = 0;         // not rejected by the attitude solution
+  int tracking_matches = 0;  // fine matches of the tracking attempt (diagnostic)
+  int fragments_dropped = 0;  // by StreakCheckConfig
+  double median_trail_px = 0.0;  // median fitted trail length of the detections, 0 if < 3
+  std::optional<IdentificationResult> lost_in_space;  // when it ran
+  AttitudeResult attitude;
+  double extraction_ms = 0.0;
+  double identification_ms = 0.0;  // tracking and/or lost-in-space, incl. reference vectors
+  double attitude_ms = 0.0;
+  bool ok() const { return status == FrameStatus::kOk; }
+  // The estimate when ok().
+  std::optional<Mat3> R_dp_from_sensor() const;
+};
+
+// Stateless apart from its work buffers and the hot-pixel learner: frames in any order
+// (the learner wants time order). Not thread-safe. `catalog` and `database` (built from
+// that catalog) must outlive the pipeline.
+class SensorPipeline {
+ public:
+  // Configs must validate (asserted in debug builds; callers check Validate() first).
+  SensorPipeline(const SensorConfig& sensor, const PipelineConfig& config,
+                 const StarCatalog& catalog, const IdentificationDatabase& database);
+
+  // `R_dp_from_sensor_prior`: the predicted attitude at this frame, or nullopt (lost-in-space).
+  FrameSolution Process(const cv::Mat& image, const FrameConditions& conditions,
+                        const std::optional<Mat3>& R_dp_from_sensor_prior);
+
+  const PinholeCamera& camera() const { return camera_; }
+  const SensorConfig& sensor() const { return sensor_; }
+  const PipelineConfig& config() const { return config_; }
+  std::vector<cv::Point> HotPixels() const;
+
+ private:
+  struct Candidate;
+  bool Track(const SkyFrame& sky, const Refraction& refraction, const Mat3& R_dp_from_sensor_prior,
+             FrameSolution* solution) const;
+  bool LostInSpace(const SkyFrame& sky, const Refraction& refraction, FrameSolution* solution) const;
+  void DropFragments(FrameSolution* solution) const;
+  void SolveAttitude(FrameSolution* solution) const;
+  ObservedStar MakeStar(const DetectedStar& detection, std::size_t detection_index,
+                        std::size_t catalog_index, const ObservedPlace& place) const;
+
+  SensorConfig sensor_;
+  PipelineConfig config_;
+  const StarCatalog& catalog_;
+  const IdentificationDatabase& database_;
+  PinholeCamera camera_;
+  StarExtractor extractor_;
+  HotPixelLearner learner_;
+  double plate_scale_rad_per_px_ = 0.0;
+  std::vector<IdentificationStar> tracking_stars_;
+};
+
+// Predicts the attitude for the next frame from the accepted solutions: constant angular
+// rate (in DP) from the last two when they are at most max_rate_baseline_s apart, else
+// the last attitude; nothing once the last is older than max_prior_age_s. A fallback prior
+// (design installation with a ship attitude) can be set for when there is none.
+class AttitudeTracker {
+ public:
+  explicit AttitudeTracker(const TrackingConfig& config = TrackingConfig{});
+  void Reset();
+  void Update(const UtcTime& utc, const Mat3& R_dp_from_sensor);
+  // Used when no recent solution exists (e.g. R_dp_from_deck * R_deck_from_sensor_design).
+  void SetFallbackPrior(const std::optional<Mat3>& R_dp_from_sensor);
+  std::optional<Mat3> Predict(const UtcTime& utc) const;
+
+ private:
+  struct Sample {
+    UtcTime utc;
+    Mat3 R_dp_from_sensor;
+  };
+  TrackingConfig config_;
+  std::optional<Sample> last_;
+  std::optional<Sample> previous_;
+  std::optional<Mat3> fallback_;
+};
+
+// R_dp_from_deck of a single-sensor ship attitude: the sensor attitude with the calibrated
+// installation, R_dp_from_deck = R_dp_from_sensor * R_deck_from_sensor^T (paper eq. 16).
+Mat3 ShipFromSensorAttitude(const Mat3& R_dp_from_sensor, const Mat3& R_deck_from_sensor);
+
+}  // namespace astrodeck

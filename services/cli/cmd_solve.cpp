@@ -1,0 +1,130 @@
+// astrodeck solve DIR --sensor FILE [--calibration CAL.yaml] [--out FILE.csv]: the sensor's
+// attitude relative to DP for every frame of a folder, one CSV row per frame.
+#include <algorithm>
+#include <cstdio>
+#include <map>
+#include <sstream>
+
+#include "astrodeck/io/atomic_file.hpp"
+#include "astrodeck/io/calibration_file.hpp"
+#include "commands.hpp"
+#include "folder_run.hpp"
+
+namespace astrodeck::cli {
+namespace {
+
+std::vector<OptionSpec> Options() {
+  std::vector<OptionSpec> options = kPipelineOptions;
+  options.push_back({"calibration", "FILE", "installation calibration: adds the single-sensor ship attitude columns"});
+  options.push_back({"out", "FILE", "write the CSV here (atomically) instead of stdout"});
+  return options;
+}
+
+std::string Fixed(double value, int decimals) {
+  char text[64];
+  std::snprintf(text, sizeof text, "%.*f", decimals, value);
+  return text;
+}
+
+// CSV field: quoted when it holds a comma, quote or newline.
+std::string Field(const std::string& text) {
+  if (text.find_first_of(",\"\n") == std::string::npos) return text;
+  std::string quoted = "\"";
+  for (char c : text) quoted += c == '"' ? std::string("\"\"") : std::string(1, c == '\n' ? ' ' : c);
+  return quoted + "\"";
+}
+
+double Median(std::vector<double> values) {
+  if (values.empty()) return 0.0;
+  std::sort(values.begin(), values.end());
+  return values[values.size() / 2];
+}
+
+}  // namespace
+
+int RunSolve(const std::vector<std::string>& argv) {
+  const std::vector<OptionSpec> options = Options();
+  const ParsedArgs args("solve", options, argv);
+  if (args.help()) {
+    std::printf(
+        "usage: astrodeck solve DIR --sensor FILE [--calibration CAL.yaml] [--out FILE.csv]\n\n"
+        "Extracts, identifies (tracking, else lost-in-space) and solves every frame of a frame\n"
+        "folder. Columns: file, utc, status, mode, detected, identified, residual_rms_arcsec,\n"
+        "azimuth_deg, elevation_deg, roll_deg (R_dp_from_sensor = Ry(A) Rz(-E) Rx(-g)),\n"
+        "sigma_cross_arcsec, sigma_roll_arcsec, [ship_heading_deg, ship_pitch_deg,\n"
+        "ship_roll_deg with --calibration], reason. A frame that fails keeps its row with the\n"
+        "status (bad_image, too_few_stars, no_match, ...) and empty numbers.\n\n%s",
+        FormatOptions(options).c_str());
+    return 0;
+  }
+  if (args.positionals().size() != 1) throw UsageError("solve: expected one frame folder DIR");
+  args.Required("sensor");
+
+  std::optional<InstallationCalibration> calibration;
+  if (const auto path = args.Value("calibration")) {
+    io::Loaded<InstallationCalibration> loaded = io::ReadCalibrationFile(*path);
+    if (!loaded.ok()) throw Failure("calibration:\n" + loaded.ErrorText());
+    calibration = loaded.value;
+  }
+  FolderRunner runner = OpenFolderRun(args, args.positionals()[0]);
+  if (calibration && calibration->sensor != runner.resources->setup.sensor.id) {
+    throw Failure(*args.Value("calibration") + ": calibration of sensor " + SensorIdName(calibration->sensor) +
+                  ", not of " + SensorIdName(runner.resources->setup.sensor.id));
+  }
+
+  std::ostringstream csv;
+  csv << "file,utc,status,mode,detected,identified,residual_rms_arcsec,azimuth_deg,elevation_deg,roll_deg,"
+         "sigma_cross_arcsec,sigma_roll_arcsec";
+  if (calibration) csv << ",ship_heading_deg,ship_pitch_deg,ship_roll_deg";
+  csv << ",reason\n";
+
+  std::map<std::string, int> by_status;
+  int tracked = 0, lost_in_space = 0;
+  std::vector<double> track_ms, lis_ms;
+  RunFrames(runner, !args.Flag("no-tracking"), "solve", [&](const FrameOutcome& outcome) {
+    const FrameSolution& s = outcome.solution;
+    ++by_status[FrameStatusName(s.status)];
+    csv << Field(outcome.record->file) << "," << FormatIso8601Utc(outcome.record->utc, 3) << ","
+        << FrameStatusName(s.status) << "," << IdentificationModeName(s.mode) << "," << s.detected << ","
+        << s.identified << ",";
+    if (s.ok()) {
+      const AttitudeEstimate& estimate = *s.attitude.estimate;
+      const SensorPointingAngles pointing = SensorPointingFromMatrix(estimate.R_dp_from_sensor);
+      csv << Fixed(s.attitude.diagnostics.residual_rms_arcsec, 3) << "," << Fixed(pointing.azimuth_rad * kRadToDeg, 8)
+          << "," << Fixed(pointing.elevation_rad * kRadToDeg, 8) << "," << Fixed(pointing.roll_rad * kRadToDeg, 8)
+          << "," << Fixed(estimate.sigma_cross_arcsec, 3) << "," << Fixed(estimate.sigma_roll_arcsec, 3);
+      if (calibration) {
+        const ShipAttitudeAngles ship =
+            ShipAttitudeFromMatrix(ShipFromSensorAttitude(estimate.R_dp_from_sensor, calibration->R_deck_from_sensor));
+        csv << "," << Fixed(ship.heading_rad * kRadToDeg, 8) << "," << Fixed(ship.pitch_rad * kRadToDeg, 8) << ","
+            << Fixed(ship.roll_rad * kRadToDeg, 8);
+      }
+      const double ms = s.identification_ms + s.attitude_ms;
+      if (s.mode == IdentificationMode::kTracking) {
+        ++tracked;
+        track_ms.push_back(ms);
+      } else {
+        ++lost_in_space;
+        lis_ms.push_back(ms);
+      }
+    } else {
+      csv << ",,,,,";
+      if (calibration) csv << ",,,";
+    }
+    csv << "," << Field(s.reason) << "\n";
+  });
+
+  if (const auto out = args.Value("out")) {
+    std::string error;
+    if (!io::WriteFileAtomic(*out, csv.str(), &error)) throw Failure(error);
+  } else {
+    std::fputs(csv.str().c_str(), stdout);
+  }
+  std::string summary;
+  for (const auto& [status, count] : by_status) summary += " " + status + " " + std::to_string(count);
+  std::fprintf(stderr, "%zu frames:%s; ok by tracking %d (median %.2f ms), lost-in-space %d (median %.2f ms)\n",
+               runner.folder.frames.size(), summary.c_str(), tracked, Median(track_ms), lost_in_space, Median(lis_ms));
+  return 0;
+}
+
+}  // namespace astrodeck::cli

@@ -1,0 +1,75 @@
+#include "folder_run.hpp"
+
+#include <cstdio>
+
+#include "astrodeck/io/identification_cache.hpp"
+#include "defaults.hpp"
+#include "progress.hpp"
+
+namespace astrodeck::cli {
+
+const std::vector<OptionSpec> kPipelineOptions = {
+    {"sensor", "FILE", "the sensor file (camera, design installation, pipeline settings); required"},
+    {"catalog", "FILE", "catalog file, default $ASTRODECK_CATALOG or the bundled one"},
+    {"cache-dir", "DIR", "identification database cache, default $ASTRODECK_CACHE_DIR or ~/.cache/astrodeck"},
+    {"no-cache", "", "build the identification database in memory, never touch the cache"},
+    {"no-tracking", "", "identify every frame lost-in-space"},
+};
+
+FolderRunner OpenFolderRun(const ParsedArgs& args, const std::string& dir) {
+  FolderRunner runner;
+  io::Loaded<io::FrameFolder> folder = io::ReadFrameFolder(dir);
+  if (!folder.ok()) throw Failure("frame folder " + dir + ":\n" + folder.ErrorText());
+  runner.folder = std::move(folder.value);
+  const std::string sensor_path = args.Required("sensor");
+  const std::string cache_dir = args.Flag("no-cache") ? "" : args.Value("cache-dir").value_or(io::DefaultCacheDir());
+  std::string error;
+  runner.resources =
+      io::LoadSensorResources(sensor_path, args.Value("catalog").value_or(DefaultCatalogPath()), cache_dir, &error);
+  if (!runner.resources) throw Failure(error);
+  const SensorId sensor = runner.resources->setup.sensor.id;
+  if (runner.folder.session.sensor != sensor) {
+    throw Failure(dir + "/session.yaml: sensor " + SensorIdName(runner.folder.session.sensor) + " but " + sensor_path +
+                  " is sensor " + SensorIdName(sensor));
+  }
+  const io::CachedDatabase& db = runner.resources->database;
+  if (!db.note.empty()) std::fprintf(stderr, "note: %s\n", db.note.c_str());
+  std::fprintf(stderr, "identification database: %zu stars, %zu pairs, %s in %.0f ms%s%s\n", db.database.stars.size(),
+               db.database.pairs.size(), db.from_cache ? "loaded" : "built", db.elapsed_ms,
+               db.path.empty() ? "" : " (", db.path.empty() ? "" : (db.path + ")").c_str());
+  return runner;
+}
+
+void RunFrames(FolderRunner& runner, bool tracking, const std::string& label,
+               const std::function<void(const FrameOutcome&)>& on_frame) {
+  io::SensorResources& resources = *runner.resources;
+  AttitudeTracker tracker(resources.setup.pipeline.tracking);
+  if (const auto& reference = runner.folder.session.reference_attitude) {
+    const InstallationAnglesDeg& design = resources.setup.sensor.design_installation;
+    const Mat3 R_dp_from_deck = DpFromDeck(
+        {reference->heading_deg * kDegToRad, reference->pitch_deg * kDegToRad, reference->roll_deg * kDegToRad});
+    const Mat3 R_deck_from_sensor = DeckFromSensor(
+        {design.azimuth_deg * kDegToRad, design.elevation_deg * kDegToRad, design.roll_deg * kDegToRad});
+    tracker.SetFallbackPrior(R_dp_from_deck * R_deck_from_sensor);
+  }
+  ProgressBar progress(label, static_cast<long>(runner.folder.frames.size()));
+  long done = 0;
+  for (const io::FrameRecord& record : runner.folder.frames) {
+    FrameOutcome outcome;
+    outcome.record = &record;
+    const io::FrameImage image = io::LoadFrameImage(runner.folder, record);
+    if (!image.ok) {
+      outcome.solution.status = FrameStatus::kBadImage;
+      outcome.solution.reason = image.error;
+    } else {
+      const std::optional<Mat3> prior = tracking ? tracker.Predict(record.utc) : std::nullopt;
+      outcome.solution = resources.pipeline->Process(image.image, io::ConditionsOf(runner.folder, record), prior);
+      if (const auto R_dp_from_sensor = outcome.solution.R_dp_from_sensor()) tracker.Update(record.utc, *R_dp_from_sensor);
+    }
+    on_frame(outcome);
+    progress.Update(++done);
+  }
+  progress.Finish();
+}
+
+}  // namespace astrodeck::cli

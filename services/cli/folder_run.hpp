@@ -1,0 +1,39 @@
+// Shared by `solve` and `calibrate`: every frame of a folder through one sensor's pipeline,
+// in time order, with tracking between frames and a progress bar.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "args.hpp"
+#include "astrodeck/core/pipeline.hpp"
+#include "astrodeck/io/frame_folder.hpp"
+#include "astrodeck/io/sensor_resources.hpp"
+
+namespace astrodeck::cli {
+
+// Options common to the commands that run the pipeline.
+extern const std::vector<OptionSpec> kPipelineOptions;
+
+struct FrameOutcome {
+  const io::FrameRecord* record = nullptr;
+  FrameSolution solution;  // kBadImage with the loader's reason when the image did not load
+};
+
+struct FolderRunner {
+  io::FrameFolder folder;
+  std::unique_ptr<io::SensorResources> resources;
+};
+
+// Reads DIR and the sensor file (--sensor), the catalog and the database; throws Failure
+// with the files' error text. Checks that the folder was taken by that sensor.
+FolderRunner OpenFolderRun(const ParsedArgs& args, const std::string& dir);
+
+// Runs every frame; `on_frame` sees each outcome in order. The first frame's prior is the
+// design installation with the session's reference attitude, when the session has one.
+void RunFrames(FolderRunner& runner, bool tracking, const std::string& label,
+               const std::function<void(const FrameOutcome&)>& on_frame);
+
+}  // namespace astrodeck::cli

@@ -1,0 +1,211 @@
+// The per-frame pipeline (core/pipeline.hpp) on simulated frames of the paper's dock scenario
+// and the real catalog: lost-in-space, tracking from a prior, fallback, bad input; and the
+// attitude tracker's prediction.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+
+#include "astrodeck/core/pipeline.hpp"
+#include "astrodeck/core/simulator.hpp"
+#include "astrodeck/io/catalog_file.hpp"
+#include "astrodeck/io/config_loader.hpp"
+
+namespace astrodeck {
+namespace {
+
+using ::testing::HasSubstr;
+
+struct Shared {
+  ScenarioConfig scenario;
+  io::SensorSetup setup;
+  StarCatalog catalog;
+  IdentificationDatabase db;
+  Shared() {
+    auto scenario_loaded = io::LoadScenarioConfig("config/scenarios/paper-dock.yaml");
+    auto setup_loaded = io::LoadSensorSetup("config/sensors/a1.yaml");
+    auto catalog_loaded = io::LoadCatalog("data/hipparcos_nav_v75.csv");
+    if (!scenario_loaded.ok() || !setup_loaded.ok() || !catalog_loaded.ok()) std::abort();
+    scenario = scenario_loaded.value;
+    setup = setup_loaded.value;
+    catalog = std::move(catalog_loaded.value);
+    const SensorConfig& s = setup.sensor;
+    db = BuildIdentificationDatabase(
+        catalog, NavigationStarParamsFor(s.magnitude_limit, s.camera.pixel_pitch_mm, s.camera.focal_length_mm),
+        PinholeCamera(s.camera).FieldOfViewDiagonalRad());
+  }
+};
+
+const Shared& Get() {
+  static const Shared shared;
+  return shared;
+}
+
+struct Frame {
+  SimulatedFrame truth;
+  cv::Mat image;
+  FrameConditions conditions;
+};
+
+Frame MakeFrame(int index) {
+  const Shared& s = Get();
+  const SensorSimulator simulator(s.scenario, 0, s.catalog);
+  Frame frame;
+  frame.truth = simulator.Frame(index);
+  std::mt19937_64 rng = simulator.ImageRng(index);
+  frame.image = RenderFrame(frame.truth.render, s.scenario.imaging, rng).image;
+  frame.conditions = {frame.truth.utc, frame.truth.position, s.scenario.weather, s.scenario.earth_orientation};
+  return frame;
+}
+
+double ErrorArcsec(const FrameSolution& solution, const Mat3& R_true) {
+  return RotationAngleBetween(*solution.R_dp_from_sensor(), R_true) / kArcsecToRad;
+}
+
+TEST(SensorPipeline, LostInSpaceWithoutAPrior) {
+  const Shared& s = Get();
+  SensorPipeline pipeline(s.setup.sensor, s.setup.pipeline, s.catalog, s.db);
+  const Frame frame = MakeFrame(0);
+  const FrameSolution solution = pipeline.Process(frame.image, frame.conditions, std::nullopt);
+  ASSERT_TRUE(solution.ok()) << solution.reason;
+  EXPECT_EQ(solution.mode, IdentificationMode::kLostInSpace);
+  EXPECT_FALSE(solution.had_prior);
+  EXPECT_TRUE(solution.lost_in_space.has_value());
+  EXPECT_GE(solution.identified, 10);
+  EXPECT_LT(ErrorArcsec(solution, frame.truth.R_dp_from_sensor), 15.0);  // roll dominates
+  EXPECT_LT(AngleBetween(solution.R_dp_from_sensor()->col(0), frame.truth.R_dp_from_sensor.col(0)) / kArcsecToRad, 2.0);
+  for (const ObservedStar& star : solution.stars) {
+    EXPECT_GT(star.sigma_rad, 0.0);
+    EXPECT_GT(star.refraction_rad, 0.0);  // every star is lifted by refraction
+  }
+}
+
+TEST(SensorPipeline, TracksFromAPriorTenPixelsOff) {
+  const Shared& s = Get();
+  SensorPipeline pipeline(s.setup.sensor, s.setup.pipeline, s.catalog, s.db);
+  const Frame frame = MakeFrame(3);
+  // ~10 px (280") off across the boresight and 0.1 deg in roll.
+  const Mat3 prior = frame.truth.R_dp_from_sensor * Rz(280.0 * kArcsecToRad) * Rx(0.1 * kDegToRad);
+  const FrameSolution solution = pipeline.Process(frame.image, frame.conditions, prior);
+  ASSERT_TRUE(solution.ok()) << solution.reason;
+  EXPECT_EQ(solution.mode, IdentificationMode::kTracking);
+  EXPECT_FALSE(solution.fell_back);
+  EXPECT_FALSE(solution.lost_in_space.has_value());
+  EXPECT_GE(solution.identified, 15);  // tracking goes a magnitude fainter
+  EXPECT_LT(AngleBetween(solution.R_dp_from_sensor()->col(0), frame.truth.R_dp_from_sensor.col(0)) / kArcsecToRad, 2.0);
+}
+
+TEST(SensorPipeline, FallsBackToLostInSpaceWhenThePriorIsFarOff) {
+  const Shared& s = Get();
+  SensorPipeline pipeline(s.setup.sensor, s.setup.pipeline, s.catalog, s.db);
+  const Frame frame = MakeFrame(4);
+  const Mat3 prior = frame.truth.R_dp_from_sensor * Ry(3.0 * kDegToRad);
+  const FrameSolution solution = pipeline.Process(frame.image, frame.conditions, prior);
+  ASSERT_TRUE(solution.ok()) << solution.reason;
+  EXPECT_TRUE(solution.had_prior);
+  EXPECT_TRUE(solution.fell_back);
+  EXPECT_EQ(solution.mode, IdentificationMode::kLostInSpace);
+  EXPECT_LT(AngleBetween(solution.R_dp_from_sensor()->col(0), frame.truth.R_dp_from_sensor.col(0)) / kArcsecToRad, 2.0);
+}
+
+TEST(SensorPipeline, WrongImageSizeIsABadImageWithTheSizes) {
+  const Shared& s = Get();
+  SensorPipeline pipeline(s.setup.sensor, s.setup.pipeline, s.catalog, s.db);
+  const Frame frame = MakeFrame(0);
+  const FrameSolution solution = pipeline.Process(frame.image(cv::Rect(0, 0, 640, 480)).clone(), frame.conditions, std::nullopt);
+  EXPECT_EQ(solution.status, FrameStatus::kBadImage);
+  EXPECT_THAT(solution.reason, HasSubstr("640 x 480"));
+  EXPECT_THAT(solution.reason, HasSubstr("1024 x 1024"));
+  EXPECT_FALSE(solution.R_dp_from_sensor().has_value());
+}
+
+TEST(SensorPipeline, WrongPixelTypeIsABadImage) {
+  const Shared& s = Get();
+  SensorPipeline pipeline(s.setup.sensor, s.setup.pipeline, s.catalog, s.db);
+  const Frame frame = MakeFrame(0);
+  cv::Mat color;
+  cv::Mat channels[] = {frame.image, frame.image, frame.image};
+  cv::merge(channels, 3, color);
+  const FrameSolution solution = pipeline.Process(color, frame.conditions, std::nullopt);
+  EXPECT_EQ(solution.status, FrameStatus::kBadImage);
+  EXPECT_THAT(solution.reason, HasSubstr("type"));
+}
+
+TEST(SensorPipeline, InvalidWeatherIsBadConditionsNamingTheKey) {
+  const Shared& s = Get();
+  SensorPipeline pipeline(s.setup.sensor, s.setup.pipeline, s.catalog, s.db);
+  Frame frame = MakeFrame(0);
+  frame.conditions.weather.pressure_hpa = -3.0;
+  const FrameSolution solution = pipeline.Process(frame.image, frame.conditions, std::nullopt);
+  EXPECT_EQ(solution.status, FrameStatus::kBadConditions);
+  EXPECT_THAT(solution.reason, HasSubstr("weather.pressure_hpa"));
+}
+
+TEST(SensorPipeline, AnEmptySkyHasTooFewStars) {
+  const Shared& s = Get();
+  SensorPipeline pipeline(s.setup.sensor, s.setup.pipeline, s.catalog, s.db);
+  Frame frame = MakeFrame(0);
+  frame.truth.render.stars.clear();
+  frame.truth.render.transparency = 0.0;
+  std::mt19937_64 rng(5);
+  const cv::Mat image = RenderFrame(frame.truth.render, s.scenario.imaging, rng).image;
+  const FrameSolution solution = pipeline.Process(image, frame.conditions, std::nullopt);
+  EXPECT_EQ(solution.status, FrameStatus::kTooFewStars);
+  EXPECT_EQ(solution.mode, IdentificationMode::kLostInSpace);
+}
+
+TEST(PipelineConfig, DefaultsValidateAndBadValuesAreNamed) {
+  EXPECT_TRUE(PipelineConfig{}.Validate().empty());
+  PipelineConfig config;
+  config.tracking.min_tracked_stars = 1;
+  config.noise.centroid_scale = -1.0;
+  config.identification.pair_tolerance_rad = 0.0;
+  const ConfigIssues issues = config.Validate();
+  ASSERT_EQ(issues.size(), 3u);
+  EXPECT_EQ(issues[0].key, "identification.pair_tolerance_arcsec");
+  EXPECT_EQ(issues[1].key, "tracking.min_tracked_stars");
+  EXPECT_EQ(issues[2].key, "noise.centroid_scale");
+}
+
+TEST(AttitudeTracker, ExtrapolatesAConstantRate) {
+  TrackingConfig config;
+  AttitudeTracker tracker(config);
+  const UtcTime t0 = ParseIso8601Utc("2024-11-20T14:00:00.000Z").utc;
+  const UtcTime t1 = ParseIso8601Utc("2024-11-20T14:00:00.100Z").utc;
+  const UtcTime t2 = ParseIso8601Utc("2024-11-20T14:00:00.200Z").utc;
+  const Vec3 axis = Vec3(0.3, -0.5, 0.8).normalized();
+  const double rate = 2.9 * kDegToRad;  // rad/s
+  const Mat3 R0 = DpFromSensor({3.2, 0.6, 0.1});
+  auto at = [&](double t) { return Mat3(Eigen::AngleAxisd(rate * t, axis).toRotationMatrix() * R0); };
+  EXPECT_FALSE(tracker.Predict(t0).has_value());
+  tracker.Update(t0, at(0.0));
+  EXPECT_LT(RotationAngleBetween(*tracker.Predict(t1), at(0.0)), 1e-12);  // one sample: hold
+  tracker.Update(t1, at(0.1));
+  EXPECT_LT(RotationAngleBetween(*tracker.Predict(t2), at(0.2)) / kArcsecToRad, 1e-6);
+}
+
+TEST(AttitudeTracker, StaleSolutionsGiveTheFallbackPrior) {
+  TrackingConfig config;
+  config.max_prior_age_s = 1.0;
+  AttitudeTracker tracker(config);
+  const Mat3 fallback = DpFromSensor({1.0, 0.5, 0.0});
+  tracker.SetFallbackPrior(fallback);
+  const UtcTime t0 = ParseIso8601Utc("2024-11-20T14:00:00.000Z").utc;
+  EXPECT_LT(RotationAngleBetween(*tracker.Predict(t0), fallback), 1e-15);
+  const Mat3 solved = DpFromSensor({1.1, 0.5, 0.0});
+  tracker.Update(t0, solved);
+  EXPECT_LT(RotationAngleBetween(*tracker.Predict(ParseIso8601Utc("2024-11-20T14:00:00.500Z").utc), solved), 1e-15);
+  EXPECT_LT(RotationAngleBetween(*tracker.Predict(ParseIso8601Utc("2024-11-20T14:00:01.500Z").utc), fallback), 1e-15);
+  tracker.Reset();
+  EXPECT_LT(RotationAngleBetween(*tracker.Predict(t0), fallback), 1e-15);
+}
+
+TEST(ShipFromSensorAttitude, InvertsTheInstallation) {
+  const Mat3 R_dp_from_deck = DpFromDeck({0.81, 0.01, -0.02});
+  const Mat3 R_deck_from_sensor = DeckFromSensor({3.23, 0.69, -0.004});
+  EXPECT_LT(RotationAngleBetween(ShipFromSensorAttitude(R_dp_from_deck * R_deck_from_sensor, R_deck_from_sensor), R_dp_from_deck),
+            1e-14);
+}
+
+}  // namespace
+}  // namespace astrodeck
