@@ -24,3 +24,7 @@ target_compile_definitions(astrodeck_bench_identification PRIVATE ASTRODECK_SOUR
 add_executable(astrodeck_bench_pipeline bench_pipeline.cpp)
 target_link_libraries(astrodeck_bench_pipeline PRIVATE astrodeck::core astrodeck::io astrodeck::warnings)
 target_compile_definitions(astrodeck_bench_pipeline PRIVATE ASTRODECK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(astrodeck_bench_calibration bench_calibration.cpp)
+target_link_libraries(astrodeck_bench_calibration PRIVATE astrodeck::core astrodeck::io astrodeck::warnings)
+target_compile_definitions(astrodeck_bench_calibration PRIVATE ASTRODECK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

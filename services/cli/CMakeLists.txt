@@ -7,6 +7,7 @@ add_executable(astrodeck
   cmd_topics.cpp
   cmd_simulate.cpp
   cmd_solve.cpp
+  cmd_calibrate.cpp
   folder_run.cpp
 )
 target_compile_definitions(astrodeck PRIVATE ASTRODECK_VERSION="${PROJECT_VERSION}"

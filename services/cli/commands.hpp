@@ -19,5 +19,6 @@ int RunObserve(const std::vector<std::string>& args);
 int RunTopics(const std::vector<std::string>& args);
 int RunSimulate(const std::vector<std::string>& args);
 int RunSolve(const std::vector<std::string>& args);
+int RunCalibrate(const std::vector<std::string>& args);
 
 }  // namespace astrodeck::cli

@@ -23,13 +23,15 @@ const Command kCommands[] = {
      astrodeck::cli::RunObserve},
     {"simulate", "star-sensor frames from a scenario: frame folders and truth, or live over DDS",
      astrodeck::cli::RunSimulate},
+    {"calibrate", "dock calibration of a sensor's installation angles from its frame folder",
+     astrodeck::cli::RunCalibrate},
     {"solve", "the sensor attitude for every frame of a frame folder, as CSV",
      astrodeck::cli::RunSolve},
     {"topics", "list the DDS topics, their types and QoS profiles", astrodeck::cli::RunTopics},
 };
 
 // Capabilities that later issues add; listed so users know the shape of the tool.
-const char* const kPlanned[] = {"calibrate", "fuse", "record", "replay", "report"};
+const char* const kPlanned[] = {"fuse", "record", "replay", "report"};
 
 void PrintHelp(std::FILE* out) {
   std::fprintf(out,

@@ -7,6 +7,7 @@ astrodeck_add_gtest(astrodeck_core_tests
           test_extraction.cpp
           test_simulator.cpp
           test_attitude.cpp
+          test_calibration.cpp
   LIBS astrodeck::core
   LABELS core)
 

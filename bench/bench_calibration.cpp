@@ -1,0 +1,70 @@
+// Dock calibration on the bundled paper scenario (config/scenarios/paper-dock.yaml: A1 160
+// frames, A2 120 frames): every frame simulated, through the real pipeline, then the joint
+// calibration (core/calibration.hpp) with the scenario's reference attitude, against the
+// scenario's true installation. Targets (issue 6): |azimuth error| cos(E) <= 1",
+// |elevation error| <= 1", |roll error| <= 10".
+//
+// Usage: astrodeck_bench_calibration [frames=all]
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "astrodeck/core/calibration.hpp"
+#include "astrodeck/io/catalog_file.hpp"
+#include "scenario_run.hpp"
+
+int main(int argc, char** argv) {
+  using namespace astrodeck;
+  const int frames = argc > 1 ? std::atoi(argv[1]) : 0;
+  const io::Loaded<StarCatalog> catalog = io::LoadCatalog(std::string(ASTRODECK_SOURCE_DIR) + "/data/hipparcos_nav_v75.csv");
+  if (!catalog.ok()) {
+    std::fputs(catalog.ErrorText().c_str(), stderr);
+    return 1;
+  }
+  const ScenarioConfig scenario =
+      bench::LoadScenarioOrDie(std::string(ASTRODECK_SOURCE_DIR) + "/config/scenarios/paper-dock.yaml");
+  const ShipAttitudeAngles reference{scenario.attitude.heading_deg * kDegToRad, scenario.attitude.pitch_deg * kDegToRad,
+                                     scenario.attitude.roll_deg * kDegToRad};
+  bool all_met = true;
+  std::printf("%-4s %6s %6s | %12s %12s %12s | %9s %9s %9s | %s\n", "", "frames", "stars", "dA cosE \"", "dE \"", "dg \"",
+              "sigA cosE", "sigE", "sigg", "targets");
+  for (std::size_t s = 0; s < scenario.sensors.size(); ++s) {
+    std::vector<CalibrationFrame> input;
+    bench::RunSensorFrames(scenario, s, catalog.value, frames, [&](const SimulatedFrame& truth, const FrameSolution& solution) {
+      CalibrationFrame frame;
+      frame.label = "frame " + std::to_string(truth.index);
+      frame.utc = truth.utc;
+      frame.solved = solution.ok();
+      frame.reason = solution.reason;
+      if (solution.ok()) {
+        frame.R_dp_from_sensor = *solution.R_dp_from_sensor();
+        frame.residual_rms_arcsec = solution.attitude.diagnostics.residual_rms_arcsec;
+        for (const ObservedStar& star : solution.stars) {
+          if (!star.rejected) frame.stars.push_back({star.hip, star.w_sensor, star.v_dp, star.sigma_rad});
+        }
+      }
+      input.push_back(std::move(frame));
+    });
+    const CalibrationResult result = CalibrateInstallation(input, DpFromDeck(reference));
+    const InstallationAnglesDeg& truth = scenario.sensors[s].true_installation;
+    if (!result.ok()) {
+      std::printf("%s: calibration failed: %s\n", SensorIdName(scenario.sensors[s].sensor.id), result.reason.c_str());
+      all_met = false;
+      continue;
+    }
+    const double cos_e = std::cos(result.angles.elevation_rad);
+    const double d_az = WrapPi(result.angles.azimuth_rad - truth.azimuth_deg * kDegToRad) / kArcsecToRad * cos_e;
+    const double d_el = (result.angles.elevation_rad - truth.elevation_deg * kDegToRad) / kArcsecToRad;
+    const double d_roll = WrapPi(result.angles.roll_rad - truth.roll_deg * kDegToRad) / kArcsecToRad;
+    const bool met = std::abs(d_az) <= 1.0 && std::abs(d_el) <= 1.0 && std::abs(d_roll) <= 10.0;
+    all_met = all_met && met;
+    std::printf("%-4s %6d %6d | %12.3f %12.3f %12.3f | %9.3f %9.3f %9.3f | %s\n", SensorIdName(scenario.sensors[s].sensor.id),
+                result.frames_used, result.stars_used, d_az, d_el, d_roll, result.sigma_arcsec.azimuth * cos_e,
+                result.sigma_arcsec.elevation, result.sigma_arcsec.roll, met ? "met" : "NOT MET");
+    std::printf("     per-frame std: azimuth %.2f\", elevation %.2f\", roll %.2f\"; frames rejected %d\n",
+                result.std_arcsec.azimuth, result.std_arcsec.elevation, result.std_arcsec.roll, result.frames_rejected);
+  }
+  return all_met ? 0 : 1;
+}

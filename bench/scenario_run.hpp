@@ -1,0 +1,62 @@
+// Shared by the pipeline and calibration benchmarks: one sensor of a bundled scenario,
+// simulated in memory, every frame through the real pipeline in time order with the tracker
+// (as astrodeck solve runs a folder). Truth is handed to the caller for comparison only.
+#pragma once
+
+#include <cstdio>
+#include <cstdlib>
+#include <functional>
+#include <string>
+
+#include "astrodeck/core/pipeline.hpp"
+#include "astrodeck/core/simulator.hpp"
+#include "astrodeck/io/config_loader.hpp"
+#include "astrodeck/io/identification_cache.hpp"
+
+namespace astrodeck::bench {
+
+inline ScenarioConfig LoadScenarioOrDie(const std::string& path) {
+  const io::Loaded<ScenarioConfig> scenario = io::LoadScenarioConfig(path);
+  if (!scenario.ok()) {
+    std::fputs(scenario.ErrorText().c_str(), stderr);
+    std::exit(1);
+  }
+  return scenario.value;
+}
+
+// Calls on_frame(truth, solution) for the first `frames` frames of sensor `s`; returns its
+// sensor file's setup.
+inline io::SensorSetup RunSensorFrames(const ScenarioConfig& scenario, std::size_t s, const StarCatalog& catalog,
+                                       int frames,
+                                       const std::function<void(const SimulatedFrame&, const FrameSolution&)>& on_frame) {
+  const SimulatedSensorConfig& simulated = scenario.sensors[s];
+  const std::string sensor_path = std::string(ASTRODECK_SOURCE_DIR) + "/config/sensors/" +
+                                  (simulated.sensor.id == SensorId::kA1 ? "a1.yaml" : "a2.yaml");
+  const io::Loaded<io::SensorSetup> setup = io::LoadSensorSetup(sensor_path);
+  if (!setup.ok()) {
+    std::fputs(setup.ErrorText().c_str(), stderr);
+    std::exit(1);
+  }
+  const SensorConfig& sensor = setup.value.sensor;
+  const io::CachedDatabase db = io::LoadOrBuildIdentificationDatabase(
+      catalog,
+      NavigationStarParamsFor(sensor.magnitude_limit, sensor.camera.pixel_pitch_mm, sensor.camera.focal_length_mm,
+                              sensor.blend_separation_px),
+      PinholeCamera(sensor.camera).FieldOfViewDiagonalRad(), io::DefaultCacheDir());
+  SensorPipeline pipeline(sensor, setup.value.pipeline, catalog, db.database);
+  AttitudeTracker tracker(setup.value.pipeline.tracking);
+  const SensorSimulator simulator(scenario, s, catalog);
+  const int n = frames > 0 ? std::min(frames, simulated.frames) : simulated.frames;
+  for (int k = 0; k < n; ++k) {
+    const SimulatedFrame truth = simulator.Frame(k);
+    std::mt19937_64 rng = simulator.ImageRng(k);
+    const cv::Mat image = RenderFrame(truth.render, scenario.imaging, rng).image;
+    const FrameConditions conditions{truth.utc, truth.position, scenario.weather, scenario.earth_orientation};
+    const FrameSolution solution = pipeline.Process(image, conditions, tracker.Predict(truth.utc));
+    if (const auto R = solution.R_dp_from_sensor()) tracker.Update(truth.utc, *R);
+    on_frame(truth, solution);
+  }
+  return setup.value;
+}
+
+}  // namespace astrodeck::bench

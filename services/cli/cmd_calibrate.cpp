@@ -1,0 +1,141 @@
+// astrodeck calibrate DIR --sensor FILE --out CAL.yaml: the installation matrix
+// R_deck_from_sensor of one sensor from its dock frames and the dock reference attitude.
+#include <cmath>
+#include <cstdio>
+
+#include "astrodeck/core/calibration.hpp"
+#include "astrodeck/io/calibration_file.hpp"
+#include "commands.hpp"
+#include "folder_run.hpp"
+
+namespace astrodeck::cli {
+namespace {
+
+std::vector<OptionSpec> Options() {
+  std::vector<OptionSpec> options = kPipelineOptions;
+  options.push_back({"out", "FILE", "the calibration file to write (atomically; the previous one kept as FILE.bak); required"});
+  options.push_back({"min-frames", "N", "accepted frames needed (1..100000), default 3"});
+  options.push_back({"min-stars", "N", "stars a frame needs to be used (2..1000), default 5"});
+  options.push_back({"max-frame-residual", "ARCSEC", "reject frames with a larger RMS residual, default 10"});
+  options.push_back({"summary-only", "", "print the summary without the per-frame table"});
+  return options;
+}
+
+// Degrees as D deg M' S.SS" (the paper's tables).
+std::string Dms(double degrees) {
+  const double sign = degrees < 0 ? -1.0 : 1.0;
+  double a = std::abs(degrees);
+  int d = static_cast<int>(a);
+  int m = static_cast<int>((a - d) * 60.0);
+  double s = ((a - d) * 60.0 - m) * 60.0;
+  if (s >= 59.995) {
+    s = 0.0;
+    if (++m == 60) {
+      m = 0;
+      ++d;
+    }
+  }
+  char text[48];
+  std::snprintf(text, sizeof text, "%s%d°%02d'%05.2f\"", sign < 0 ? "-" : "", d, m, s);
+  return text;
+}
+
+CalibrationFrame FrameFor(const FrameOutcome& outcome) {
+  CalibrationFrame frame;
+  frame.label = outcome.record->file;
+  frame.utc = outcome.record->utc;
+  const FrameSolution& s = outcome.solution;
+  frame.solved = s.ok();
+  frame.reason = std::string(FrameStatusName(s.status)) + ": " + s.reason;
+  if (!s.ok()) return frame;
+  frame.R_dp_from_sensor = s.attitude.estimate->R_dp_from_sensor;
+  frame.residual_rms_arcsec = s.attitude.diagnostics.residual_rms_arcsec;
+  for (const ObservedStar& star : s.stars) {
+    if (!star.rejected) frame.stars.push_back({star.hip, star.w_sensor, star.v_dp, star.sigma_rad});
+  }
+  return frame;
+}
+
+void PrintTable(const CalibrationResult& result, const InstallationCalibration& calibration, bool per_frame) {
+  if (per_frame) {
+    std::printf("%-22s %-24s %5s %8s %14s %14s %12s  %s\n", "frame", "utc", "stars", "rms\"", "azimuth", "elevation",
+                "roll", "status");
+    for (const CalibrationFrameReport& f : result.frames) {
+      if (f.stars == 0 && !f.accepted) {
+        std::printf("%-22s %-24s %5s %8s %14s %14s %12s  rejected: %s\n", f.label.c_str(),
+                    FormatIso8601Utc(f.utc, 3).c_str(), "-", "-", "-", "-", "-", f.reason.c_str());
+        continue;
+      }
+      std::printf("%-22s %-24s %5d %8.2f %14s %14s %12s  %s%s\n", f.label.c_str(), FormatIso8601Utc(f.utc, 3).c_str(),
+                  f.stars, f.residual_rms_arcsec, Dms(f.angles.azimuth_rad * kRadToDeg).c_str(),
+                  Dms(f.angles.elevation_rad * kRadToDeg).c_str(), Dms(WrapPi(f.angles.roll_rad) * kRadToDeg).c_str(),
+                  f.accepted ? "" : "rejected: ", f.reason.c_str());
+    }
+    std::printf("\n");
+  }
+  const InstallationAngles& a = calibration.angles;
+  std::printf("installation of %s (R_deck_from_sensor = Ry(A) Rz(-E) Rx(-g)), joint solve over %d frames, %d stars\n",
+              SensorIdName(calibration.sensor), result.frames_used, result.stars_used);
+  std::printf("  %-10s %16s %14s %12s %14s\n", "", "estimate", "deg", "std\"", "sigma\"");
+  std::printf("  %-10s %16s %14.8f %12.2f %14.3f\n", "azimuth", Dms(a.azimuth_rad * kRadToDeg).c_str(),
+              a.azimuth_rad * kRadToDeg, result.std_arcsec.azimuth, result.sigma_arcsec.azimuth);
+  std::printf("  %-10s %16s %14.8f %12.2f %14.3f\n", "elevation", Dms(a.elevation_rad * kRadToDeg).c_str(),
+              a.elevation_rad * kRadToDeg, result.std_arcsec.elevation, result.sigma_arcsec.elevation);
+  std::printf("  %-10s %16s %14.8f %12.2f %14.3f\n", "roll", Dms(WrapPi(a.roll_rad) * kRadToDeg).c_str(),
+              WrapPi(a.roll_rad) * kRadToDeg, result.std_arcsec.roll, result.sigma_arcsec.roll);
+  std::printf("  frames used %d, rejected %d; stars used %d, rejected %d; joint residual RMS %.2f\"\n",
+              result.frames_used, result.frames_rejected, result.stars_used, result.stars_rejected,
+              result.residual_rms_arcsec);
+  std::printf("  std: scatter of the per-frame angles; sigma: 1-sigma uncertainty of the joint estimate\n");
+}
+
+}  // namespace
+
+int RunCalibrate(const std::vector<std::string>& argv) {
+  const std::vector<OptionSpec> options = Options();
+  const ParsedArgs args("calibrate", options, argv);
+  if (args.help()) {
+    std::printf(
+        "usage: astrodeck calibrate DIR --sensor FILE --out CAL.yaml\n\n"
+        "Dock calibration of one sensor's installation angles: every frame of the folder through\n"
+        "the pipeline, then one joint Wahba/QUEST solve over the stars of all accepted frames,\n"
+        "with the reference vectors taken into the deck frame by the session's reference\n"
+        "attitude (theodolite heading, level). Prints a table like the paper's Table 2.\n\n%s",
+        FormatOptions(options).c_str());
+    return 0;
+  }
+  if (args.positionals().size() != 1) throw UsageError("calibrate: expected one frame folder DIR");
+  args.Required("sensor");
+  const std::string out = args.Required("out");
+  CalibrationConfig config;
+  if (const auto n = args.Number("min-frames", 1, 100000)) config.min_frames = static_cast<int>(*n);
+  if (const auto n = args.Number("min-stars", 2, 1000)) config.min_stars_per_frame = static_cast<int>(*n);
+  if (const auto x = args.Number("max-frame-residual", 0.01, 3600, " arcsec")) config.max_frame_residual_arcsec = *x;
+
+  const std::string dir = args.positionals()[0];
+  FolderRunner runner = OpenFolderRun(args, dir);
+  const auto& reference = runner.folder.session.reference_attitude;
+  if (!reference) {
+    throw Failure(dir + "/session.yaml: no reference_attitude: dock calibration needs the theodolite heading and "
+                        "the level's pitch and roll");
+  }
+  const ShipAttitudeAngles reference_angles{reference->heading_deg * kDegToRad, reference->pitch_deg * kDegToRad,
+                                            reference->roll_deg * kDegToRad};
+  std::vector<CalibrationFrame> frames;
+  RunFrames(runner, !args.Flag("no-tracking"), "calibrate",
+            [&](const FrameOutcome& outcome) { frames.push_back(FrameFor(outcome)); });
+
+  const CalibrationResult result = CalibrateInstallation(frames, DpFromDeck(reference_angles), config);
+  if (!result.ok()) {
+    throw Failure(std::string("calibration failed (") + CalibrationStatusName(result.status) + "): " + result.reason);
+  }
+  const InstallationCalibration calibration = MakeCalibration(
+      runner.resources->setup.sensor.id, result, reference_angles, runner.resources->setup.sensor.refraction_model);
+  std::string error;
+  if (!io::WriteCalibrationFile(out, calibration, &error)) throw Failure(error);
+  PrintTable(result, calibration, !args.Flag("summary-only"));
+  std::fprintf(stderr, "wrote %s\n", out.c_str());
+  return 0;
+}
+
+}  // namespace astrodeck::cli

@@ -1,0 +1,106 @@
+// `astrodeck calibrate` end to end on the simulated dock folders of the solve_data fixture
+// (30 frames per sensor): the installation against the simulator's truth, the file's
+// contents and atomic replacement, the printed table, and refusals.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+
+#include "astrodeck/io/calibration_file.hpp"
+#include "cli_runner.hpp"
+#include "solve_support.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+using namespace astrodeck;
+using namespace astrodeck::testing;
+
+std::string OutDir(const std::string& name) {
+  const std::string dir = ::testing::TempDir() + "astrodeck_cal_" + name + "_" + std::to_string(::getpid());
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+TEST(CalibrateCli, BothSensorsMeetTheInstallationTargetsAgainstTruth) {
+  const auto truth = io::ReadTruthFile(SolveDataDir() + "/dock/truth.yaml");
+  ASSERT_TRUE(truth.ok()) << truth.ErrorText();
+  const std::string dir = OutDir("targets");
+  for (const auto& [id, file] : {std::pair{SensorId::kA1, "config/sensors/a1.yaml"}, {SensorId::kA2, "config/sensors/a2.yaml"}}) {
+    SCOPED_TRACE(SensorIdName(id));
+    const io::TruthSensorRecord& sensor = TruthSensor(truth.value, id);
+    const std::string out = dir + "/cal-" + SensorIdName(id) + ".yaml";
+    const auto run = RunAstrodeck("calibrate " + SolveDataDir() + "/dock/" + sensor.folder + " --sensor " + file +
+                                  " --out " + out + CacheOption());
+    ASSERT_EQ(run.exit_code, 0) << run.err;
+    const auto cal = io::ReadCalibrationFile(out);
+    ASSERT_TRUE(cal.ok()) << cal.ErrorText();
+    EXPECT_EQ(cal.value.sensor, id);
+    const InstallationAnglesDeg& t = sensor.true_installation;
+    const double cos_e = std::cos(cal.value.angles.elevation_rad);
+    const double d_az = WrapPi(cal.value.angles.azimuth_rad - t.azimuth_deg * kDegToRad) / kArcsecToRad * cos_e;
+    const double d_el = (cal.value.angles.elevation_rad - t.elevation_deg * kDegToRad) / kArcsecToRad;
+    const double d_roll = WrapPi(cal.value.angles.roll_rad - t.roll_deg * kDegToRad) / kArcsecToRad;
+    EXPECT_LE(std::abs(d_az), 1.0);
+    EXPECT_LE(std::abs(d_el), 1.0);
+    EXPECT_LE(std::abs(d_roll), 10.0);
+    EXPECT_LT(RotationAngleBetween(cal.value.R_deck_from_sensor, sensor.R_deck_from_sensor) / kArcsecToRad, 10.0);
+    EXPECT_EQ(cal.value.frames_used + cal.value.frames_rejected, static_cast<int>(sensor.frames.size()));
+    EXPECT_GE(cal.value.frames_used, 28);
+    EXPECT_GT(cal.value.stars_used, 30 * 20);
+    // The per-frame scatter is sqrt(frames) times the estimate's uncertainty, roughly.
+    EXPECT_GT(cal.value.std_arcsec.roll, cal.value.sigma_arcsec.roll);
+    EXPECT_GT(cal.value.sigma_arcsec.azimuth, 0.0);
+    EXPECT_NEAR(cal.value.reference_attitude.heading_rad * kRadToDeg, 46.474586111, 1e-9);
+    EXPECT_THAT(run.out, HasSubstr("frame_000029.png"));
+    EXPECT_THAT(run.out, HasSubstr("azimuth"));
+    EXPECT_THAT(run.out, HasSubstr("sigma"));
+    std::printf("[measured] calibrate %s (30 frames): dA cosE %.3f\", dE %.3f\", dg %.3f\"; sigma %.3f/%.3f/%.3f\"\n",
+                SensorIdName(id), d_az, d_el, d_roll, cal.value.sigma_arcsec.azimuth, cal.value.sigma_arcsec.elevation,
+                cal.value.sigma_arcsec.roll);
+  }
+}
+
+TEST(CalibrateCli, ASecondRunKeepsThePreviousFileAsBak) {
+  const std::string out = OutDir("bak") + "/cal.yaml";
+  const std::string base = "calibrate " + SolveDataDir() + "/dock/A1 --sensor config/sensors/a1.yaml --summary-only" +
+                           CacheOption() + " --out " + out;
+  ASSERT_EQ(RunAstrodeck(base).exit_code, 0);
+  ASSERT_EQ(RunAstrodeck(base + " --min-stars 30").exit_code, 0);
+  const auto current = io::ReadCalibrationFile(out);
+  const auto previous = io::ReadCalibrationFile(out + ".bak");
+  ASSERT_TRUE(current.ok()) << current.ErrorText();
+  ASSERT_TRUE(previous.ok()) << previous.ErrorText();
+  EXPECT_LE(current.value.frames_used, previous.value.frames_used);
+  EXPECT_FALSE(fs::exists(out + ".tmp." + std::to_string(::getpid())));
+}
+
+TEST(CalibrateCli, AFolderWithoutReferenceAttitudeIsRefused) {
+  const std::string out = OutDir("noref") + "/cal.yaml";
+  const auto run = RunAstrodeck("calibrate " + SolveDataDir() + "/sea/A1 --sensor config/sensors/a1.yaml --out " + out +
+                                CacheOption());
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_THAT(run.err, HasSubstr("reference_attitude"));
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(CalibrateCli, TooFewUsableFramesFailsWithoutWritingAFile) {
+  const std::string out = OutDir("few") + "/cal.yaml";
+  const auto run = RunAstrodeck("calibrate " + SolveDataDir() + "/dock/A1 --sensor config/sensors/a1.yaml --out " + out +
+                                " --min-stars 500" + CacheOption());
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_THAT(run.err, HasSubstr("too_few_frames"));
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(CalibrateCli, OutIsRequiredAndRangesAreChecked) {
+  EXPECT_EQ(RunAstrodeck("calibrate " + SolveDataDir() + "/dock/A1 --sensor config/sensors/a1.yaml").exit_code, 2);
+  const auto run = RunAstrodeck("calibrate " + SolveDataDir() + "/dock/A1 --sensor config/sensors/a1.yaml --out x.yaml --min-frames 0");
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_THAT(run.err, HasSubstr("--min-frames"));
+}
+
+}  // namespace

@@ -1,0 +1,152 @@
+// Dock calibration (core/calibration.hpp) on synthetic star vectors: a known installation,
+// a known dock reference, noisy observations; the joint estimate, its covariance, the
+// per-frame statistics and the frame rejection rules.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "astrodeck/core/calibration.hpp"
+
+namespace astrodeck {
+namespace {
+
+using ::testing::HasSubstr;
+
+struct DockTruth {
+  Mat3 R_deck_from_sensor = DeckFromSensor({185.1093 * kDegToRad, 39.3734 * kDegToRad, -0.2262 * kDegToRad});
+  Mat3 R_dp_from_deck = DpFromDeck({46.474586111 * kDegToRad, 0.0, 0.0});
+  double sigma_rad = 1.5 * kArcsecToRad;
+};
+
+// One frame: `stars` directions inside a 4 deg cone around the boresight, observed with
+// per-axis noise sigma. The per-frame attitude is solved from them, as the pipeline does.
+CalibrationFrame MakeFrame(const DockTruth& s, int stars, std::mt19937_64& rng, int index) {
+  std::normal_distribution<double> noise(0.0, s.sigma_rad);
+  std::uniform_real_distribution<double> offset(-0.06, 0.06);
+  const Mat3 R_dp_from_sensor = s.R_dp_from_deck * s.R_deck_from_sensor;
+  CalibrationFrame frame;
+  frame.label = "frame " + std::to_string(index);
+  frame.utc = UtcFromUnixNs(1363352400000000000LL + 100000000LL * index);
+  AttitudeInput input;
+  for (int i = 0; i < stars; ++i) {
+    const Vec3 w_true = Vec3(1.0, offset(rng), offset(rng)).normalized();
+    const Vec3 v_dp = R_dp_from_sensor * w_true;
+    // Perturb perpendicular to w.
+    Vec3 e1 = w_true.cross(Vec3::UnitZ()).normalized();
+    Vec3 e2 = w_true.cross(e1);
+    const Vec3 w = (w_true + noise(rng) * e1 + noise(rng) * e2).normalized();
+    input.stars.push_back({static_cast<std::uint32_t>(i + 1), w, v_dp, s.sigma_rad});
+  }
+  const AttitudeResult attitude = EstimateAttitude(input);
+  frame.solved = attitude.ok();
+  frame.R_dp_from_sensor = attitude.estimate->R_dp_from_sensor;
+  frame.residual_rms_arcsec = attitude.diagnostics.residual_rms_arcsec;
+  frame.stars = input.stars;
+  return frame;
+}
+
+TEST(Calibration, RecoversTheInstallationWithinItsSigma) {
+  const DockTruth s;
+  std::mt19937_64 rng(11);
+  std::vector<CalibrationFrame> frames;
+  for (int k = 0; k < 40; ++k) frames.push_back(MakeFrame(s, 15, rng, k));
+  const CalibrationResult result = CalibrateInstallation(frames, s.R_dp_from_deck);
+  ASSERT_TRUE(result.ok()) << result.reason;
+  EXPECT_EQ(result.frames_used, 40);
+  EXPECT_EQ(result.stars_used, 600);
+  const double error_arcsec = RotationAngleBetween(result.R_deck_from_sensor, s.R_deck_from_sensor) / kArcsecToRad;
+  EXPECT_LT(error_arcsec, 5.0 * std::sqrt(result.covariance_sensor.trace()) / kArcsecToRad);
+  // Roll is the weak axis: its sigma is far larger than the cross-axis ones.
+  EXPECT_GT(result.sigma_arcsec.roll, 5.0 * result.sigma_arcsec.elevation);
+  // Scatter of single frames ~ sqrt(40) times the sigma of the joint estimate.
+  EXPECT_NEAR(result.std_arcsec.roll / result.sigma_arcsec.roll, std::sqrt(40.0), 3.0);
+  EXPECT_NEAR(result.std_arcsec.elevation / result.sigma_arcsec.elevation, std::sqrt(40.0), 3.0);
+  for (const CalibrationFrameReport& report : result.frames) EXPECT_EQ(report.reason, "ok");
+}
+
+TEST(Calibration, SigmasMatchTheMonteCarloScatter) {
+  const DockTruth s;
+  std::mt19937_64 rng(12);
+  double sum_norm2[3] = {0, 0, 0};
+  const int runs = 150;
+  for (int run = 0; run < runs; ++run) {
+    std::vector<CalibrationFrame> frames;
+    for (int k = 0; k < 5; ++k) frames.push_back(MakeFrame(s, 12, rng, k));
+    const CalibrationResult result = CalibrateInstallation(frames, s.R_dp_from_deck);
+    ASSERT_TRUE(result.ok()) << result.reason;
+    const InstallationAngles truth = InstallationFromMatrix(s.R_deck_from_sensor);
+    const double d[3] = {WrapPi(result.angles.azimuth_rad - truth.azimuth_rad) / kArcsecToRad,
+                         (result.angles.elevation_rad - truth.elevation_rad) / kArcsecToRad,
+                         WrapPi(result.angles.roll_rad - truth.roll_rad) / kArcsecToRad};
+    const double sigma[3] = {result.sigma_arcsec.azimuth, result.sigma_arcsec.elevation, result.sigma_arcsec.roll};
+    for (int i = 0; i < 3; ++i) sum_norm2[i] += d[i] * d[i] / (sigma[i] * sigma[i]);
+  }
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(std::sqrt(sum_norm2[i] / runs), 1.0, 0.2) << "angle " << i;
+}
+
+TEST(Calibration, FramesFailingTheRulesAreRejectedWithReasons) {
+  const DockTruth s;
+  std::mt19937_64 rng(13);
+  std::vector<CalibrationFrame> frames;
+  for (int k = 0; k < 10; ++k) frames.push_back(MakeFrame(s, 15, rng, k));
+  frames[2].solved = false;
+  frames[2].reason = "no_match: lost-in-space found nothing";
+  frames[4].stars.resize(3);
+  frames[6].residual_rms_arcsec = 25.0;
+  // A frame whose attitude (and stars) are 5' off: a wrong identification or a bumped sensor.
+  const Mat3 bump = Rz(300.0 * kArcsecToRad);
+  frames[8].R_dp_from_sensor = frames[8].R_dp_from_sensor * bump;
+  for (AttitudeStar& star : frames[8].stars) star.w_sensor = bump.transpose() * star.w_sensor;
+  const CalibrationResult result = CalibrateInstallation(frames, s.R_dp_from_deck);
+  ASSERT_TRUE(result.ok()) << result.reason;
+  EXPECT_EQ(result.frames_used, 6);
+  EXPECT_EQ(result.frames_rejected, 4);
+  EXPECT_THAT(result.frames[2].reason, HasSubstr("no_match"));
+  EXPECT_THAT(result.frames[4].reason, HasSubstr("3 stars"));
+  EXPECT_THAT(result.frames[6].reason, HasSubstr("residual"));
+  EXPECT_THAT(result.frames[8].reason, HasSubstr("deviates"));
+  EXPECT_GT(result.frames[8].deviation_arcsec, 250.0);
+  EXPECT_LT(RotationAngleBetween(result.R_deck_from_sensor, s.R_deck_from_sensor),
+            5.0 * std::sqrt(result.covariance_sensor.trace()));
+}
+
+TEST(Calibration, TooFewFramesIsAStatusNotAnEstimate) {
+  const DockTruth s;
+  std::mt19937_64 rng(14);
+  std::vector<CalibrationFrame> frames = {MakeFrame(s, 15, rng, 0), MakeFrame(s, 15, rng, 1)};
+  const CalibrationResult result = CalibrateInstallation(frames, s.R_dp_from_deck);
+  EXPECT_EQ(result.status, CalibrationStatus::kTooFewFrames);
+  EXPECT_THAT(result.reason, HasSubstr("2 frames accepted, 3 needed"));
+  CalibrationConfig bad;
+  bad.min_frames = 0;
+  EXPECT_EQ(CalibrateInstallation(frames, s.R_dp_from_deck, bad).status, CalibrationStatus::kInvalidConfig);
+}
+
+TEST(Calibration, RollNearHalfTurnDoesNotInflateTheScatter) {
+  // Per-frame rolls either side of +-180 deg: statistics on wrapped differences, never on raw
+  // Euler angles.
+  DockTruth s;
+  s.R_deck_from_sensor = DeckFromSensor({275.0 * kDegToRad, 35.0 * kDegToRad, 179.9999 * kDegToRad});
+  std::mt19937_64 rng(15);
+  std::vector<CalibrationFrame> frames;
+  for (int k = 0; k < 20; ++k) frames.push_back(MakeFrame(s, 15, rng, k));
+  const CalibrationResult result = CalibrateInstallation(frames, s.R_dp_from_deck);
+  ASSERT_TRUE(result.ok());
+  EXPECT_LT(result.std_arcsec.roll, 60.0);
+  EXPECT_LT(RotationAngleBetween(result.R_deck_from_sensor, s.R_deck_from_sensor) / kArcsecToRad, 3.0);
+}
+
+TEST(InstallationCalibration, CheckCatchesInconsistentRecords) {
+  InstallationCalibration c;
+  c.angles = {1.0, 0.5, 0.1};
+  c.R_deck_from_sensor = DeckFromSensor(c.angles);
+  EXPECT_EQ(c.Check(), "");
+  c.angles.roll_rad += 1e-6;
+  EXPECT_THAT(c.Check(), HasSubstr("disagree"));
+  c.R_deck_from_sensor *= 1.001;
+  EXPECT_THAT(c.Check(), HasSubstr("not a rotation"));
+}
+
+}  // namespace
+}  // namespace astrodeck
