@@ -33,19 +33,7 @@ int main(int argc, char** argv) {
   for (std::size_t s = 0; s < scenario.sensors.size(); ++s) {
     std::vector<CalibrationFrame> input;
     bench::RunSensorFrames(scenario, s, catalog.value, frames, [&](const SimulatedFrame& truth, const FrameSolution& solution) {
-      CalibrationFrame frame;
-      frame.label = "frame " + std::to_string(truth.index);
-      frame.utc = truth.utc;
-      frame.solved = solution.ok();
-      frame.reason = solution.reason;
-      if (solution.ok()) {
-        frame.R_dp_from_sensor = *solution.R_dp_from_sensor();
-        frame.residual_rms_arcsec = solution.attitude.diagnostics.residual_rms_arcsec;
-        for (const ObservedStar& star : solution.stars) {
-          if (!star.rejected) frame.stars.push_back({star.hip, star.w_sensor, star.v_dp, star.sigma_rad});
-        }
-      }
-      input.push_back(std::move(frame));
+      input.push_back(CalibrationFrameFrom(solution, "frame " + std::to_string(truth.index), truth.utc));
     });
     const CalibrationResult result = CalibrateInstallation(input, DpFromDeck(reference));
     const InstallationAnglesDeg& truth = scenario.sensors[s].true_installation;

@@ -10,7 +10,10 @@ weather:
   pressure_hpa: 1021.70     # 0 turns refraction off
   relative_humidity: 0.5    # 0..1
   max_age_s: 600            # older live values are stale: the service degrades
+# Earth orientation is not on any topic: keep these current (IERS Bulletin A). A UT1 - UTC
+# error of 0.1 s turns every star by 1.5" about the Earth's axis. Values: IERS Bulletin B
+# for 2013-03-15.
 earth_orientation:
-  dut1_s: 0.0               # UT1 - UTC (IERS Bulletin A)
-  xp_arcsec: 0.0            # polar motion
-  yp_arcsec: 0.0
+  dut1_s: 0.18350           # UT1 - UTC
+  xp_arcsec: 0.04092        # polar motion
+  yp_arcsec: 0.35815

@@ -17,6 +17,7 @@ add_library(astrodeck_core
   src/identification.cpp
   src/pipeline.cpp
   src/calibration.cpp
+  src/service_config.cpp
 )
 add_library(astrodeck::core ALIAS astrodeck_core)
 target_include_directories(astrodeck_core PUBLIC

@@ -2,7 +2,8 @@
 # The end-to-end demo. It grows as capabilities land; today it checks the bundled
 # configuration, shows the geometry of both sensors at the paper's dock heading, places
 # catalog stars through the full apparent-place chain with refraction, simulates the
-# paper's dock night into frame folders, solves the A1 frames, and lists the DDS topics.
+# paper's dock night into frame folders, solves the A1 frames, calibrates both sensors from
+# their folders and live over DDS with two sensor services, and lists the DDS topics.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${1:-build}"
@@ -39,6 +40,30 @@ head -3 "$here/out/paper-dock/A1/frames.csv"
 step "solve every A1 dock frame: identification (lost-in-space, then tracking) and attitude"
 "$astrodeck" solve "$here/out/paper-dock/A1" --sensor config/sensors/a1.yaml --out "$here/out/paper-dock/A1-solve.csv"
 head -4 "$here/out/paper-dock/A1-solve.csv"
+
+step "dock calibration of both sensors from their folders (the paper's Table 2, joint solve)"
+"$astrodeck" calibrate "$here/out/paper-dock/A1" --sensor config/sensors/a1.yaml --summary-only \
+  --out "$here/out/calibration-a1.yaml"
+"$astrodeck" calibrate "$here/out/paper-dock/A2" --sensor config/sensors/a2.yaml --summary-only \
+  --out "$here/out/calibration-a2.yaml"
+echo "true installation (scenario): A1 185.1093 / 39.3734 / -0.2262 deg, A2 274.9246 / 35.1031 / 0.0789 deg"
+
+step "live: two sensor services calibrate from the simulator over DDS (shared memory, domain 42)"
+sensor="$build/services/sensor/astrodeck-sensor"
+mkdir -p "$here/out/live"
+pids=()
+for s in 1 2; do
+  "$sensor" --config "config/sensors/a$s.yaml" --environment config/site.yaml --mode calibrate \
+    --calibration-frames 30 --calibration-file "$here/out/live/calibration-a$s.yaml" \
+    --domain 42 --dds-profile astrodeck_participant_local 2>"$here/out/live/sensor-a$s.log" &
+  pids+=("$!")
+done
+"$astrodeck" simulate config/scenarios/paper-dock.yaml --publish --rate 4 --frames 40 --domain 42 \
+  --dds-profile astrodeck_participant_local --wait-for-readers 2
+sleep 1
+kill -TERM "${pids[@]}"
+wait "${pids[@]}" || true
+grep -h "calibration saved" "$here/out/live/sensor-a1.log" "$here/out/live/sensor-a2.log"
 
 step "DDS topics other systems subscribe to"
 "$astrodeck" topics

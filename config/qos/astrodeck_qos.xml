@@ -108,6 +108,11 @@
           <max_blocking_time><sec>1</sec></max_blocking_time>
         </reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration><sec>3</sec></lease_duration>
+          <announcement_period><sec>1</sec></announcement_period>
+        </liveliness>
       </qos>
     </data_writer>
     <data_reader profile_name="state_reader">
@@ -117,12 +122,20 @@
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration><sec>5</sec></lease_duration>
+        </liveliness>
       </qos>
     </data_reader>
 
     <!-- Per-frame streams (StarObservations, SensorAttitude, ShipAttitude,
          RadarMountAttitude, ShipPosition): reliable, volatile (old attitudes are useless to
          a late joiner), a short history to ride out a slow reader at 10 Hz. -->
+    <!-- Liveliness: stream and state writers assert it automatically every second with a
+         3 s lease; readers request 5 s (a reader's lease must be >= the writer's). A service
+         that dies or hangs is reported to its subscribers within 5 s
+         (Reader::AliveWriterCount, LivelinessLostCount). -->
     <data_writer profile_name="stream_writer">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>10</depth></historyQos>
@@ -133,6 +146,11 @@
           <max_blocking_time><sec>0</sec><nanosec>100000000</nanosec></max_blocking_time>
         </reliability>
         <durability><kind>VOLATILE</kind></durability>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration><sec>3</sec></lease_duration>
+          <announcement_period><sec>1</sec></announcement_period>
+        </liveliness>
       </qos>
     </data_writer>
     <data_reader profile_name="stream_reader">
@@ -142,6 +160,10 @@
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration><sec>5</sec></lease_duration>
+        </liveliness>
       </qos>
     </data_reader>
 

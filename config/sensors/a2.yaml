@@ -26,3 +26,11 @@ pipeline:
   identification: {pair_tolerance_arcsec: 60, verify_gate_arcsec: 60, max_false_match_probability: 1.0e-3}
   tracking: {enabled: true, coarse_gate_px: 25, fine_gate_arcsec: 60, min_tracked_stars: 5, max_prior_age_s: 2.0}
   noise: {centroid_scale: 1.5, centroid_floor_px: 0.01, systematic_arcsec: 1.0}
+# The per-sensor service astrodeck-sensor (docs/services.md).
+service:
+  calibration_file: state/calibration-a2.yaml   # loaded at start, written after a dock calibration
+  start_mode: measure          # measure | calibrate (dock calibration from the start)
+  calibration_frames: 0        # calibrate: solve after this many solved frames; 0 = on CALIBRATION_STOP
+  max_position_age_s: 10       # older ship position: DEGRADED (weather: site.yaml weather.max_age_s)
+  status_period_s: 1.0         # ServiceStatus heartbeat
+  calibration: {min_frames: 3, min_stars_per_frame: 5, max_frame_residual_arcsec: 10}

@@ -26,6 +26,21 @@ AngleTripleArcsec ToArcsec(const Vec3& radians) {
 
 }  // namespace
 
+CalibrationFrame CalibrationFrameFrom(const FrameSolution& solution, const std::string& label, const UtcTime& utc) {
+  CalibrationFrame frame;
+  frame.label = label;
+  frame.utc = utc;
+  frame.solved = solution.ok();
+  frame.reason = std::string(FrameStatusName(solution.status)) + ": " + solution.reason;
+  if (!solution.ok()) return frame;
+  frame.R_dp_from_sensor = solution.attitude.estimate->R_dp_from_sensor;
+  frame.residual_rms_arcsec = solution.attitude.diagnostics.residual_rms_arcsec;
+  for (const ObservedStar& star : solution.stars) {
+    if (!star.rejected) frame.stars.push_back({star.hip, star.w_sensor, star.v_dp, star.sigma_rad});
+  }
+  return frame;
+}
+
 ConfigIssues CalibrationConfig::Validate() const {
   ConfigIssues issues;
   if (min_frames < 1 || min_frames > 100000) issues.push_back({"min_frames", std::to_string(min_frames), "[1, 100000]"});

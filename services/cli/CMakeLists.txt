@@ -8,6 +8,7 @@ add_executable(astrodeck
   cmd_simulate.cpp
   cmd_solve.cpp
   cmd_calibrate.cpp
+  cmd_calibration.cpp
   folder_run.cpp
 )
 target_compile_definitions(astrodeck PRIVATE ASTRODECK_VERSION="${PROJECT_VERSION}"

@@ -40,22 +40,6 @@ std::string Dms(double degrees) {
   return text;
 }
 
-CalibrationFrame FrameFor(const FrameOutcome& outcome) {
-  CalibrationFrame frame;
-  frame.label = outcome.record->file;
-  frame.utc = outcome.record->utc;
-  const FrameSolution& s = outcome.solution;
-  frame.solved = s.ok();
-  frame.reason = std::string(FrameStatusName(s.status)) + ": " + s.reason;
-  if (!s.ok()) return frame;
-  frame.R_dp_from_sensor = s.attitude.estimate->R_dp_from_sensor;
-  frame.residual_rms_arcsec = s.attitude.diagnostics.residual_rms_arcsec;
-  for (const ObservedStar& star : s.stars) {
-    if (!star.rejected) frame.stars.push_back({star.hip, star.w_sensor, star.v_dp, star.sigma_rad});
-  }
-  return frame;
-}
-
 void PrintTable(const CalibrationResult& result, const InstallationCalibration& calibration, bool per_frame) {
   if (per_frame) {
     std::printf("%-22s %-24s %5s %8s %14s %14s %12s  %s\n", "frame", "utc", "stars", "rms\"", "azimuth", "elevation",
@@ -123,7 +107,9 @@ int RunCalibrate(const std::vector<std::string>& argv) {
                                             reference->roll_deg * kDegToRad};
   std::vector<CalibrationFrame> frames;
   RunFrames(runner, !args.Flag("no-tracking"), "calibrate",
-            [&](const FrameOutcome& outcome) { frames.push_back(FrameFor(outcome)); });
+            [&](const FrameOutcome& outcome) {
+              frames.push_back(CalibrationFrameFrom(outcome.solution, outcome.record->file, outcome.record->utc));
+            });
 
   const CalibrationResult result = CalibrateInstallation(frames, DpFromDeck(reference_angles), config);
   if (!result.ok()) {

@@ -20,5 +20,6 @@ int RunTopics(const std::vector<std::string>& args);
 int RunSimulate(const std::vector<std::string>& args);
 int RunSolve(const std::vector<std::string>& args);
 int RunCalibrate(const std::vector<std::string>& args);
+int RunCalibration(const std::vector<std::string>& args);
 
 }  // namespace astrodeck::cli

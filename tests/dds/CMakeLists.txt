@@ -44,3 +44,14 @@ astrodeck_add_gtest(test_dds_simulate_live
 target_compile_definitions(test_dds_simulate_live PRIVATE
   ASTRODECK_TEST_QOS_FILE="${_qos_file}" ASTRODECK_EXE="$<TARGET_FILE:astrodeck>")
 add_dependencies(test_dds_simulate_live astrodeck)
+
+# The per-sensor services: simulator, two astrodeck-sensor processes and this subscriber.
+astrodeck_add_gtest(test_dds_sensor_service
+  SOURCES test_sensor_service.cpp
+  LIBS astrodeck::dds astrodeck::io
+  LABELS dds)
+target_compile_definitions(test_dds_sensor_service PRIVATE
+  ASTRODECK_TEST_QOS_FILE="${_qos_file}" ASTRODECK_EXE="$<TARGET_FILE:astrodeck>"
+  ASTRODECK_SENSOR_EXE="$<TARGET_FILE:astrodeck-sensor>"
+  ASTRODECK_TEST_CACHE_DIR="${CMAKE_BINARY_DIR}/test-data/cache")
+add_dependencies(test_dds_sensor_service astrodeck astrodeck-sensor)

@@ -16,11 +16,7 @@ namespace {
 
 TEST(SimulateLive, PublishesFramesPositionWeatherAndReferenceInDock) {
   const std::uint32_t domain = test::TestDomainId();
-  ParticipantOptions options;
-  options.domain_id = domain;
-  options.profile = kParticipantProfileLocal;
-  options.qos_file = ASTRODECK_TEST_QOS_FILE;
-  const Participant participant(options);
+  const Participant participant(test::LocalParticipantOptions(domain));
   Reader<msg::RawImage> images(participant, topics::kRawImage);
   Reader<msg::Weather> weather(participant, topics::kWeather);
   Reader<msg::ReferenceAttitude> reference(participant, topics::kReferenceAttitude);

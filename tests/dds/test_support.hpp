@@ -17,6 +17,8 @@
 #include <thread>
 #include <vector>
 
+#include "astrodeck/dds/participant.hpp"
+
 extern char** environ;
 
 namespace astrodeck::dds::test {
@@ -29,6 +31,18 @@ inline constexpr const char* kEchoPrefix = "echo/";
 inline std::uint32_t TestDomainId() {
   return 10 + static_cast<std::uint32_t>(::getpid()) % 190;
 }
+
+// Options of a test participant: shared memory only, on `domain`, with the project's QoS
+// file (the including test defines ASTRODECK_TEST_QOS_FILE).
+#ifdef ASTRODECK_TEST_QOS_FILE
+inline ParticipantOptions LocalParticipantOptions(std::uint32_t domain) {
+  ParticipantOptions options;
+  options.domain_id = domain;
+  options.profile = kParticipantProfileLocal;
+  options.qos_file = ASTRODECK_TEST_QOS_FILE;
+  return options;
+}
+#endif
 
 // A spawned process. The destructor stops (SIGTERM, then SIGKILL) and reaps it, so no test
 // path leaves a child behind.

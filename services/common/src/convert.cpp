@@ -1,5 +1,7 @@
 #include "astrodeck/dds/convert.hpp"
 
+#include <algorithm>
+
 #include <cassert>
 #include <cstring>
 
@@ -176,6 +178,140 @@ cv::Mat ImageFromMsg(const msg::RawImage& m, std::string* error) {
     }
   }
   return image;
+}
+
+// --- pipeline results ------------------------------------------------------------------
+
+msg::AttitudeStatus AttitudeStatusFromFrame(FrameStatus status) {
+  switch (status) {
+    case FrameStatus::kOk: return msg::ATTITUDE_OK;
+    case FrameStatus::kBadImage: return msg::ATTITUDE_BAD_IMAGE;
+    case FrameStatus::kBadConditions: return msg::ATTITUDE_BAD_CONDITIONS;
+    case FrameStatus::kTooFewStars: return msg::ATTITUDE_TOO_FEW_STARS;
+    case FrameStatus::kNoMatch: return msg::ATTITUDE_NO_MATCH;
+    case FrameStatus::kAmbiguous: return msg::ATTITUDE_NO_MATCH;
+    case FrameStatus::kDegenerateGeometry: return msg::ATTITUDE_DEGENERATE_GEOMETRY;
+    case FrameStatus::kNoConvergence: return msg::ATTITUDE_NO_CONVERGENCE;
+    case FrameStatus::kHighResidual: return msg::ATTITUDE_HIGH_RESIDUAL;
+  }
+  return msg::ATTITUDE_UNKNOWN;
+}
+
+msg::AttitudeMode AttitudeModeFromIdentification(IdentificationMode mode) {
+  return mode == IdentificationMode::kTracking ? msg::MODE_TRACKING : msg::MODE_LOST_IN_SPACE;
+}
+
+msg::SensorAttitude SensorAttitudeMsg(SensorId sensor, std::uint64_t frame_seq, std::int64_t utc_unix_ns,
+                                      const FrameSolution& solution) {
+  msg::SensorAttitude m;
+  m.sensor_id(static_cast<std::uint32_t>(sensor));
+  m.frame_seq(frame_seq);
+  m.utc_unix_ns(utc_unix_ns);
+  m.status(AttitudeStatusFromFrame(solution.status));
+  m.mode(AttitudeModeFromIdentification(solution.mode));
+  m.detected(static_cast<std::uint32_t>(std::max(solution.detected, 0)));
+  m.identified(static_cast<std::uint32_t>(std::max(solution.used, 0)));
+  m.q_dp_from_sensor(MsgFromQuat(Quat::Identity()));
+  if (solution.ok()) {
+    const AttitudeEstimate& estimate = *solution.attitude.estimate;
+    m.q_dp_from_sensor(MsgFromQuat(estimate.q_dp_from_sensor));
+    m.covariance_sensor(RowMajorFromMat3(estimate.covariance_sensor));
+    m.residual_rms_arcsec(solution.attitude.diagnostics.residual_rms_arcsec);
+    m.sigma_cross_arcsec(estimate.sigma_cross_arcsec);
+    m.sigma_roll_arcsec(estimate.sigma_roll_arcsec);
+  }
+  return m;
+}
+
+msg::StarObservations StarObservationsMsg(SensorId sensor, std::uint64_t frame_seq, std::int64_t utc_unix_ns,
+                                          const FrameSolution& solution) {
+  msg::StarObservations m;
+  m.sensor_id(static_cast<std::uint32_t>(sensor));
+  m.frame_seq(frame_seq);
+  m.utc_unix_ns(utc_unix_ns);
+  for (const ObservedStar& star : solution.stars) {
+    if (star.rejected) continue;
+    msg::StarObservation o;
+    o.catalog_id(star.hip);
+    o.w_sensor(ArrayFromVec3(star.w_sensor));
+    o.v_dp(ArrayFromVec3(star.v_dp));
+    o.weight(1.0 / (star.sigma_rad * star.sigma_rad));
+    o.column_px(star.centroid.col_px);
+    o.row_px(star.centroid.row_px);
+    o.magnitude(star.v_mag);
+    o.refraction_arcsec(star.refraction_rad / kArcsecToRad);
+    m.stars().push_back(o);
+  }
+  return m;
+}
+
+msg::ShipAttitude ShipAttitudeMsg(std::uint32_t source_id, std::int64_t utc_unix_ns, const Mat3& R_dp_from_deck,
+                                  const Mat3& covariance_deck, msg::SolutionStatus status) {
+  msg::ShipAttitude m;
+  m.source_id(source_id);
+  m.utc_unix_ns(utc_unix_ns);
+  m.q_dp_from_deck(MsgFromQuat(Quat(R_dp_from_deck)));
+  SetAngles(ShipAttitudeFromMatrix(R_dp_from_deck), &m);
+  m.covariance_deck(RowMajorFromMat3(covariance_deck));
+  m.status(status);
+  return m;
+}
+
+// --- installation calibration ------------------------------------------------------------
+
+msg::RefractionModel RefractionModelMsg(RefractionModel model) {
+  switch (model) {
+    case RefractionModel::kNone: return msg::REFRACTION_NONE;
+    case RefractionModel::kPaper: return msg::REFRACTION_PAPER;
+    case RefractionModel::kErfa: return msg::REFRACTION_ERFA;
+  }
+  return msg::REFRACTION_ERFA;
+}
+
+RefractionModel RefractionModelFromMsg(msg::RefractionModel model) {
+  switch (model) {
+    case msg::REFRACTION_NONE: return RefractionModel::kNone;
+    case msg::REFRACTION_PAPER: return RefractionModel::kPaper;
+    case msg::REFRACTION_ERFA: return RefractionModel::kErfa;
+  }
+  return RefractionModel::kErfa;
+}
+
+msg::InstallationCalibration CalibrationMsg(const InstallationCalibration& c, std::int64_t computed_utc_unix_ns) {
+  msg::InstallationCalibration m;
+  m.sensor_id(static_cast<std::uint32_t>(c.sensor));
+  m.R_deck_from_sensor(RowMajorFromMat3(c.R_deck_from_sensor));
+  SetAngles(c.angles, &m);
+  m.std_arcsec({c.std_arcsec.azimuth, c.std_arcsec.elevation, c.std_arcsec.roll});
+  m.sigma_arcsec({c.sigma_arcsec.azimuth, c.sigma_arcsec.elevation, c.sigma_arcsec.roll});
+  m.covariance_sensor(RowMajorFromMat3(c.covariance_sensor));
+  m.frames_used(static_cast<std::uint32_t>(std::max(c.frames_used, 0)));
+  m.frames_rejected(static_cast<std::uint32_t>(std::max(c.frames_rejected, 0)));
+  m.stars_used(static_cast<std::uint32_t>(std::max(c.stars_used, 0)));
+  m.span_start_utc_unix_ns(UnixNsFromUtc(c.first_utc));
+  m.span_end_utc_unix_ns(UnixNsFromUtc(c.last_utc));
+  m.computed_utc_unix_ns(computed_utc_unix_ns);
+  m.refraction_model(RefractionModelMsg(c.refraction_model));
+  SetReferenceAngles(c.reference_attitude, &m);
+  return m;
+}
+
+InstallationCalibration CalibrationFromMsg(const msg::InstallationCalibration& m) {
+  InstallationCalibration c;
+  c.sensor = static_cast<SensorId>(m.sensor_id());
+  c.R_deck_from_sensor = Mat3FromRowMajor(m.R_deck_from_sensor());
+  c.angles = InstallationAnglesFromMsg(m);
+  c.std_arcsec = {m.std_arcsec()[0], m.std_arcsec()[1], m.std_arcsec()[2]};
+  c.sigma_arcsec = {m.sigma_arcsec()[0], m.sigma_arcsec()[1], m.sigma_arcsec()[2]};
+  c.covariance_sensor = Mat3FromRowMajor(m.covariance_sensor());
+  c.frames_used = static_cast<int>(m.frames_used());
+  c.frames_rejected = static_cast<int>(m.frames_rejected());
+  c.stars_used = static_cast<int>(m.stars_used());
+  c.first_utc = UtcFromUnixNs(m.span_start_utc_unix_ns());
+  c.last_utc = UtcFromUnixNs(m.span_end_utc_unix_ns());
+  c.refraction_model = RefractionModelFromMsg(m.refraction_model());
+  c.reference_attitude = ReferenceAnglesFromMsg(m);
+  return c;
 }
 
 }  // namespace astrodeck::dds

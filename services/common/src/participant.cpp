@@ -258,6 +258,12 @@ class ReaderCore::Listener : public fdds::DataReaderListener {
       fdds::DataReader*, const fdds::RequestedIncompatibleQosStatus& status) override {
     state.Update([&](EndpointCounters& c) { c.incompatible_qos = status.total_count; });
   }
+  void on_liveliness_changed(fdds::DataReader*, const fdds::LivelinessChangedStatus& status) override {
+    state.Update([&](EndpointCounters& c) {
+      c.alive_writers = status.alive_count;
+      if (status.not_alive_count_change > 0) c.liveliness_lost += static_cast<std::uint64_t>(status.not_alive_count_change);
+    });
+  }
   void on_sample_lost(fdds::DataReader*, const fdds::SampleLostStatus& status) override {
     state.Update([&](EndpointCounters& c) { c.samples_lost = static_cast<std::uint64_t>(status.total_count); });
   }

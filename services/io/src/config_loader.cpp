@@ -141,9 +141,30 @@ void ReadSensor(MapReader& root, SensorConfig* out) {
   root.Read("blend_separation_px", &out->blend_separation_px, false);
 }
 
+void ReadService(MapReader map, SensorServiceConfig* out) {
+  map.Read("calibration_file", &out->calibration_file, false);
+  std::string mode;
+  if (map.Read("start_mode", &mode, false) && !ParseSensorServiceMode(mode, &out->start_mode)) {
+    map.context()->AddError(map.MarkOf("start_mode"), map.PathOf("start_mode"), mode, "unknown mode",
+                            kSensorServiceModeAllowed);
+  }
+  map.Read("calibration_frames", &out->calibration_frames, false);
+  map.Read("max_position_age_s", &out->max_position_age_s, false);
+  map.Read("status_period_s", &out->status_period_s, false);
+  map.Read("service_id", &out->service_id, false);
+  MapReader calibration = map.Map("calibration", false);
+  calibration.Read("min_frames", &out->calibration.min_frames, false);
+  calibration.Read("min_stars_per_frame", &out->calibration.min_stars_per_frame, false);
+  calibration.Read("max_frame_residual_arcsec", &out->calibration.max_frame_residual_arcsec, false);
+  calibration.Read("max_frame_deviation_arcsec", &out->calibration.max_frame_deviation_arcsec, false);
+  calibration.Finish();
+  map.Finish();
+}
+
 void ReadSensorSetup(MapReader root, SensorSetup* out) {
   ReadSensor(root, &out->sensor);
   ReadPipeline(root.Map("pipeline", false), &out->pipeline);
+  ReadService(root.Map("service", false), &out->service);
   root.Finish();
 }
 
@@ -353,6 +374,7 @@ Loaded<T> Load(const std::string& name, const std::string* yaml_text, ReadFn rea
 void ValidateSensorSetup(YamlContext& context, const SensorSetup& setup) {
   context.AddValidationIssues(setup.sensor.Validate(), "");
   context.AddValidationIssues(setup.pipeline.Validate(), "pipeline");
+  context.AddValidationIssues(setup.service.Validate(), "service");
 }
 
 Loaded<SensorConfig> SensorPart(Loaded<SensorSetup> setup) {

@@ -34,6 +34,7 @@
 #include "astrodeck/core/attitude.hpp"
 #include "astrodeck/core/config.hpp"
 #include "astrodeck/core/frames.hpp"
+#include "astrodeck/core/pipeline.hpp"
 #include "astrodeck/core/time.hpp"
 
 namespace astrodeck {
@@ -57,6 +58,10 @@ struct CalibrationFrame {
   double residual_rms_arcsec = 0.0;
   std::vector<AttitudeStar> stars;  // used stars, w_sensor and v_dp
 };
+
+// A frame's pipeline result as calibration input: its attitude and the stars the attitude
+// used (those rejected as outliers are left out). `reason` is "status: reason".
+CalibrationFrame CalibrationFrameFrom(const FrameSolution& solution, const std::string& label, const UtcTime& utc);
 
 // Per-angle values in arcsec.
 struct AngleTripleArcsec {

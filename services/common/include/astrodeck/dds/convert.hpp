@@ -13,7 +13,9 @@
 #include <opencv2/core.hpp>
 #include <string>
 
+#include "astrodeck/core/calibration.hpp"
 #include "astrodeck/core/frames.hpp"
+#include "astrodeck/core/pipeline.hpp"
 #include "astrodeck/dds/types.hpp"
 
 namespace astrodeck::dds {
@@ -52,6 +54,26 @@ void SetAngles(const InstallationAngles& angles, msg::InstallationCalibration* m
 void SetImage(const cv::Mat& image, msg::RawImage* m);
 // The image, or an empty Mat with *error set when the sample is inconsistent (size, encoding).
 cv::Mat ImageFromMsg(const msg::RawImage& m, std::string* error);
+
+// --- pipeline results ------------------------------------------------------------------
+msg::AttitudeStatus AttitudeStatusFromFrame(FrameStatus status);
+msg::AttitudeMode AttitudeModeFromIdentification(IdentificationMode mode);
+// Status, mode, counts and, when ok, q_dp_from_sensor, covariance, residual and sigmas (else
+// the identity quaternion and zeros). Sets sensor_id, frame_seq and utc from the arguments.
+msg::SensorAttitude SensorAttitudeMsg(SensorId sensor, std::uint64_t frame_seq, std::int64_t utc_unix_ns,
+                                      const FrameSolution& solution);
+// The identified stars the attitude used (rejected ones left out); weight = 1 / sigma^2.
+msg::StarObservations StarObservationsMsg(SensorId sensor, std::uint64_t frame_seq, std::int64_t utc_unix_ns,
+                                          const FrameSolution& solution);
+// A ship attitude (R_dp_from_deck and its covariance in deck axes, rad^2).
+msg::ShipAttitude ShipAttitudeMsg(std::uint32_t source_id, std::int64_t utc_unix_ns, const Mat3& R_dp_from_deck,
+                                  const Mat3& covariance_deck, msg::SolutionStatus status);
+
+// --- installation calibration ------------------------------------------------------------
+msg::RefractionModel RefractionModelMsg(RefractionModel model);
+RefractionModel RefractionModelFromMsg(msg::RefractionModel model);
+msg::InstallationCalibration CalibrationMsg(const InstallationCalibration& calibration, std::int64_t computed_utc_unix_ns);
+InstallationCalibration CalibrationFromMsg(const msg::InstallationCalibration& m);
 
 // --- time: int64 ns since 1970-01-01T00:00:00 UTC, POSIX count (no leap seconds) -----------
 // std::chrono::system_clock counts the same way on the supported platforms (Linux).

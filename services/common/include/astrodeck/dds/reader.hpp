@@ -64,6 +64,9 @@ class Reader {
   std::uint64_t DeadlineMissedCount() const { return core_->counters().deadline_missed; }
   std::uint64_t IncompatibleQosCount() const { return core_->counters().incompatible_qos; }
   std::uint64_t SamplesLostCount() const { return core_->counters().samples_lost; }
+  // Liveliness (profiles with a lease): writers alive now, and how often one was lost.
+  int AliveWriterCount() const { return core_->counters().alive_writers; }
+  std::uint64_t LivelinessLostCount() const { return core_->counters().liveliness_lost; }
 
   const std::string& topic_name() const { return core_->topic_name(); }
   eprosima::fastdds::dds::DataReader* native() const { return core_->native(); }

@@ -9,6 +9,7 @@
 
 #include "astrodeck/core/config.hpp"
 #include "astrodeck/core/pipeline.hpp"
+#include "astrodeck/core/service_config.hpp"
 #include "astrodeck/core/scenario.hpp"
 
 namespace astrodeck::io {
@@ -45,11 +46,12 @@ struct EnvironmentConfig {
   EarthOrientationConfig earth_orientation;
 };
 
-// A sensor file: the sensor itself and its optional `pipeline:` section (defaults when
-// absent). LoadSensorConfig reports the same errors and keeps the sensor part only.
+// A sensor file: the sensor itself and its optional `pipeline:` and `service:` sections
+// (defaults when absent). LoadSensorConfig reports the same errors and keeps the sensor part.
 struct SensorSetup {
   SensorConfig sensor;
   PipelineConfig pipeline;
+  SensorServiceConfig service;
 };
 Loaded<SensorSetup> LoadSensorSetup(const std::string& path);
 Loaded<SensorSetup> ParseSensorSetup(const std::string& yaml_text, const std::string& name);

@@ -23,6 +23,8 @@ struct EndpointCounters {
   std::uint64_t deadline_missed = 0;    // offered (writer) or requested (reader) deadline
   std::uint64_t incompatible_qos = 0;   // remote endpoints refused for incompatible QoS
   std::uint64_t samples_lost = 0;       // reader only
+  int alive_writers = 0;                // reader only: matched writers currently alive
+  std::uint64_t liveliness_lost = 0;    // reader only: times a writer stopped asserting liveliness
 };
 
 class WriterCore {

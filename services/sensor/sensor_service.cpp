@@ -1,0 +1,358 @@
+#include "sensor_service.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <stdexcept>
+
+#include "astrodeck/dds/convert.hpp"
+#include "astrodeck/io/calibration_file.hpp"
+#include "astrodeck/io/identification_cache.hpp"
+
+namespace astrodeck::sensor {
+namespace {
+
+constexpr std::size_t kMaxErrorLength = 256;  // ServiceStatus.last_error is string<256>
+
+std::unique_ptr<io::SensorResources> LoadResources(const ServiceOptions& options) {
+  std::string error;
+  auto resources = io::LoadSensorResources(options.sensor_file, options.catalog_file, options.cache_dir, &error);
+  if (!resources) throw std::runtime_error(error);
+  return resources;
+}
+
+io::EnvironmentConfig LoadEnvironment(const std::string& path) {
+  if (path.empty()) return {};
+  io::Loaded<io::EnvironmentConfig> loaded = io::LoadEnvironmentConfig(path);
+  if (!loaded.ok()) throw std::runtime_error(loaded.ErrorText());
+  return loaded.value;
+}
+
+double Seconds(std::int64_t from_ns, std::int64_t to_ns) { return static_cast<double>(to_ns - from_ns) * 1e-9; }
+
+void Log(SensorId sensor, const std::string& text) {
+  std::fprintf(stderr, "astrodeck-sensor %s: %s\n", SensorIdName(sensor), text.c_str());
+}
+
+}  // namespace
+
+SensorService::SensorService(const ServiceOptions& options)
+    : options_(options),
+      resources_(LoadResources(options)),
+      sensor_id_(resources_->setup.sensor.id),
+      service_config_(resources_->setup.service),
+      environment_(LoadEnvironment(options.environment_file)),
+      participant_(options.participant),
+      images_(participant_, dds::topics::kRawImage.name, dds::kRawImageDeadlineReaderProfile),
+      positions_(participant_, dds::topics::kShipPosition),
+      weather_reader_(participant_, dds::topics::kWeather),
+      references_(participant_, dds::topics::kReferenceAttitude),
+      commands_(participant_, dds::topics::kCalibrationCommand),
+      observations_(participant_, dds::topics::kStarObservations),
+      attitudes_(participant_, dds::topics::kSensorAttitude),
+      ship_attitudes_(participant_, dds::topics::kShipAttitude),
+      calibrations_(participant_, dds::topics::kInstallationCalibration),
+      status_(participant_, dds::topics::kServiceStatus),
+      tracker_(resources_->setup.pipeline.tracking) {
+  if (options.start_mode) service_config_.start_mode = *options.start_mode;
+  if (options.calibration_frames) service_config_.calibration_frames = *options.calibration_frames;
+  const ConfigIssues issues = service_config_.Validate();
+  if (!issues.empty()) {
+    throw std::runtime_error("service." + issues.front().key + ": " + issues.front().value + " outside " +
+                             issues.front().allowed);
+  }
+  service_id_ = service_config_.service_id != 0 ? service_config_.service_id : 100 + static_cast<std::uint32_t>(sensor_id_);
+  if (!options.environment_file.empty()) {
+    position_.value = environment_.site;
+    weather_.value = environment_.weather;
+  }
+  // The last calibration, if any: a missing file is normal before the first dock run; a
+  // damaged one is reported and not used.
+  const std::string path = CalibrationPath();
+  std::FILE* probe = std::fopen(path.c_str(), "r");
+  if (probe != nullptr) {
+    std::fclose(probe);
+    io::Loaded<InstallationCalibration> loaded = io::ReadCalibrationFile(path);
+    if (!loaded.ok()) {
+      SetError("calibration not loaded: " + loaded.ErrorText());
+    } else if (loaded.value.sensor != sensor_id_) {
+      SetError(path + ": calibration of sensor " + SensorIdName(loaded.value.sensor) + ", not loaded");
+    } else {
+      calibration_ = loaded.value;
+      Log(sensor_id_, "loaded calibration " + path);
+    }
+  } else {
+    Log(sensor_id_, "no calibration at " + path + " yet (dock calibration writes it)");
+  }
+  if (calibration_) PublishCalibration();
+  if (service_config_.start_mode == SensorServiceMode::kCalibrate) StartCalibration("configured start_mode calibrate");
+}
+
+SensorService::~SensorService() = default;
+
+std::string SensorService::CalibrationPath() const {
+  if (!options_.calibration_file.empty()) return options_.calibration_file;
+  if (!service_config_.calibration_file.empty()) return service_config_.calibration_file;
+  return std::string("calibration-") + SensorIdName(sensor_id_) + ".yaml";
+}
+
+void SensorService::SetError(const std::string& error) {
+  last_error_ = error.size() > kMaxErrorLength ? error.substr(0, kMaxErrorLength) : error;
+  Log(sensor_id_, error);
+}
+
+void SensorService::PollInputs() {
+  for (const msg::ShipPosition& m : positions_.TakeAll()) {
+    SiteConfig site{m.latitude_deg(), m.longitude_deg(), m.height_m()};
+    const ConfigIssues issues = site.Validate();
+    if (!issues.empty()) {
+      SetError("ship position rejected: " + issues.front().key + " = " + issues.front().value + " outside " +
+               issues.front().allowed);
+      continue;
+    }
+    position_ = {site, m.utc_unix_ns(), true};
+  }
+  for (const msg::Weather& m : weather_reader_.TakeAll()) {
+    WeatherConfig weather = environment_.weather;
+    weather.temperature_c = m.temperature_c();
+    weather.pressure_hpa = m.pressure_hpa();
+    weather.relative_humidity = m.relative_humidity();
+    const ConfigIssues issues = weather.Validate();
+    if (!issues.empty()) {
+      SetError("weather rejected: " + issues.front().key + " = " + issues.front().value + " outside " +
+               issues.front().allowed);
+      continue;
+    }
+    weather_ = {weather, m.utc_unix_ns(), true};
+  }
+  for (const msg::ReferenceAttitude& m : references_.TakeAll()) {
+    reference_ = {dds::ShipAttitudeAnglesFromMsg(m), m.utc_unix_ns(), true};
+  }
+}
+
+std::string SensorService::InputProblems(std::int64_t frame_ns) const {
+  std::string problems;
+  auto add = [&](const std::string& text) { problems += (problems.empty() ? "" : "; ") + text; };
+  char text[160];
+  if (!position_.value) {
+    add("no ship position");
+  } else if (!position_.live) {
+    add("no live ship position, using the configured site");
+  } else if (const double age = Seconds(position_.utc_unix_ns, frame_ns); age > service_config_.max_position_age_s) {
+    std::snprintf(text, sizeof text, "ship position stale: %.1f s old (max %.1f s)", age,
+                  service_config_.max_position_age_s);
+    add(text);
+  }
+  if (!weather_.value) {
+    add("no weather");
+  } else if (!weather_.live) {
+    add("no live weather, using the configured defaults");
+  } else if (const double age = Seconds(weather_.utc_unix_ns, frame_ns); age > weather_.value->max_age_s) {
+    std::snprintf(text, sizeof text, "weather stale: %.1f s old (max %.1f s)", age, weather_.value->max_age_s);
+    add(text);
+  }
+  return problems;
+}
+
+void SensorService::HandleImage(const msg::RawImage& image) {
+  ++frames_processed_;
+  recent_frames_.push_back(std::chrono::steady_clock::now());
+  frames_stopped_ = false;
+  const std::int64_t frame_ns = image.utc_unix_ns();
+  const std::uint64_t seq = image.frame_seq();
+  degraded_reason_ = InputProblems(frame_ns);
+
+  FrameSolution solution;
+  std::string error;
+  const cv::Mat pixels = dds::ImageFromMsg(image, &error);
+  if (pixels.empty()) {
+    solution.status = FrameStatus::kBadImage;
+    solution.reason = "bad image: " + error;
+  } else if (!position_.value || !weather_.value) {
+    solution.status = FrameStatus::kBadConditions;
+    solution.reason = degraded_reason_;
+  } else {
+    const FrameConditions conditions{UtcFromUnixNs(frame_ns), *position_.value, *weather_.value,
+                                     environment_.earth_orientation};
+    solution = resources_->pipeline->Process(pixels, conditions, tracker_.Predict(conditions.utc));
+  }
+  if (!solution.ok()) {
+    ++frames_rejected_;
+    char prefix[64];
+    std::snprintf(prefix, sizeof prefix, "frame %llu: ", static_cast<unsigned long long>(seq));
+    SetError(prefix + std::string(FrameStatusName(solution.status)) + ": " + solution.reason);
+  }
+  const UtcTime utc = UtcFromUnixNs(frame_ns);
+  if (const auto R_dp_from_sensor = solution.R_dp_from_sensor()) tracker_.Update(utc, *R_dp_from_sensor);
+
+  if (!attitudes_.Write(dds::SensorAttitudeMsg(sensor_id_, seq, frame_ns, solution))) SetError("sensor attitude not written");
+  if (solution.ok()) {
+    if (!observations_.Write(dds::StarObservationsMsg(sensor_id_, seq, frame_ns, solution))) {
+      SetError("star observations not written");
+    }
+    if (calibration_) {
+      const Mat3& R_deck_from_sensor = calibration_->R_deck_from_sensor;
+      const Mat3 R_dp_from_deck = ShipFromSensorAttitude(*solution.R_dp_from_sensor(), R_deck_from_sensor);
+      // Sensor-frame covariances (attitude and calibration) in deck axes.
+      const Mat3 covariance_deck =
+          R_deck_from_sensor * (solution.attitude.estimate->covariance_sensor + calibration_->covariance_sensor) *
+          R_deck_from_sensor.transpose();
+      const msg::SolutionStatus status = degraded_reason_.empty() ? msg::SOLUTION_OK : msg::SOLUTION_DEGRADED;
+      if (!ship_attitudes_.Write(dds::ShipAttitudeMsg(static_cast<std::uint32_t>(sensor_id_), frame_ns, R_dp_from_deck,
+                                                      covariance_deck, status))) {
+        SetError("ship attitude not written");
+      }
+    }
+  }
+
+  if (calibrating_) {
+    char label[32];
+    std::snprintf(label, sizeof label, "frame %llu", static_cast<unsigned long long>(seq));
+    if (solution.ok()) ++calibration_solved_frames_;
+    calibration_frames_.push_back(CalibrationFrameFrom(solution, label, utc));
+    if (service_config_.calibration_frames > 0 && calibration_solved_frames_ >= service_config_.calibration_frames) {
+      FinishCalibration();
+    }
+  }
+}
+
+void SensorService::StartCalibration(const std::string& why) {
+  calibrating_ = true;
+  calibration_frames_.clear();
+  calibration_solved_frames_ = 0;
+  Log(sensor_id_, "dock calibration started (" + why + ")");
+}
+
+void SensorService::AbortCalibration(const std::string& why) {
+  if (!calibrating_) return;
+  calibrating_ = false;
+  calibration_frames_.clear();
+  Log(sensor_id_, "dock calibration aborted (" + why + ")");
+}
+
+void SensorService::FinishCalibration() {
+  calibrating_ = false;
+  std::vector<CalibrationFrame> frames = std::move(calibration_frames_);
+  calibration_frames_.clear();
+  if (!reference_.value) {
+    SetError("calibration not computed: no reference attitude received (theodolite heading, level)");
+    return;
+  }
+  const CalibrationResult result = CalibrateInstallation(frames, DpFromDeck(*reference_.value), service_config_.calibration);
+  if (!result.ok()) {
+    SetError(std::string("calibration failed (") + CalibrationStatusName(result.status) + "): " + result.reason);
+    return;
+  }
+  InstallationCalibration calibration =
+      MakeCalibration(sensor_id_, result, *reference_.value, resources_->setup.sensor.refraction_model);
+  std::string error;
+  const std::string path = CalibrationPath();
+  if (!io::WriteCalibrationFile(path, calibration, &error)) {
+    SetError("calibration computed but not saved: " + error);  // keep the previous one in use
+    return;
+  }
+  calibration_ = calibration;
+  char text[200];
+  std::snprintf(text, sizeof text, "calibration saved to %s: A %.6f E %.6f g %.6f deg, %d frames, %d stars",
+                path.c_str(), calibration.angles.azimuth_rad * kRadToDeg, calibration.angles.elevation_rad * kRadToDeg,
+                calibration.angles.roll_rad * kRadToDeg, result.frames_used, result.stars_used);
+  Log(sensor_id_, text);
+  PublishCalibration();
+}
+
+void SensorService::PublishCalibration() {
+  if (!calibration_) return;
+  if (!calibrations_.Write(dds::CalibrationMsg(*calibration_, dds::NowUtcUnixNs()))) {
+    SetError("installation calibration not written");
+  }
+}
+
+void SensorService::HandleCommands() {
+  for (const msg::CalibrationCommand& command : commands_.TakeAll()) {
+    if (command.sensor_id() != static_cast<std::uint32_t>(sensor_id_)) continue;
+    const std::string id = "request " + std::to_string(command.request_id());
+    switch (command.command()) {
+      case msg::CALIBRATION_START:
+        StartCalibration(id);
+        break;
+      case msg::CALIBRATION_STOP:
+        if (calibrating_) {
+          FinishCalibration();
+        } else {
+          SetError("CALIBRATION_STOP (" + id + ") while not calibrating: ignored");
+        }
+        break;
+      case msg::CALIBRATION_ABORT:
+        AbortCalibration(id);
+        break;
+      case msg::CALIBRATION_COMMAND_NONE:
+        break;
+    }
+  }
+}
+
+void SensorService::PublishStatus(std::int64_t now_ns) {
+  const auto now = std::chrono::steady_clock::now();
+  while (!recent_frames_.empty() && now - recent_frames_.front() > std::chrono::seconds(5)) recent_frames_.pop_front();
+  msg::ServiceStatus m;
+  m.service_id(service_id_);
+  m.kind(msg::SERVICE_KIND_SENSOR);
+  m.sensor_id(static_cast<std::uint32_t>(sensor_id_));
+  m.mode(calibrating_ ? msg::SERVICE_MODE_CALIBRATING : msg::SERVICE_MODE_MEASURING);
+  std::string degraded = degraded_reason_;
+  if (frames_stopped_) degraded = std::string("no frames for more than 2 s (raw-image deadline missed)") + (degraded.empty() ? "" : "; " + degraded);
+  if (!calibration_ && !calibrating_) degraded += std::string(degraded.empty() ? "" : "; ") + "no installation calibration";
+  m.state(degraded.empty() ? msg::SERVICE_STATE_OK : msg::SERVICE_STATE_DEGRADED);
+  m.frame_rate_hz(static_cast<double>(recent_frames_.size()) / 5.0);
+  m.frames_processed(frames_processed_);
+  m.frames_rejected(frames_rejected_);
+  m.utc_unix_ns(now_ns);
+  std::string text = degraded.empty() ? last_error_ : degraded + (last_error_.empty() ? "" : " | last error: " + last_error_);
+  if (text.size() > kMaxErrorLength) text.resize(kMaxErrorLength);
+  m.last_error(text);
+  if (!status_.Write(m)) Log(sensor_id_, "status not written");
+}
+
+void SensorService::Run(const std::atomic<bool>& stop) {
+  Log(sensor_id_, "running on domain " + std::to_string(participant_.domain_id()) + ", mode " +
+                      (calibrating_ ? "calibrate" : "measure"));
+  const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+      std::chrono::duration<double>(service_config_.status_period_s));
+  next_status_ = std::chrono::steady_clock::now();
+  while (!stop.load()) {
+    try {
+      if (images_.WaitForData(std::chrono::milliseconds(100))) {
+        PollInputs();
+        HandleCommands();
+        for (const msg::RawImage& image : images_.TakeAll()) {
+          if (image.sensor_id() != static_cast<std::uint32_t>(sensor_id_)) continue;  // the other sensor's
+          PollInputs();
+          HandleImage(image);
+        }
+      }
+      PollInputs();
+      HandleCommands();
+      const std::uint64_t missed = images_.DeadlineMissedCount();
+      if (missed != deadline_missed_seen_) {
+        deadline_missed_seen_ = missed;
+        if (frames_processed_ > 0 && !frames_stopped_) {
+          frames_stopped_ = true;
+          SetError("raw images stopped: deadline of 2 s missed");
+        }
+      }
+      if (std::chrono::steady_clock::now() >= next_status_) {
+        PublishStatus(dds::NowUtcUnixNs());
+        next_status_ += period;
+        if (next_status_ < std::chrono::steady_clock::now()) next_status_ = std::chrono::steady_clock::now() + period;
+      }
+    } catch (const std::exception& e) {
+      // Nothing may stop the service: report and go on with the next frame.
+      ++frames_rejected_;
+      SetError(std::string("internal error: ") + e.what());
+    }
+  }
+  PublishStatus(dds::NowUtcUnixNs());
+  Log(sensor_id_, "stopped after " + std::to_string(frames_processed_) + " frames");
+}
+
+}  // namespace astrodeck::sensor

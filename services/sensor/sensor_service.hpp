@@ -1,0 +1,114 @@
+// astrodeck-sensor: one star sensor's service. DDS in (raw images, ship position, weather,
+// dock reference attitude, calibration commands), the core pipeline, DDS out (star
+// observations, sensor attitude, single-sensor ship attitude, the installation calibration
+// (durable), status heartbeat). docs/services.md describes topics, modes and states.
+//
+// Never throws out of Run(): a bad frame or input becomes a status and a last_error.
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <deque>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "astrodeck/core/calibration.hpp"
+#include "astrodeck/core/pipeline.hpp"
+#include "astrodeck/dds/participant.hpp"
+#include "astrodeck/dds/reader.hpp"
+#include "astrodeck/dds/topics.hpp"
+#include "astrodeck/dds/writer.hpp"
+#include "astrodeck/io/config_loader.hpp"
+#include "astrodeck/io/sensor_resources.hpp"
+
+namespace astrodeck::sensor {
+
+struct ServiceOptions {
+  std::string sensor_file;       // --config
+  std::string environment_file;  // --environment: site/weather defaults until live values
+  std::string catalog_file;
+  std::string cache_dir;
+  std::string calibration_file;  // overrides service.calibration_file when not empty
+  std::optional<SensorServiceMode> start_mode;  // overrides service.start_mode
+  std::optional<int> calibration_frames;        // overrides service.calibration_frames
+  dds::ParticipantOptions participant;
+};
+
+// Latest value of an input, with its data time.
+template <typename T>
+struct Latest {
+  std::optional<T> value;
+  std::int64_t utc_unix_ns = 0;
+  bool live = false;  // from DDS (else from the configuration, or nothing)
+};
+
+class SensorService {
+ public:
+  // Loads configuration, catalog, database and the last calibration; creates the DDS
+  // endpoints. Throws std::runtime_error with readable text (file, key) on a bad start.
+  explicit SensorService(const ServiceOptions& options);
+  ~SensorService();
+
+  // Processes until `stop` becomes true.
+  void Run(const std::atomic<bool>& stop);
+
+  // For logs and tests.
+  std::uint64_t frames_processed() const { return frames_processed_; }
+
+ private:
+  void PollInputs();
+  void HandleCommands();
+  void HandleImage(const msg::RawImage& image);
+  void StartCalibration(const std::string& why);
+  void FinishCalibration();
+  void AbortCalibration(const std::string& why);
+  void PublishCalibration();
+  void PublishStatus(std::int64_t now_ns);
+  void SetError(const std::string& error);
+  // Degradation reasons for a frame at `frame_ns` (empty: inputs fresh).
+  std::string InputProblems(std::int64_t frame_ns) const;
+  std::string CalibrationPath() const;
+
+  ServiceOptions options_;
+  std::unique_ptr<io::SensorResources> resources_;
+  SensorId sensor_id_ = SensorId::kA1;
+  std::uint32_t service_id_ = 0;
+  SensorServiceConfig service_config_;
+  io::EnvironmentConfig environment_;
+
+  dds::Participant participant_;
+  dds::Reader<msg::RawImage> images_;
+  dds::Reader<msg::ShipPosition> positions_;
+  dds::Reader<msg::Weather> weather_reader_;
+  dds::Reader<msg::ReferenceAttitude> references_;
+  dds::Reader<msg::CalibrationCommand> commands_;
+  dds::Writer<msg::StarObservations> observations_;
+  dds::Writer<msg::SensorAttitude> attitudes_;
+  dds::Writer<msg::ShipAttitude> ship_attitudes_;
+  dds::Writer<msg::InstallationCalibration> calibrations_;
+  dds::Writer<msg::ServiceStatus> status_;
+
+  Latest<SiteConfig> position_;
+  Latest<WeatherConfig> weather_;
+  Latest<ShipAttitudeAngles> reference_;
+
+  AttitudeTracker tracker_;
+  std::optional<InstallationCalibration> calibration_;
+  bool calibrating_ = false;
+  std::vector<CalibrationFrame> calibration_frames_;
+  int calibration_solved_frames_ = 0;
+
+  std::uint64_t frames_processed_ = 0;
+  std::uint64_t frames_rejected_ = 0;
+  std::uint64_t deadline_missed_seen_ = 0;
+  bool frames_stopped_ = false;  // the raw-image deadline was missed since the last frame
+  std::string last_error_;
+  std::string degraded_reason_;
+  std::deque<std::chrono::steady_clock::time_point> recent_frames_;
+  std::chrono::steady_clock::time_point next_status_{};
+};
+
+}  // namespace astrodeck::sensor

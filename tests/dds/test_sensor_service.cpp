@@ -1,0 +1,373 @@
+// The per-sensor services end to end, every part real and in its own process: the simulator
+// publishes the paper's dock night live, two astrodeck-sensor processes (A1, A2) calibrate
+// from it and then measure, and this test subscribes like the fusion service would. It also
+// injects bad frames and checks the services stay up and say what was wrong. Truth (the
+// scenario's true installation) is read here only, to judge the results.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <map>
+#include <thread>
+
+#include "astrodeck/core/scenario.hpp"
+#include "astrodeck/dds/convert.hpp"
+#include "astrodeck/dds/participant.hpp"
+#include "astrodeck/dds/reader.hpp"
+#include "astrodeck/dds/topics.hpp"
+#include "astrodeck/dds/writer.hpp"
+#include "astrodeck/io/calibration_file.hpp"
+#include "astrodeck/io/config_loader.hpp"
+#include "test_support.hpp"
+
+namespace astrodeck::dds {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+using Clock = std::chrono::steady_clock;
+
+std::vector<std::string> SensorArgs(int sensor, std::uint32_t domain, const std::string& calibration_file,
+                                    const std::string& mode, int frames) {
+  return {ASTRODECK_SENSOR_EXE, "--config", "config/sensors/a" + std::to_string(sensor) + ".yaml", "--environment",
+          "config/site.yaml", "--mode", mode, "--calibration-frames", std::to_string(frames), "--calibration-file",
+          calibration_file, "--domain", std::to_string(domain), "--dds-profile", kParticipantProfileLocal, "--cache-dir",
+          ASTRODECK_TEST_CACHE_DIR};
+}
+
+struct Collected {
+  std::map<std::uint32_t, msg::InstallationCalibration> calibrations;
+  std::map<std::uint32_t, std::vector<msg::SensorAttitude>> attitudes;
+  std::map<std::uint32_t, std::vector<msg::ShipAttitude>> ships;
+  std::map<std::uint32_t, msg::ServiceStatus> status;
+  int observation_samples = 0;
+};
+
+TEST(SensorService, TwoServicesCalibrateFromALiveSimulatorAndSurviveBadFrames) {
+  const std::uint32_t domain = test::TestDomainId();
+  const Participant participant(test::LocalParticipantOptions(domain));
+  Reader<msg::InstallationCalibration> calibrations(participant, topics::kInstallationCalibration);
+  Reader<msg::SensorAttitude> attitudes(participant, topics::kSensorAttitude);
+  Reader<msg::ShipAttitude> ships(participant, topics::kShipAttitude);
+  Reader<msg::ServiceStatus> status(participant, topics::kServiceStatus);
+  Reader<msg::StarObservations> observations(participant, topics::kStarObservations);
+  Writer<msg::RawImage> bad_images(participant, topics::kRawImage);
+
+  const std::string dir = ::testing::TempDir() + "astrodeck_service_" + std::to_string(::getpid());
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string cal[3] = {"", dir + "/cal-a1.yaml", dir + "/cal-a2.yaml"};
+  constexpr int kCalibrationFrames = 20;
+  constexpr int kFrames = 40;
+  test::ChildProcess a1(SensorArgs(1, domain, cal[1], "calibrate", kCalibrationFrames));
+  test::ChildProcess a2(SensorArgs(2, domain, cal[2], "calibrate", kCalibrationFrames));
+  ASSERT_TRUE(status.WaitForMatched(std::chrono::seconds(30), 2)) << "sensor services did not come up";
+  ASSERT_TRUE(bad_images.WaitForMatched(std::chrono::seconds(30), 2));
+
+  // Bad frames before and during the run: wrong size, and a payload that does not match its
+  // header. Each must come back as ATTITUDE_BAD_IMAGE, never a crash.
+  auto send_bad = [&](std::uint64_t seq) {
+    for (std::uint32_t sensor : {msg::SENSOR_ID_A1, msg::SENSOR_ID_A2}) {
+      msg::RawImage small;
+      small.sensor_id(sensor);
+      small.frame_seq(seq);
+      small.utc_unix_ns(1363352400000000000LL);
+      SetImage(cv::Mat(480, 640, CV_16UC1, cv::Scalar(300)), &small);
+      EXPECT_TRUE(bad_images.Write(small));
+      msg::RawImage torn = small;
+      torn.frame_seq(seq + 1);
+      torn.data().resize(1000);
+      EXPECT_TRUE(bad_images.Write(torn));
+    }
+  };
+  send_bad(90000);
+
+  test::ChildProcess simulate({ASTRODECK_EXE, "simulate", "config/scenarios/paper-dock.yaml", "--publish", "--domain",
+                               std::to_string(domain), "--dds-profile", kParticipantProfileLocal, "--rate", "2",
+                               "--frames", std::to_string(kFrames), "--wait-for-readers", "2"});
+  Collected got;
+  bool sent_mid_run = false;
+  const auto deadline = Clock::now() + std::chrono::seconds(90);
+  auto drain = [&] {
+    for (auto& m : calibrations.TakeAll()) got.calibrations[m.sensor_id()] = m;
+    for (auto& m : attitudes.TakeAll()) got.attitudes[m.sensor_id()].push_back(m);
+    for (auto& m : ships.TakeAll()) got.ships[m.source_id()].push_back(m);
+    for (auto& m : status.TakeAll()) got.status[m.sensor_id()] = m;
+    got.observation_samples += static_cast<int>(observations.TakeAll().size());
+  };
+  while (Clock::now() < deadline && simulate.Running()) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    drain();
+    if (!sent_mid_run && got.attitudes[1].size() >= 5) {
+      send_bad(90010);
+      sent_mid_run = true;
+    }
+  }
+  std::this_thread::sleep_for(std::chrono::seconds(2));  // last frames and a heartbeat
+  drain();
+  ASSERT_FALSE(simulate.Running()) << "simulator did not finish";
+
+  const io::Loaded<ScenarioConfig> scenario = io::LoadScenarioConfig("config/scenarios/paper-dock.yaml");
+  ASSERT_TRUE(scenario.ok()) << scenario.ErrorText();
+  for (std::uint32_t sensor : {1u, 2u}) {
+    SCOPED_TRACE("A" + std::to_string(sensor));
+    // Calibration, published durable and saved atomically, against truth.
+    ASSERT_EQ(got.calibrations.count(sensor), 1u) << "no calibration published";
+    const InstallationCalibration published = CalibrationFromMsg(got.calibrations[sensor]);
+    const InstallationAnglesDeg& truth = scenario.value.sensors[sensor - 1].true_installation;
+    const double cos_e = std::cos(published.angles.elevation_rad);
+    const double d_az = WrapPi(published.angles.azimuth_rad - truth.azimuth_deg * kDegToRad) / kArcsecToRad * cos_e;
+    const double d_el = (published.angles.elevation_rad - truth.elevation_deg * kDegToRad) / kArcsecToRad;
+    const double d_roll = WrapPi(published.angles.roll_rad - truth.roll_deg * kDegToRad) / kArcsecToRad;
+    EXPECT_LE(std::abs(d_az), 1.0);
+    EXPECT_LE(std::abs(d_el), 1.0);
+    EXPECT_LE(std::abs(d_roll), 10.0);
+    EXPECT_GE(published.frames_used, kCalibrationFrames - 1);
+    const auto saved = io::ReadCalibrationFile(cal[sensor]);
+    ASSERT_TRUE(saved.ok()) << saved.ErrorText();
+    EXPECT_LT(RotationAngleBetween(saved.value.R_deck_from_sensor, published.R_deck_from_sensor), 1e-12);
+    std::printf("[measured] service A%u calibration (%d frames): dA cosE %.3f\", dE %.3f\", dg %.3f\"\n", sensor,
+                published.frames_used, d_az, d_el, d_roll);
+
+    // Sensor attitudes for every frame, the bad ones flagged.
+    int ok = 0, bad = 0;
+    for (const msg::SensorAttitude& m : got.attitudes[sensor]) {
+      if (m.status() == msg::ATTITUDE_OK) ++ok;
+      if (m.frame_seq() >= 90000) {
+        EXPECT_EQ(m.status(), msg::ATTITUDE_BAD_IMAGE) << m.frame_seq();
+        ++bad;
+      }
+    }
+    EXPECT_EQ(bad, 4);
+    EXPECT_GE(ok, kFrames - 3);
+    EXPECT_GT(got.observation_samples, 2 * (kFrames - 3) - 1);
+
+    // After calibrating, the single-sensor ship attitude is the dock heading, level deck.
+    ASSERT_GE(got.ships[sensor].size(), static_cast<std::size_t>(kFrames - kCalibrationFrames - 3));
+    for (const msg::ShipAttitude& m : got.ships[sensor]) {
+      const double d_heading = WrapPi((m.heading_deg() - 46.474586111) * kDegToRad) / kArcsecToRad;
+      EXPECT_LT(std::abs(d_heading), 60.0);  // one sensor is weak about its boresight
+      EXPECT_LT(std::abs(m.pitch_deg()) * 3600.0, 60.0);
+      EXPECT_LT(std::abs(m.roll_deg()) * 3600.0, 60.0);
+    }
+
+    // Up, measuring, and saying what went wrong.
+    ASSERT_EQ(got.status.count(sensor), 1u);
+    const msg::ServiceStatus& s = got.status[sensor];
+    EXPECT_EQ(s.kind(), msg::SERVICE_KIND_SENSOR);
+    EXPECT_EQ(s.mode(), msg::SERVICE_MODE_MEASURING);
+    EXPECT_GE(s.frames_rejected(), 4u);
+    EXPECT_GE(s.frames_processed(), static_cast<std::uint64_t>(kFrames));
+  }
+  EXPECT_TRUE(a1.Running());
+  EXPECT_TRUE(a2.Running());
+  // A clean stop on SIGTERM.
+  const int a1_status = a1.Stop(std::chrono::seconds(10));
+  EXPECT_TRUE(WIFEXITED(a1_status) && WEXITSTATUS(a1_status) == 0) << a1_status;
+
+  // Restarted, A1 loads its saved calibration, and a subscriber that joins afterwards still
+  // receives it (TRANSIENT_LOCAL).
+  test::ChildProcess a1_again(SensorArgs(1, domain, cal[1], "measure", 0));
+  const auto saved = io::ReadCalibrationFile(cal[1]);
+  ASSERT_TRUE(saved.ok());
+  std::this_thread::sleep_for(std::chrono::seconds(3));
+  Reader<msg::InstallationCalibration> late(participant, topics::kInstallationCalibration);
+  bool received = false;
+  const auto late_deadline = Clock::now() + std::chrono::seconds(20);
+  while (!received && Clock::now() < late_deadline) {
+    for (const auto& m : late.TakeAll()) {
+      if (m.sensor_id() != 1u) continue;
+      received = true;
+      EXPECT_LT(RotationAngleBetween(Mat3FromRowMajor(m.R_deck_from_sensor()), saved.value.R_deck_from_sensor), 1e-12);
+    }
+    late.WaitForData(std::chrono::milliseconds(200));
+  }
+  EXPECT_TRUE(received) << "late subscriber got no durable calibration";
+  EXPECT_FALSE(fs::exists(cal[1] + ".bak"));  // one calibration so far: nothing to back up
+
+  // Liveliness: a service that dies without a goodbye is noticed by subscribers (lease 3 s
+  // offered, 5 s requested).
+  const int alive_before = status.AliveWriterCount();
+  EXPECT_GE(alive_before, 2);
+  ::kill(a1_again.pid(), SIGKILL);
+  const auto lost_deadline = Clock::now() + std::chrono::seconds(15);
+  while (status.AliveWriterCount() >= alive_before && Clock::now() < lost_deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  }
+  EXPECT_LT(status.AliveWriterCount(), alive_before);
+}
+
+test::ChildProcess RunCli(const std::vector<std::string>& args) {
+  std::vector<std::string> argv = {ASTRODECK_EXE};
+  argv.insert(argv.end(), args.begin(), args.end());
+  return test::ChildProcess(argv);
+}
+
+int Finish(test::ChildProcess& process, std::chrono::seconds limit) {
+  const auto deadline = Clock::now() + limit;
+  while (process.Running() && Clock::now() < deadline) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  const int status = process.Stop(std::chrono::seconds(1));
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+// The operator's path: a measuring service, `astrodeck calibration start`, frames, then
+// `astrodeck calibration stop`, which prints the new calibration; abort discards.
+TEST(SensorService, CommandTopicStartsStopsAndAbortsACalibration) {
+  const std::uint32_t domain = test::TestDomainId();
+  const std::string d = std::to_string(domain);
+  const std::string dir = ::testing::TempDir() + "astrodeck_service_cmd_" + std::to_string(::getpid());
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string cal = dir + "/cal-a2.yaml";
+  test::ChildProcess a2(SensorArgs(2, domain, cal, "measure", 0));
+  const std::vector<std::string> dds = {"--domain", d, "--dds-profile", kParticipantProfileLocal};
+  auto cli = [&](std::vector<std::string> args) {
+    args.insert(args.end(), dds.begin(), dds.end());
+    return RunCli(args);
+  };
+  {
+    test::ChildProcess start = cli({"calibration", "start", "--sensor", "A2"});
+    ASSERT_EQ(Finish(start, std::chrono::seconds(30)), 0);
+  }
+  {
+    test::ChildProcess simulate = cli({"simulate", "config/scenarios/paper-dock.yaml", "--publish", "--rate", "2",
+                                       "--frames", "15", "--wait-for-readers", "1"});
+    ASSERT_EQ(Finish(simulate, std::chrono::seconds(60)), 0);
+  }
+  std::this_thread::sleep_for(std::chrono::seconds(1));
+  {
+    test::ChildProcess stop = cli({"calibration", "stop", "--sensor", "A2", "--timeout", "20"});
+    ASSERT_EQ(Finish(stop, std::chrono::seconds(40)), 0);
+  }
+  const auto saved = io::ReadCalibrationFile(cal);
+  ASSERT_TRUE(saved.ok()) << saved.ErrorText();
+  EXPECT_EQ(saved.value.sensor, SensorId::kA2);
+  EXPECT_GE(saved.value.frames_used, 12);
+  EXPECT_NEAR(saved.value.angles.azimuth_rad * kRadToDeg, 274.9246, 1.0 / 3600);
+  // Stop while not calibrating: no new calibration, the command tool says so.
+  {
+    test::ChildProcess stop = cli({"calibration", "stop", "--sensor", "A2", "--timeout", "2"});
+    EXPECT_EQ(Finish(stop, std::chrono::seconds(30)), 1);
+  }
+  // Start then abort: nothing is written.
+  {
+    test::ChildProcess start = cli({"calibration", "start", "--sensor", "A2"});
+    ASSERT_EQ(Finish(start, std::chrono::seconds(30)), 0);
+    test::ChildProcess abort = cli({"calibration", "abort", "--sensor", "A2"});
+    ASSERT_EQ(Finish(abort, std::chrono::seconds(30)), 0);
+  }
+  EXPECT_FALSE(fs::exists(cal + ".bak"));
+  EXPECT_TRUE(a2.Running());
+}
+
+// Missing and stale inputs: no position at all (frames cannot be placed on the sky: status
+// says so), then position and weather that age past their limits (used, but DEGRADED with
+// the ages). Data ages are measured against the frames' own times.
+TEST(SensorService, MissingAndStaleInputsAreReportedAsDegraded) {
+  const std::uint32_t domain = test::TestDomainId();
+  const Participant participant(test::LocalParticipantOptions(domain));
+  Writer<msg::RawImage> images(participant, topics::kRawImage);
+  Writer<msg::ShipPosition> positions(participant, topics::kShipPosition);
+  Writer<msg::Weather> weather(participant, topics::kWeather);
+  Reader<msg::ServiceStatus> status(participant, topics::kServiceStatus);
+  Reader<msg::SensorAttitude> attitudes(participant, topics::kSensorAttitude);
+  const std::string dir = ::testing::TempDir() + "astrodeck_service_stale_" + std::to_string(::getpid());
+  fs::create_directories(dir);
+  test::ChildProcess a1({ASTRODECK_SENSOR_EXE, "--config", "config/sensors/a1.yaml", "--calibration-file",
+                         dir + "/none.yaml", "--domain", std::to_string(domain), "--dds-profile", kParticipantProfileLocal,
+                         "--cache-dir", ASTRODECK_TEST_CACHE_DIR});
+  ASSERT_TRUE(images.WaitForMatched(std::chrono::seconds(30)));
+  ASSERT_TRUE(positions.WaitForMatched(std::chrono::seconds(10)));
+  ASSERT_TRUE(weather.WaitForMatched(std::chrono::seconds(10)));
+  const std::int64_t t0 = 1363352400000000000LL;
+  auto frame = [&](std::uint64_t seq, std::int64_t utc) {
+    msg::RawImage m;
+    m.sensor_id(msg::SENSOR_ID_A1);
+    m.frame_seq(seq);
+    m.utc_unix_ns(utc);
+    SetImage(cv::Mat(1024, 1024, CV_16UC1, cv::Scalar(300)), &m);
+    EXPECT_TRUE(images.Write(m));
+  };
+  auto wait_status = [&](const std::string& text) {
+    const auto deadline = Clock::now() + std::chrono::seconds(15);
+    std::string last;
+    while (Clock::now() < deadline) {
+      for (const auto& m : status.TakeAll()) {
+        last = m.last_error();
+        if (last.find(text) != std::string::npos) return m;
+      }
+      status.WaitForData(std::chrono::milliseconds(200));
+    }
+    ADD_FAILURE() << "no status with '" << text << "'; last: " << last;
+    return msg::ServiceStatus{};
+  };
+  frame(1, t0);
+  const msg::ServiceStatus no_position = wait_status("no ship position");
+  EXPECT_EQ(no_position.state(), msg::SERVICE_STATE_DEGRADED);
+
+  msg::ShipPosition p;
+  p.utc_unix_ns(t0);
+  p.latitude_deg(31.9);
+  p.longitude_deg(120.26);
+  p.height_m(5.0);
+  ASSERT_TRUE(positions.Write(p));
+  msg::Weather w;
+  w.utc_unix_ns(t0);
+  w.temperature_c(11.1);
+  w.pressure_hpa(1021.7);
+  w.relative_humidity(0.5);
+  ASSERT_TRUE(weather.Write(w));
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  frame(2, t0 + 5'000'000'000LL);  // fresh: only the missing calibration remains
+  const msg::ServiceStatus fresh = wait_status("frame 2: too_few_stars");
+  EXPECT_THAT(std::string(fresh.last_error()), ::testing::Not(HasSubstr("stale")));
+  frame(3, t0 + 700'000'000'000LL);  // 700 s later: both inputs stale
+  const msg::ServiceStatus stale = wait_status("weather stale: 700.0 s old (max 600.0 s)");
+  EXPECT_EQ(stale.state(), msg::SERVICE_STATE_DEGRADED);
+  EXPECT_THAT(std::string(stale.last_error()), HasSubstr("ship position stale: 700.0 s old (max 10.0 s)"));
+  EXPECT_TRUE(a1.Running());
+  int statuses = 0;
+  for (const auto& m : attitudes.TakeAll()) {
+    if (m.frame_seq() == 1) {
+      EXPECT_EQ(m.status(), msg::ATTITUDE_BAD_CONDITIONS);
+    }
+    if (m.frame_seq() == 3) {
+      EXPECT_EQ(m.status(), msg::ATTITUDE_TOO_FEW_STARS);  // processed with the stale values
+    }
+    ++statuses;
+  }
+  EXPECT_EQ(statuses, 3);
+}
+
+TEST(SensorService, BadConfigurationFailsAtStartNamingTheKey) {
+  const std::string dir = ::testing::TempDir() + "astrodeck_service_bad_" + std::to_string(::getpid());
+  fs::create_directories(dir);
+  const std::string bad = dir + "/a1.yaml";
+  {
+    std::ifstream in("config/sensors/a1.yaml");
+    std::stringstream text;
+    text << in.rdbuf();
+    std::string s = text.str();
+    s.replace(s.find("max_position_age_s: 10"), 22, "max_position_age_s: -4");
+    std::ofstream(bad) << s;
+  }
+  const std::string command = std::string(ASTRODECK_SENSOR_EXE) + " --config " + bad + " --domain " +
+                              std::to_string(test::TestDomainId()) + " --dds-profile " + kParticipantProfileLocal +
+                              " 2>" + dir + "/err.txt";
+  const int status = std::system(command.c_str());
+  EXPECT_EQ(WEXITSTATUS(status), 1);
+  std::ifstream err(dir + "/err.txt");
+  std::stringstream text;
+  text << err.rdbuf();
+  EXPECT_THAT(text.str(), HasSubstr("service.max_position_age_s"));
+  EXPECT_THAT(text.str(), HasSubstr("a1.yaml"));
+  EXPECT_EQ(WEXITSTATUS(std::system((std::string(ASTRODECK_SENSOR_EXE) + " --mode dance 2>/dev/null").c_str())), 2);
+}
+
+}  // namespace
+}  // namespace astrodeck::dds
