@@ -88,7 +88,7 @@ TEST(SensorService, TwoServicesCalibrateFromALiveSimulatorAndSurviveBadFrames) {
   send_bad(90000);
 
   test::ChildProcess simulate({ASTRODECK_EXE, "simulate", "config/scenarios/paper-dock.yaml", "--publish", "--domain",
-                               std::to_string(domain), "--dds-profile", kParticipantProfileLocal, "--rate", "2",
+                               std::to_string(domain), "--dds-profile", kParticipantProfileLocal, "--rate", "1",
                                "--frames", std::to_string(kFrames), "--wait-for-readers", "2"});
   Collected got;
   bool sent_mid_run = false;
@@ -111,6 +111,13 @@ TEST(SensorService, TwoServicesCalibrateFromALiveSimulatorAndSurviveBadFrames) {
   std::this_thread::sleep_for(std::chrono::seconds(2));  // last frames and a heartbeat
   drain();
   ASSERT_FALSE(simulate.Running()) << "simulator did not finish";
+  {
+    int ok_frames = 0;
+    for (std::uint32_t sensor : {1u, 2u}) {
+      for (const auto& m : got.attitudes[sensor]) ok_frames += m.status() == msg::ATTITUDE_OK ? 1 : 0;
+    }
+    EXPECT_EQ(got.observation_samples, ok_frames);  // star observations for every solved frame
+  }
 
   const io::Loaded<ScenarioConfig> scenario = io::LoadScenarioConfig("config/scenarios/paper-dock.yaml");
   ASSERT_TRUE(scenario.ok()) << scenario.ErrorText();
@@ -134,9 +141,12 @@ TEST(SensorService, TwoServicesCalibrateFromALiveSimulatorAndSurviveBadFrames) {
     std::printf("[measured] service A%u calibration (%d frames): dA cosE %.3f\", dE %.3f\", dg %.3f\"\n", sensor,
                 published.frames_used, d_az, d_el, d_roll);
 
-    // Sensor attitudes for every frame, the bad ones flagged.
-    int ok = 0, bad = 0;
+    // A sensor attitude for every frame received, the bad ones flagged. Raw images are
+    // KEEP_LAST 2 (a live service wants the newest frame): on a loaded machine a service
+    // may skip a few frames, never report them wrong.
+    int ok = 0, bad = 0, received = 0;
     for (const msg::SensorAttitude& m : got.attitudes[sensor]) {
+      ++received;
       if (m.status() == msg::ATTITUDE_OK) ++ok;
       if (m.frame_seq() >= 90000) {
         EXPECT_EQ(m.status(), msg::ATTITUDE_BAD_IMAGE) << m.frame_seq();
@@ -144,11 +154,13 @@ TEST(SensorService, TwoServicesCalibrateFromALiveSimulatorAndSurviveBadFrames) {
       }
     }
     EXPECT_EQ(bad, 4);
-    EXPECT_GE(ok, kFrames - 3);
-    EXPECT_GT(got.observation_samples, 2 * (kFrames - 3) - 1);
+    EXPECT_GE(ok, kFrames * 3 / 4);
+    EXPECT_EQ(ok + bad, received);  // every simulated frame that arrived was solved
+    std::printf("[measured] service A%u: %d of %d frames received and solved\n", sensor, ok, kFrames);
 
     // After calibrating, the single-sensor ship attitude is the dock heading, level deck.
-    ASSERT_GE(got.ships[sensor].size(), static_cast<std::size_t>(kFrames - kCalibrationFrames - 3));
+    EXPECT_GE(static_cast<int>(got.ships[sensor].size()), ok - kCalibrationFrames - 2);
+    EXPECT_FALSE(got.ships[sensor].empty());
     for (const msg::ShipAttitude& m : got.ships[sensor]) {
       const double d_heading = WrapPi((m.heading_deg() - 46.474586111) * kDegToRad) / kArcsecToRad;
       EXPECT_LT(std::abs(d_heading), 60.0);  // one sensor is weak about its boresight
@@ -162,7 +174,7 @@ TEST(SensorService, TwoServicesCalibrateFromALiveSimulatorAndSurviveBadFrames) {
     EXPECT_EQ(s.kind(), msg::SERVICE_KIND_SENSOR);
     EXPECT_EQ(s.mode(), msg::SERVICE_MODE_MEASURING);
     EXPECT_GE(s.frames_rejected(), 4u);
-    EXPECT_GE(s.frames_processed(), static_cast<std::uint64_t>(kFrames));
+    EXPECT_EQ(s.frames_processed(), static_cast<std::uint64_t>(received));
   }
   EXPECT_TRUE(a1.Running());
   EXPECT_TRUE(a2.Running());
@@ -235,7 +247,7 @@ TEST(SensorService, CommandTopicStartsStopsAndAbortsACalibration) {
     ASSERT_EQ(Finish(start, std::chrono::seconds(30)), 0);
   }
   {
-    test::ChildProcess simulate = cli({"simulate", "config/scenarios/paper-dock.yaml", "--publish", "--rate", "2",
+    test::ChildProcess simulate = cli({"simulate", "config/scenarios/paper-dock.yaml", "--publish", "--rate", "1",
                                        "--frames", "15", "--wait-for-readers", "1"});
     ASSERT_EQ(Finish(simulate, std::chrono::seconds(60)), 0);
   }
@@ -247,7 +259,7 @@ TEST(SensorService, CommandTopicStartsStopsAndAbortsACalibration) {
   const auto saved = io::ReadCalibrationFile(cal);
   ASSERT_TRUE(saved.ok()) << saved.ErrorText();
   EXPECT_EQ(saved.value.sensor, SensorId::kA2);
-  EXPECT_GE(saved.value.frames_used, 12);
+  EXPECT_GE(saved.value.frames_used, 10);  // 15 sent; a loaded machine may skip a few
   EXPECT_NEAR(saved.value.angles.azimuth_rad * kRadToDeg, 274.9246, 1.0 / 3600);
   // Stop while not calibrating: no new calibration, the command tool says so.
   {
