@@ -43,7 +43,7 @@ head -4 "$here/out/paper-dock/A1-solve.csv"
 
 step "dock calibration of both sensors from their folders (the paper's Table 2, joint solve)"
 "$astrodeck" calibrate "$here/out/paper-dock/A1" --sensor config/sensors/a1.yaml --summary-only \
-  --out "$here/out/calibration-a1.yaml"
+  --out "$here/out/calibration-a1.yaml" --plot "$here/out/calibration-a1.svg"
 "$astrodeck" calibrate "$here/out/paper-dock/A2" --sensor config/sensors/a2.yaml --summary-only \
   --out "$here/out/calibration-a2.yaml"
 echo "true installation (scenario): A1 185.1093 / 39.3734 / -0.2262 deg, A2 274.9246 / 35.1031 / 0.0789 deg"

@@ -436,6 +436,16 @@ FrameSolution SensorPipeline::Process(const cv::Mat& image, const FrameCondition
   FrameSolution solution;
   solution.had_prior = R_dp_from_sensor_prior.has_value();
 
+  // A frame of the other depth would be measured against the wrong saturation level.
+  const int expected_type = sensor_.camera.bit_depth == 8 ? CV_8UC1 : CV_16UC1;
+  if (!image.empty() && image.channels() == 1 && (image.depth() == CV_8U || image.depth() == CV_16U) &&
+      image.type() != expected_type) {
+    solution.status = FrameStatus::kBadImage;
+    solution.reason = std::string("bad image: ") + (image.depth() == CV_8U ? "8" : "16") + "-bit pixels, sensor " +
+                      SensorIdName(sensor_.id) + " is configured for " + std::to_string(sensor_.camera.bit_depth) +
+                      "-bit (camera.bit_depth)";
+    return solution;
+  }
   auto start = std::chrono::steady_clock::now();
   const std::vector<cv::Point> hot_pixels = HotPixels();
   solution.extraction = extractor_.Extract(image, hot_pixels);

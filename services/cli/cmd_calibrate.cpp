@@ -5,8 +5,10 @@
 
 #include "astrodeck/core/calibration.hpp"
 #include "astrodeck/io/calibration_file.hpp"
+#include "astrodeck/io/atomic_file.hpp"
 #include "commands.hpp"
 #include "folder_run.hpp"
+#include "svg_plot.hpp"
 
 namespace astrodeck::cli {
 namespace {
@@ -18,6 +20,7 @@ std::vector<OptionSpec> Options() {
   options.push_back({"min-stars", "N", "stars a frame needs to be used (2..1000), default 5"});
   options.push_back({"max-frame-residual", "ARCSEC", "reject frames with a larger RMS residual, default 10"});
   options.push_back({"summary-only", "", "print the summary without the per-frame table"});
+  options.push_back({"plot", "FILE.svg", "picture of the per-frame angles about the joint estimate"});
   return options;
 }
 
@@ -73,6 +76,30 @@ void PrintTable(const CalibrationResult& result, const InstallationCalibration& 
   std::printf("  std: scatter of the per-frame angles; sigma: 1-sigma uncertainty of the joint estimate\n");
 }
 
+// Per-frame installation angles minus the joint estimate, arcsec, against time since the
+// first frame; rejected frames in red, +-1 std shaded.
+std::string CalibrationPlot(const CalibrationResult& result, SensorId sensor) {
+  SvgPanel panels[3] = {{"azimuth - estimate (arcsec)", {}, {}, {}, result.std_arcsec.azimuth},
+                        {"elevation - estimate (arcsec)", {}, {}, {}, result.std_arcsec.elevation},
+                        {"roll - estimate (arcsec)", {}, {}, {}, result.std_arcsec.roll}};
+  const std::int64_t t0 = result.frames.empty() ? 0 : UnixNsFromUtc(result.frames.front().utc);
+  for (const CalibrationFrameReport& f : result.frames) {
+    if (f.stars == 0 && !f.accepted) continue;
+    const double t = static_cast<double>(UnixNsFromUtc(f.utc) - t0) * 1e-9;
+    const double d[3] = {WrapPi(f.angles.azimuth_rad - result.angles.azimuth_rad) / kArcsecToRad,
+                         (f.angles.elevation_rad - result.angles.elevation_rad) / kArcsecToRad,
+                         WrapPi(f.angles.roll_rad - result.angles.roll_rad) / kArcsecToRad};
+    for (int k = 0; k < 3; ++k) {
+      panels[k].x.push_back(t);
+      panels[k].y.push_back(d[k]);
+      panels[k].highlight.push_back(!f.accepted);
+    }
+  }
+  return SvgStripChart(std::string("dock calibration of ") + SensorIdName(sensor) +
+                           ": per-frame installation about the joint estimate (shaded: 1 std; red: rejected)",
+                       "seconds since the first frame", {panels[0], panels[1], panels[2]});
+}
+
 }  // namespace
 
 int RunCalibrate(const std::vector<std::string>& argv) {
@@ -120,6 +147,10 @@ int RunCalibrate(const std::vector<std::string>& argv) {
   std::string error;
   if (!io::WriteCalibrationFile(out, calibration, &error)) throw Failure(error);
   PrintTable(result, calibration, !args.Flag("summary-only"));
+  if (const auto plot = args.Value("plot")) {
+    if (!io::WriteFileAtomic(*plot, CalibrationPlot(result, calibration.sensor), &error)) throw Failure(error);
+    std::fprintf(stderr, "wrote %s\n", plot->c_str());
+  }
   std::fprintf(stderr, "wrote %s\n", out.c_str());
   return 0;
 }

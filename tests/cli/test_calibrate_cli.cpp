@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 
 #include "astrodeck/io/calibration_file.hpp"
@@ -69,7 +70,13 @@ TEST(CalibrateCli, ASecondRunKeepsThePreviousFileAsBak) {
   const std::string base = "calibrate " + SolveDataDir() + "/dock/A1 --sensor config/sensors/a1.yaml --summary-only" +
                            CacheOption() + " --out " + out;
   ASSERT_EQ(RunAstrodeck(base).exit_code, 0);
-  ASSERT_EQ(RunAstrodeck(base + " --min-stars 30").exit_code, 0);
+  ASSERT_EQ(RunAstrodeck(base + " --min-stars 30 --plot " + out + ".svg").exit_code, 0);
+  const std::string svg = Slurp(out + ".svg");
+  EXPECT_THAT(svg, HasSubstr("<svg"));
+  EXPECT_THAT(svg, HasSubstr("roll - estimate"));
+  std::size_t circles = 0;
+  for (std::size_t at = svg.find("<circle"); at != std::string::npos; at = svg.find("<circle", at + 1)) ++circles;
+  EXPECT_EQ(circles, 3u * 30u);  // a point per frame and panel
   const auto current = io::ReadCalibrationFile(out);
   const auto previous = io::ReadCalibrationFile(out + ".bak");
   ASSERT_TRUE(current.ok()) << current.ErrorText();

@@ -131,6 +131,18 @@ TEST(SensorPipeline, WrongPixelTypeIsABadImage) {
   EXPECT_THAT(solution.reason, HasSubstr("type"));
 }
 
+TEST(SensorPipeline, PixelsOfTheOtherBitDepthAreABadImage) {
+  const Shared& s = Get();
+  SensorPipeline pipeline(s.setup.sensor, s.setup.pipeline, s.catalog, s.db);
+  const Frame frame = MakeFrame(0);
+  cv::Mat eight_bit;
+  frame.image.convertTo(eight_bit, CV_8U, 1.0 / 256.0);
+  const FrameSolution solution = pipeline.Process(eight_bit, frame.conditions, std::nullopt);
+  EXPECT_EQ(solution.status, FrameStatus::kBadImage);
+  EXPECT_THAT(solution.reason, HasSubstr("8-bit"));
+  EXPECT_THAT(solution.reason, HasSubstr("camera.bit_depth"));
+}
+
 TEST(SensorPipeline, InvalidWeatherIsBadConditionsNamingTheKey) {
   const Shared& s = Get();
   SensorPipeline pipeline(s.setup.sensor, s.setup.pipeline, s.catalog, s.db);
