@@ -9,6 +9,7 @@
 #include "astrodeck/io/calibration_file.hpp"
 #include "commands.hpp"
 #include "folder_run.hpp"
+#include "svg_plot.hpp"
 
 namespace astrodeck::cli {
 namespace {
@@ -17,6 +18,7 @@ std::vector<OptionSpec> Options() {
   std::vector<OptionSpec> options = kPipelineOptions;
   options.push_back({"calibration", "FILE", "installation calibration: adds the single-sensor ship attitude columns"});
   options.push_back({"out", "FILE", "write the CSV here (atomically) instead of stdout"});
+  options.push_back({"plot", "FILE.svg", "picture of the solved angles over time (ship attitude with --calibration)"});
   return options;
 }
 
@@ -38,6 +40,23 @@ double Median(std::vector<double> values) {
   if (values.empty()) return 0.0;
   std::sort(values.begin(), values.end());
   return values[values.size() / 2];
+}
+
+// Each series about its median (a heading of 120 deg and a roll of 5 deg share no scale).
+std::string AnglePlot(const std::string& title, const std::vector<std::string>& names, const std::vector<double>& t,
+                      const std::vector<std::vector<double>>& series) {
+  std::vector<SvgPanel> panels;
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    const double median = Median(series[k]);
+    SvgPanel panel;
+    char label[96];
+    std::snprintf(label, sizeof label, "%s about its median %.6f deg (deg)", names[k].c_str(), median);
+    panel.title = label;
+    panel.x = t;
+    for (double v : series[k]) panel.y.push_back(v - median);
+    panels.push_back(std::move(panel));
+  }
+  return SvgStripChart(title, "seconds since the first frame", panels);
 }
 
 }  // namespace
@@ -79,6 +98,9 @@ int RunSolve(const std::vector<std::string>& argv) {
   csv << ",reason\n";
 
   std::map<std::string, int> by_status;
+  std::vector<double> plot_t;
+  std::vector<std::vector<double>> plot_series(3);
+  const std::int64_t t0 = runner.folder.frames.empty() ? 0 : UnixNsFromUtc(runner.folder.frames.front().utc);
   int tracked = 0, lost_in_space = 0;
   std::vector<double> track_ms, lis_ms;
   RunFrames(runner, !args.Flag("no-tracking"), "solve", [&](const FrameOutcome& outcome) {
@@ -90,6 +112,8 @@ int RunSolve(const std::vector<std::string>& argv) {
     if (s.ok()) {
       const AttitudeEstimate& estimate = *s.attitude.estimate;
       const SensorPointingAngles pointing = SensorPointingFromMatrix(estimate.R_dp_from_sensor);
+      plot_t.push_back(static_cast<double>(UnixNsFromUtc(outcome.record->utc) - t0) * 1e-9);
+      double plotted[3] = {pointing.azimuth_rad, pointing.elevation_rad, WrapPi(pointing.roll_rad)};
       csv << Fixed(s.attitude.diagnostics.residual_rms_arcsec, 3) << "," << Fixed(pointing.azimuth_rad * kRadToDeg, 8)
           << "," << Fixed(pointing.elevation_rad * kRadToDeg, 8) << "," << Fixed(pointing.roll_rad * kRadToDeg, 8)
           << "," << Fixed(estimate.sigma_cross_arcsec, 3) << "," << Fixed(estimate.sigma_roll_arcsec, 3);
@@ -98,7 +122,11 @@ int RunSolve(const std::vector<std::string>& argv) {
             ShipAttitudeFromMatrix(ShipFromSensorAttitude(estimate.R_dp_from_sensor, calibration->R_deck_from_sensor));
         csv << "," << Fixed(ship.heading_rad * kRadToDeg, 8) << "," << Fixed(ship.pitch_rad * kRadToDeg, 8) << ","
             << Fixed(ship.roll_rad * kRadToDeg, 8);
+        plotted[0] = ship.heading_rad;
+        plotted[1] = ship.pitch_rad;
+        plotted[2] = WrapPi(ship.roll_rad);
       }
+      for (int k = 0; k < 3; ++k) plot_series[static_cast<std::size_t>(k)].push_back(plotted[k] * kRadToDeg);
       const double ms = s.identification_ms + s.attitude_ms;
       if (s.mode == IdentificationMode::kTracking) {
         ++tracked;
@@ -119,6 +147,15 @@ int RunSolve(const std::vector<std::string>& argv) {
     if (!io::WriteFileAtomic(*out, csv.str(), &error)) throw Failure(error);
   } else {
     std::fputs(csv.str().c_str(), stdout);
+  }
+  if (const auto plot = args.Value("plot")) {
+    const std::string sensor = SensorIdName(runner.resources->setup.sensor.id);
+    const std::string svg =
+        calibration ? AnglePlot("single-sensor ship attitude from " + sensor, {"heading", "pitch", "roll"}, plot_t, plot_series)
+                    : AnglePlot("attitude of " + sensor + " relative to DP", {"azimuth", "elevation", "roll"}, plot_t,
+                                plot_series);
+    std::string error;
+    if (!io::WriteFileAtomic(*plot, svg, &error)) throw Failure(error);
   }
   std::string summary;
   for (const auto& [status, count] : by_status) summary += " " + status + " " + std::to_string(count);

@@ -27,7 +27,7 @@ inline std::string SvgNumber(double v) {
 
 inline std::string SvgStripChart(const std::string& title, const std::string& x_label,
                                  const std::vector<SvgPanel>& panels) {
-  const double width = 900, panel_height = 170, left = 70, right = 20, top = 40, gap = 30;
+  const double width = 900, panel_height = 170, left = 70, right = 20, top = 50, gap = 36;
   const double height = top + panels.size() * (panel_height + gap) + 20;
   std::ostringstream svg;
   svg << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << width << "\" height=\"" << height
@@ -54,7 +54,7 @@ inline std::string SvgStripChart(const std::string& title, const std::string& x_
     }
     svg << "<line x1=\"" << left << "\" x2=\"" << width - right << "\" y1=\"" << SvgNumber(py(0)) << "\" y2=\""
         << SvgNumber(py(0)) << "\" stroke=\"#444\"/>\n";
-    svg << "<text x=\"" << left + 6 << "\" y=\"" << y0 + 15 << "\">" << panel.title << "</text>\n";
+    svg << "<text x=\"" << left << "\" y=\"" << y0 - 6 << "\">" << panel.title << "</text>\n";
     svg << "<text x=\"" << left - 6 << "\" y=\"" << SvgNumber(py(y_abs) + 12) << "\" text-anchor=\"end\">"
         << SvgNumber(y_abs) << "</text>\n";
     svg << "<text x=\"" << left - 6 << "\" y=\"" << SvgNumber(py(-y_abs)) << "\" text-anchor=\"end\">"

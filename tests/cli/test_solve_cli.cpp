@@ -221,7 +221,17 @@ TEST(SolveCli, ACalibrationAddsTheSingleSensorShipAttitude) {
   const std::string cal = TempDir("cal") + "/cal-a2.yaml";
   std::string error;
   ASSERT_TRUE(io::WriteCalibrationFile(cal, calibration, &error)) << error;
-  const auto rows = Solve(SolveDataDir() + "/sea/" + sensor.folder, "config/sensors/a2.yaml", "--calibration " + cal);
+  const std::string plot = cal + ".svg";
+  const auto rows =
+      Solve(SolveDataDir() + "/sea/" + sensor.folder, "config/sensors/a2.yaml", "--calibration " + cal + " --plot " + plot);
+  const std::string svg = Slurp(plot);
+  EXPECT_THAT(svg, HasSubstr("single-sensor ship attitude from A2"));
+  EXPECT_THAT(svg, HasSubstr("roll about its median"));
+  std::size_t circles = 0;
+  for (std::size_t at = svg.find("<circle"); at != std::string::npos; at = svg.find("<circle", at + 1)) ++circles;
+  int ok_rows = 0;
+  for (const CsvRow& row : rows) ok_rows += row.at("status") == "ok" ? 1 : 0;
+  EXPECT_EQ(circles, 3u * static_cast<std::size_t>(ok_rows));  // one point per solved frame and panel
   int checked = 0;
   for (const CsvRow& row : rows) {
     if (row.at("status") != "ok") continue;
