@@ -1,5 +1,5 @@
 # astrodeck::dds — Fast DDS participant, typed writers and readers with XML QoS profiles, the
-# topic/profile table, and the conversions between wire (astrodeck::msg) and core types.
+# topic/profile table with a type-erased registry of every topic, and the conversions between wire (astrodeck::msg) and core types.
 
 get_filename_component(ASTRODECK_QOS_FILE_DEFAULT
   "${CMAKE_CURRENT_SOURCE_DIR}/../../config/qos/astrodeck_qos.xml" ABSOLUTE)
@@ -9,6 +9,7 @@ set(ASTRODECK_QOS_FILE_DEFAULT "${ASTRODECK_QOS_FILE_DEFAULT}" CACHE FILEPATH
 add_library(astrodeck_dds
   src/participant.cpp
   src/convert.cpp
+  src/topic_registry.cpp
 )
 add_library(astrodeck::dds ALIAS astrodeck_dds)
 target_include_directories(astrodeck_dds PUBLIC

@@ -1,5 +1,6 @@
 // astrodeck_dds_echo: subscribes to every astrodeck topic and republishes each sample
-// unchanged on "echo/<topic>" with the same QoS profiles. The far end of the two-process
+// unchanged (the same serialized bytes, through the topic registry) on "echo/<topic>" with
+// the same QoS profiles. The far end of the two-process
 // round-trip test.
 //
 //   astrodeck_dds_echo --domain N --qos FILE [--profile P] [--timeout-s S]
@@ -20,50 +21,39 @@
 #include <vector>
 
 #include "astrodeck/dds/participant.hpp"
-#include "astrodeck/dds/reader.hpp"
-#include "astrodeck/dds/topics.hpp"
-#include "astrodeck/dds/writer.hpp"
+#include "astrodeck/dds/topic_registry.hpp"
 #include "test_support.hpp"
 
 namespace {
 
 namespace dds = astrodeck::dds;
-namespace msg = astrodeck::msg;
 
 volatile std::sig_atomic_t g_stop = 0;
 
 void OnSignal(int) { g_stop = 1; }
 
-class RelayBase {
+// One topic: every sample taken from the topic is written, as the same CDR bytes, on the
+// mirror topic "echo/<topic>". Generic over the topic registry: no message type is named.
+class Relay {
  public:
-  virtual ~RelayBase() = default;
+  Relay(const dds::Participant& participant, const dds::TopicType& type)
+      : reader_(type.MakeReader(participant)),
+        writer_(type.make_writer(participant, std::string(dds::test::kEchoPrefix) + type.topic->name,
+                                 type.topic->writer_profile)) {}
+
   // Relays every sample received so far. Returns how many; counts failures.
-  virtual int Pump() = 0;
-  int failures() const { return failures_; }
-
- protected:
-  int failures_ = 0;
-};
-
-template <typename T>
-class Relay final : public RelayBase {
- public:
-  Relay(const dds::Participant& participant, const dds::TopicSpec& spec)
-      : reader_(participant, spec.name, spec.reader_profile),
-        writer_(participant, std::string(dds::test::kEchoPrefix) + spec.name,
-                spec.writer_profile) {}
-
-  int Pump() override {
+  int Pump() {
     int relayed = 0;
-    while (auto sample = reader_.TakeOne()) {
+    while (reader_->TakeSerialized(&cdr_)) {
       // A volatile sample written before the mirror reader matched would be lost.
-      if (!writer_.WaitForMatched(std::chrono::seconds(10))) {
-        std::cerr << "astrodeck_dds_echo: no reader on " << writer_.topic_name() << "\n";
+      if (!writer_->WaitForMatched(std::chrono::seconds(10))) {
+        std::cerr << "astrodeck_dds_echo: no reader on " << writer_->topic_name() << "\n";
         ++failures_;
         continue;
       }
-      if (!writer_.Write(*sample)) {
-        std::cerr << "astrodeck_dds_echo: write failed on " << writer_.topic_name() << "\n";
+      std::string error;
+      if (!writer_->WriteSerialized(cdr_, &error)) {
+        std::cerr << "astrodeck_dds_echo: " << error << "\n";
         ++failures_;
         continue;
       }
@@ -71,16 +61,14 @@ class Relay final : public RelayBase {
     }
     return relayed;
   }
+  int failures() const { return failures_; }
 
  private:
-  dds::Reader<T> reader_;
-  dds::Writer<T> writer_;
+  std::unique_ptr<dds::AnyReader> reader_;
+  std::unique_ptr<dds::AnyWriter> writer_;
+  std::vector<std::uint8_t> cdr_;
+  int failures_ = 0;
 };
-
-template <typename T>
-std::unique_ptr<RelayBase> MakeRelay(const dds::Participant& p, const dds::TopicSpec& spec) {
-  return std::make_unique<Relay<T>>(p, spec);
-}
 
 int Usage() {
   std::cerr << "usage: astrodeck_dds_echo --domain N --qos FILE [--profile P] "
@@ -128,23 +116,9 @@ int main(int argc, char** argv) {
 
   int failures = 0;
   try {
-    namespace topics = dds::topics;
     dds::Participant participant(options);
-    std::vector<std::unique_ptr<RelayBase>> relays;
-    relays.push_back(MakeRelay<msg::RawImage>(participant, topics::kRawImage));
-    relays.push_back(MakeRelay<msg::StarObservations>(participant, topics::kStarObservations));
-    relays.push_back(MakeRelay<msg::SensorAttitude>(participant, topics::kSensorAttitude));
-    relays.push_back(
-        MakeRelay<msg::InstallationCalibration>(participant, topics::kInstallationCalibration));
-    relays.push_back(MakeRelay<msg::ShipAttitude>(participant, topics::kShipAttitude));
-    relays.push_back(
-        MakeRelay<msg::RadarMountAttitude>(participant, topics::kRadarMountAttitude));
-    relays.push_back(MakeRelay<msg::ShipPosition>(participant, topics::kShipPosition));
-    relays.push_back(MakeRelay<msg::Weather>(participant, topics::kWeather));
-    relays.push_back(MakeRelay<msg::ReferenceAttitude>(participant, topics::kReferenceAttitude));
-    relays.push_back(MakeRelay<msg::ServiceStatus>(participant, topics::kServiceStatus));
-    relays.push_back(
-        MakeRelay<msg::CalibrationCommand>(participant, topics::kCalibrationCommand));
+    std::vector<std::unique_ptr<Relay>> relays;
+    for (const dds::TopicType& type : dds::TopicRegistry()) relays.push_back(std::make_unique<Relay>(participant, type));
     std::cout << "astrodeck_dds_echo: relaying " << relays.size() << " topics on domain "
               << options.domain_id << std::endl;
 

@@ -22,6 +22,7 @@
 
 #include "astrodeck/dds/participant.hpp"
 #include "astrodeck/dds/reader.hpp"
+#include "astrodeck/dds/topic_registry.hpp"
 #include "astrodeck/dds/topics.hpp"
 #include "astrodeck/dds/writer.hpp"
 #include "test_support.hpp"
@@ -314,6 +315,10 @@ TEST(RawImageTopic, SilentCameraMissesDeadlineOnBothSides) {
   ASSERT_TRUE(writer.WaitForMatched(seconds(5)));
   ASSERT_TRUE(reader.WaitForMatched(seconds(5)));
   EXPECT_EQ(writer.IncompatibleQosCount(), 0U);
+  // The period the service reports comes from the profile, not from code.
+  ASSERT_TRUE(reader.DeadlinePeriodSeconds().has_value());
+  EXPECT_DOUBLE_EQ(*reader.DeadlinePeriodSeconds(), 2.0);
+  EXPECT_FALSE(Reader<msg::RawImage>(sensor, TestTopic(), kRawImageReaderProfile).DeadlinePeriodSeconds().has_value());
 
   msg::RawImage frame;
   frame.sensor_id(msg::SENSOR_ID_A1);
@@ -343,6 +348,48 @@ TEST(RawImageTopic, DeadlineReaderRefusesWriterWithoutDeadline) {
   }
   EXPECT_GE(reader.IncompatibleQosCount(), 1U);
   EXPECT_EQ(reader.MatchedCount(), 0);
+}
+
+// The registry's type-erased endpoints carry the wire bytes: a typed sample taken as CDR
+// and written again on another topic arrives unchanged; bytes that are no sample are refused.
+TEST(TopicRegistry, SerializedSamplesRelayUnchangedAndGarbageIsRefused) {
+  const Participant a(LocalOptions("registry-a"));
+  const Participant b(LocalOptions("registry-b"));
+  const TopicType* type = FindTopicType(topics::kShipAttitude.name);
+  ASSERT_NE(type, nullptr);
+  const std::string in_topic = TestTopic() + "/in";
+  const std::string out_topic = TestTopic() + "/out";
+  Writer<msg::ShipAttitude> typed_writer(a, in_topic, kStreamWriterProfile);
+  std::unique_ptr<AnyReader> any_reader = type->make_reader(b, in_topic, kStreamReaderProfile);
+  std::unique_ptr<AnyWriter> any_writer = type->make_writer(b, out_topic, kStreamWriterProfile);
+  Reader<msg::ShipAttitude> typed_reader(a, out_topic, kStreamReaderProfile);
+  ASSERT_TRUE(typed_writer.WaitForMatched(seconds(10)));
+  ASSERT_TRUE(any_writer->WaitForMatched(seconds(10)));
+  EXPECT_EQ(any_reader->topic_name(), in_topic);
+
+  msg::ShipAttitude sample;
+  sample.source_id(7);
+  sample.utc_unix_ns(1363352400123456789LL);
+  sample.heading_deg(46.474586111);
+  sample.pitch_deg(-0.25);
+  sample.roll_deg(1.5);
+  ASSERT_TRUE(typed_writer.Write(sample));
+  ASSERT_TRUE(any_reader->WaitForData(milliseconds(5000)));
+  std::vector<std::uint8_t> cdr;
+  ASSERT_TRUE(any_reader->TakeSerialized(&cdr));
+  ASSERT_GE(cdr.size(), 4u);
+  EXPECT_EQ(cdr[0], 0x00);  // encapsulation: CDR, little endian
+  EXPECT_EQ(cdr[1], 0x01);
+  std::string error;
+  ASSERT_TRUE(any_writer->WriteSerialized(cdr, &error)) << error;
+  const std::optional<msg::ShipAttitude> relayed = typed_reader.WaitAndTakeOne(milliseconds(5000));
+  ASSERT_TRUE(relayed.has_value());
+  EXPECT_EQ(*relayed, sample);
+  EXPECT_FALSE(any_reader->TakeSerialized(&cdr));
+
+  EXPECT_FALSE(any_writer->WriteSerialized({0x00, 0x01}, &error));
+  EXPECT_NE(error.find(out_topic), std::string::npos) << error;
+  EXPECT_FALSE(any_writer->WriteSerialized({0x00, 0x01, 0x00, 0x00, 0x07}, &error));
 }
 
 }  // namespace

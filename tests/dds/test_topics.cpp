@@ -1,35 +1,31 @@
 // The topic table is what other systems subscribe by: names unique, type names equal to
-// what the generated type support registers.
+// what the generated type support registers, and a registry entry for every topic.
 #include <gtest/gtest.h>
 
 #include <set>
 #include <string>
 
+#include <iterator>
+#include <vector>
+
+#include "astrodeck/dds/topic_registry.hpp"
 #include "astrodeck/dds/topics.hpp"
-#include "astrodeck/dds/types.hpp"
 
 namespace astrodeck::dds {
 namespace {
 
-template <typename T>
-std::string RegisteredName() {
-  typename TypeSupportFor<T>::type support;
-  return support.getName();
-}
-
-TEST(TopicTable, TypeNamesMatchTheGeneratedTypeSupport) {
-  EXPECT_EQ(topics::kRawImage.type_name, RegisteredName<msg::RawImage>());
-  EXPECT_EQ(topics::kStarObservations.type_name, RegisteredName<msg::StarObservations>());
-  EXPECT_EQ(topics::kSensorAttitude.type_name, RegisteredName<msg::SensorAttitude>());
-  EXPECT_EQ(topics::kInstallationCalibration.type_name,
-            RegisteredName<msg::InstallationCalibration>());
-  EXPECT_EQ(topics::kShipAttitude.type_name, RegisteredName<msg::ShipAttitude>());
-  EXPECT_EQ(topics::kRadarMountAttitude.type_name, RegisteredName<msg::RadarMountAttitude>());
-  EXPECT_EQ(topics::kShipPosition.type_name, RegisteredName<msg::ShipPosition>());
-  EXPECT_EQ(topics::kWeather.type_name, RegisteredName<msg::Weather>());
-  EXPECT_EQ(topics::kReferenceAttitude.type_name, RegisteredName<msg::ReferenceAttitude>());
-  EXPECT_EQ(topics::kServiceStatus.type_name, RegisteredName<msg::ServiceStatus>());
-  EXPECT_EQ(topics::kCalibrationCommand.type_name, RegisteredName<msg::CalibrationCommand>());
+TEST(TopicRegistry, CoversEveryTopicWithItsRegisteredType) {
+  const std::vector<TopicType>& registry = TopicRegistry();
+  ASSERT_EQ(registry.size(), std::size(topics::kAll));
+  for (std::size_t i = 0; i < registry.size(); ++i) {
+    SCOPED_TRACE(topics::kAll[i].name);
+    EXPECT_STREQ(registry[i].topic->name, topics::kAll[i].name);
+    // What other systems subscribe by: the type name the generated type support registers.
+    EXPECT_EQ(registry[i].registered_type_name(), topics::kAll[i].type_name);
+    EXPECT_EQ(FindTopicType(topics::kAll[i].name), &registry[i]);
+  }
+  EXPECT_EQ(FindTopicType("astrodeck/no_such_topic"), nullptr);
+  EXPECT_EQ(FindTopicType("ship_attitude"), nullptr);
 }
 
 TEST(TopicTable, NamesAreUniqueAndNamespaced) {

@@ -334,6 +334,12 @@ bool ReaderCore::WaitForMatched(std::chrono::milliseconds timeout, int count) co
 
 EndpointCounters ReaderCore::counters() const { return listener_->state.Snapshot(); }
 
+std::optional<double> ReaderCore::DeadlinePeriodSeconds() const {
+  const eprosima::fastrtps::Duration_t period = reader_->get_qos().deadline().period;
+  if (period == eprosima::fastrtps::c_TimeInfinite) return std::nullopt;
+  return static_cast<double>(period.seconds) + 1e-9 * static_cast<double>(period.nanosec);
+}
+
 }  // namespace detail
 
 Participant::Participant(const ParticipantOptions& options)

@@ -62,6 +62,8 @@ class Reader {
   int MatchedCount() const { return core_->counters().matched; }
   std::uint64_t UnreadCount() const { return core_->UnreadCount(); }
   std::uint64_t DeadlineMissedCount() const { return core_->counters().deadline_missed; }
+  // The deadline of the reader's profile (config/qos/astrodeck_qos.xml), s; nullopt: none.
+  std::optional<double> DeadlinePeriodSeconds() const { return core_->DeadlinePeriodSeconds(); }
   std::uint64_t IncompatibleQosCount() const { return core_->counters().incompatible_qos; }
   std::uint64_t SamplesLostCount() const { return core_->counters().samples_lost; }
   // Liveliness (profiles with a lease): writers alive now, and how often one was lost.

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include <fastdds/dds/topic/TypeSupport.hpp>
@@ -67,6 +68,8 @@ class ReaderCore {
   bool WaitForMatched(std::chrono::milliseconds timeout, int count) const;
   std::uint64_t UnreadCount() const;
   EndpointCounters counters() const;
+  // The deadline period of the reader's QoS profile, seconds; nullopt when it has none.
+  std::optional<double> DeadlinePeriodSeconds() const;
   const std::string& topic_name() const { return topic_name_; }
   eprosima::fastdds::dds::DataReader* native() const { return reader_; }
 

@@ -1,0 +1,138 @@
+#include "astrodeck/dds/topic_registry.hpp"
+
+#include <fastdds/rtps/common/SerializedPayload.h>
+
+#include <cstring>
+#include <iterator>
+
+#include "astrodeck/dds/reader.hpp"
+#include "astrodeck/dds/types.hpp"
+#include "astrodeck/dds/writer.hpp"
+
+namespace astrodeck::dds {
+namespace {
+
+using eprosima::fastrtps::rtps::SerializedPayload_t;
+
+template <typename T>
+class TypedReader final : public AnyReader {
+ public:
+  TypedReader(const Participant& participant, const std::string& topic_name, const std::string& profile)
+      : reader_(participant, topic_name, profile) {}
+
+  bool TakeSerialized(std::vector<std::uint8_t>* cdr) override {
+    std::optional<T> sample = reader_.TakeOne();
+    if (!sample) return false;
+    const std::uint32_t size = type_.getSerializedSizeProvider(&*sample)();
+    SerializedPayload_t payload(size);
+    if (!type_.serialize(&*sample, &payload)) return false;  // cannot happen with a sized payload
+    cdr->assign(payload.data, payload.data + payload.length);
+    return true;
+  }
+  bool WaitForData(std::chrono::milliseconds timeout) const override { return reader_.WaitForData(timeout); }
+  bool WaitForMatched(std::chrono::milliseconds timeout, int count) const override {
+    return reader_.WaitForMatched(timeout, count);
+  }
+  const std::string& topic_name() const override { return reader_.topic_name(); }
+
+ private:
+  Reader<T> reader_;
+  typename TypeSupportFor<T>::type type_;
+};
+
+template <typename T>
+class TypedWriter final : public AnyWriter {
+ public:
+  TypedWriter(const Participant& participant, const std::string& topic_name, const std::string& profile)
+      : writer_(participant, topic_name, profile) {}
+
+  bool WriteSerialized(const std::vector<std::uint8_t>& cdr, std::string* error) override {
+    SerializedPayload_t payload(static_cast<std::uint32_t>(cdr.size()));
+    if (!cdr.empty()) std::memcpy(payload.data, cdr.data(), cdr.size());
+    payload.length = static_cast<std::uint32_t>(cdr.size());
+    T sample;
+    // Too short a buffer makes fastcdr throw NotEnoughMemoryException inside deserialize,
+    // which the generated code catches and reports as false.
+    if (cdr.size() < 4 || !type_.deserialize(&payload, &sample)) {
+      if (error != nullptr) *error = writer_.topic_name() + ": " + std::to_string(cdr.size()) + " bytes are not a serialized sample";
+      return false;
+    }
+    if (!writer_.Write(sample)) {
+      if (error != nullptr) *error = writer_.topic_name() + ": write failed";
+      return false;
+    }
+    return true;
+  }
+  bool WaitForMatched(std::chrono::milliseconds timeout, int count) const override {
+    return writer_.WaitForMatched(timeout, count);
+  }
+  bool WaitForAcknowledgments(std::chrono::milliseconds timeout) override {
+    return writer_.WaitForAcknowledgments(timeout);
+  }
+  const std::string& topic_name() const override { return writer_.topic_name(); }
+
+ private:
+  Writer<T> writer_;
+  typename TypeSupportFor<T>::type type_;
+};
+
+template <typename T>
+std::unique_ptr<AnyReader> MakeTypedReader(const Participant& participant, const std::string& topic_name,
+                                           const std::string& profile) {
+  return std::make_unique<TypedReader<T>>(participant, topic_name, profile);
+}
+
+template <typename T>
+std::unique_ptr<AnyWriter> MakeTypedWriter(const Participant& participant, const std::string& topic_name,
+                                           const std::string& profile) {
+  return std::make_unique<TypedWriter<T>>(participant, topic_name, profile);
+}
+
+template <typename T>
+std::string RegisteredTypeName() {
+  const typename TypeSupportFor<T>::type support;
+  return support.getName();
+}
+
+template <typename T>
+TopicType Entry(const TopicSpec& topic) {
+  return {&topic, &MakeTypedReader<T>, &MakeTypedWriter<T>, &RegisteredTypeName<T>};
+}
+
+}  // namespace
+
+std::unique_ptr<AnyReader> TopicType::MakeReader(const Participant& participant) const {
+  return make_reader(participant, topic->name, topic->reader_profile);
+}
+
+std::unique_ptr<AnyWriter> TopicType::MakeWriter(const Participant& participant) const {
+  return make_writer(participant, topic->name, topic->writer_profile);
+}
+
+const std::vector<TopicType>& TopicRegistry() {
+  // The message type of each topic; the order and names are checked against kAll by tests.
+  static const std::vector<TopicType> registry = {
+      Entry<msg::RawImage>(topics::kRawImage),
+      Entry<msg::StarObservations>(topics::kStarObservations),
+      Entry<msg::SensorAttitude>(topics::kSensorAttitude),
+      Entry<msg::InstallationCalibration>(topics::kInstallationCalibration),
+      Entry<msg::ShipAttitude>(topics::kShipAttitude),
+      Entry<msg::RadarMountAttitude>(topics::kRadarMountAttitude),
+      Entry<msg::ShipPosition>(topics::kShipPosition),
+      Entry<msg::Weather>(topics::kWeather),
+      Entry<msg::ReferenceAttitude>(topics::kReferenceAttitude),
+      Entry<msg::ServiceStatus>(topics::kServiceStatus),
+      Entry<msg::CalibrationCommand>(topics::kCalibrationCommand),
+  };
+  static_assert(std::size(topics::kAll) == 11, "a topic was added to kAll: register its type here");
+  return registry;
+}
+
+const TopicType* FindTopicType(std::string_view topic_name) {
+  for (const TopicType& type : TopicRegistry()) {
+    if (topic_name == type.topic->name) return &type;
+  }
+  return nullptr;
+}
+
+}  // namespace astrodeck::dds
