@@ -18,13 +18,13 @@ std::vector<AttitudeStar> MakeStars(int n) {
   const double half = std::tan(4.0 * kDegToRad);
   std::uniform_real_distribution<double> uniform(-half, half);
   std::normal_distribution<double> noise(0.0, 3.0 * kArcsecToRad);
-  const Mat3 R_dp_from_sensor = DpFromSensor({185 * kDegToRad, 40 * kDegToRad, -0.2 * kDegToRad});
+  const Mat3 R_ref_from_sensor = DpFromSensor({185 * kDegToRad, 40 * kDegToRad, -0.2 * kDegToRad});
   std::vector<AttitudeStar> stars;
   for (int i = 0; i < n; ++i) {
     const Vec3 w = Vec3(1.0, uniform(rng), uniform(rng)).normalized();
     const Vec3 e1 = w.unitOrthogonal(), e2 = w.cross(e1);
     const Vec3 w_noisy = (w + noise(rng) * e1 + noise(rng) * e2).normalized();
-    stars.push_back({static_cast<std::uint32_t>(i), w_noisy, R_dp_from_sensor * w, 3.0 * kArcsecToRad});
+    stars.push_back({static_cast<std::uint32_t>(i), w_noisy, R_ref_from_sensor * w, 3.0 * kArcsecToRad});
   }
   return stars;
 }
@@ -49,8 +49,8 @@ BENCHMARK_CAPTURE(BM_EstimateAttitude, q_method, WahbaMethod::kQMethod)->Arg(10)
 // One false match 0.5 deg away: two solves.
 void BM_EstimateAttitudeWithOutlier(benchmark::State& state) {
   AttitudeInput input{MakeStars(static_cast<int>(state.range(0)))};
-  input.stars[3].v_dp = Eigen::AngleAxisd(0.5 * kDegToRad, input.stars[3].v_dp.unitOrthogonal()) *
-                        input.stars[3].v_dp;
+  input.stars[3].v_ref = Eigen::AngleAxisd(0.5 * kDegToRad, input.stars[3].v_ref.unitOrthogonal()) *
+                        input.stars[3].v_ref;
   for (auto _ : state) benchmark::DoNotOptimize(EstimateAttitude(input));
 }
 BENCHMARK(BM_EstimateAttitudeWithOutlier)->Arg(10)->Arg(30)->ArgName("stars");

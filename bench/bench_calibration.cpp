@@ -25,8 +25,7 @@ int main(int argc, char** argv) {
   }
   const ScenarioConfig scenario =
       bench::LoadScenarioOrDie(std::string(ASTRODECK_SOURCE_DIR) + "/config/scenarios/paper-dock.yaml");
-  const ShipAttitudeAngles reference{scenario.attitude.heading_deg * kDegToRad, scenario.attitude.pitch_deg * kDegToRad,
-                                     scenario.attitude.roll_deg * kDegToRad};
+  const ShipAttitudeAngles reference = ShipAttitudeAnglesFromDeg(scenario.attitude);
   bool all_met = true;
   std::printf("%-4s %6s %6s | %12s %12s %12s | %9s %9s %9s | %s\n", "", "frames", "stars", "dA cosE \"", "dE \"", "dg \"",
               "sigA cosE", "sigE", "sigg", "targets");
@@ -43,9 +42,8 @@ int main(int argc, char** argv) {
       continue;
     }
     const double cos_e = std::cos(result.angles.elevation_rad);
-    const double d_az = WrapPi(result.angles.azimuth_rad - truth.azimuth_deg * kDegToRad) / kArcsecToRad * cos_e;
-    const double d_el = (result.angles.elevation_rad - truth.elevation_deg * kDegToRad) / kArcsecToRad;
-    const double d_roll = WrapPi(result.angles.roll_rad - truth.roll_deg * kDegToRad) / kArcsecToRad;
+    const AngleTripleArcsec error = InstallationDifferenceArcsec(result.angles, InstallationAnglesFromDeg(truth));
+    const double d_az = error.azimuth, d_el = error.elevation, d_roll = error.roll;
     const bool met = std::abs(d_az) <= 1.0 && std::abs(d_el) <= 1.0 && std::abs(d_roll) <= 10.0;
     all_met = all_met && met;
     std::printf("%-4s %6d %6d | %12.3f %12.3f %12.3f | %9.3f %9.3f %9.3f | %s\n", SensorIdName(scenario.sensors[s].sensor.id),

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "astrodeck/core/pipeline.hpp"
+#include "astrodeck/core/sensor_run.hpp"
 #include "astrodeck/core/simulator.hpp"
 #include "astrodeck/io/config_loader.hpp"
 #include "astrodeck/io/identification_cache.hpp"
@@ -44,7 +45,10 @@ inline io::SensorSetup RunSensorFrames(const ScenarioConfig& scenario, std::size
                               sensor.blend_separation_px),
       PinholeCamera(sensor.camera).FieldOfViewDiagonalRad(), io::DefaultCacheDir());
   SensorPipeline pipeline(sensor, setup.value.pipeline, catalog, db.database);
-  AttitudeTracker tracker(setup.value.pipeline.tracking);
+  // As astrodeck solve runs a folder: the design installation with the scenario's ship
+  // attitude as the fallback prior in dock (the session's reference attitude).
+  SensorRun run(pipeline, DeckFromSensor(InstallationAnglesFromDeg(sensor.design_installation)));
+  if (scenario.dock) run.SetShipAttitude(DpFromDeck(ShipAttitudeAnglesFromDeg(scenario.attitude)));
   const SensorSimulator simulator(scenario, s, catalog);
   const int n = frames > 0 ? std::min(frames, simulated.frames) : simulated.frames;
   for (int k = 0; k < n; ++k) {
@@ -52,8 +56,7 @@ inline io::SensorSetup RunSensorFrames(const ScenarioConfig& scenario, std::size
     std::mt19937_64 rng = simulator.ImageRng(k);
     const cv::Mat image = RenderFrame(truth.render, scenario.imaging, rng).image;
     const FrameConditions conditions{truth.utc, truth.position, scenario.weather, scenario.earth_orientation};
-    const FrameSolution solution = pipeline.Process(image, conditions, tracker.Predict(truth.utc));
-    if (const auto R = solution.R_dp_from_sensor()) tracker.Update(truth.utc, *R);
+    const FrameSolution solution = run.Process(image, conditions);
     on_frame(truth, solution);
   }
   return setup.value;

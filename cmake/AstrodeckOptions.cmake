@@ -8,16 +8,12 @@ target_compile_options(astrodeck_warnings INTERFACE
   -Woverloaded-virtual -Wnull-dereference -Wdouble-promotion -Wformat=2
   $<$<BOOL:${ASTRODECK_WERROR}>:-Werror>)
 
-add_library(astrodeck_sanitizers INTERFACE)
-add_library(astrodeck::sanitizers ALIAS astrodeck_sanitizers)
+# ASTRODECK_SANITIZE: AddressSanitizer and UBSan on every target (no interface library:
+# the flags must reach every object and link, generated code and tests included).
 if(ASTRODECK_SANITIZE)
   message(STATUS "astrodeck: building with AddressSanitizer and UBSan")
   # Applied globally so that every object, generated or not, is instrumented alike.
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
-
-# astrodeck_add_warnings(target): project code gets the full warning set.
-function(astrodeck_project_target target)
-  target_link_libraries(${target} PRIVATE astrodeck::warnings)
-endfunction()
+# Project targets link astrodeck::warnings PRIVATE; generated code does not.

@@ -10,13 +10,16 @@ add_library(astrodeck_core
   src/apparent_place.cpp
   src/render.cpp
   src/extraction.cpp
+  src/centroid_fit.cpp
   src/scenario.cpp
   src/ship_motion.cpp
   src/simulator.cpp
   src/attitude.cpp
   src/identification.cpp
   src/pipeline.cpp
+  src/sensor_run.cpp
   src/calibration.cpp
+  src/dock_calibration.cpp
   src/service_config.cpp
 )
 add_library(astrodeck::core ALIAS astrodeck_core)

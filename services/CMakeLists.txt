@@ -1,3 +1,4 @@
+add_subdirectory(app)
 add_subdirectory(common)
 add_subdirectory(io)
 add_subdirectory(cli)

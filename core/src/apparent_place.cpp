@@ -18,7 +18,7 @@ SkyFrame PrepareSkyFrame(const SkyConditions& conditions) {
   const ConfigIssues eop_issues = conditions.earth_orientation.Validate();
   if (!site_issues.empty() || !eop_issues.empty()) {
     const ConfigIssue& issue = site_issues.empty() ? eop_issues.front() : site_issues.front();
-    frame.reason_ = issue.key + " = " + issue.value + " outside " + issue.allowed;
+    frame.reason_ = DescribeIssue(issue);
     return frame;
   }
   ErfaUtc utc;

@@ -21,7 +21,7 @@ using Indices = std::vector<int>;
 
 constexpr double kEpsilon = std::numeric_limits<double>::epsilon();
 
-// Below this estimated |q_w| of the DP-from-sensor quaternion (rotation angle above 120 deg)
+// Below this estimated |q_w| of the ref-from-sensor quaternion (rotation angle above 120 deg)
 // QUEST evaluates the three 180-degree-rotated reference frames and keeps the best
 // conditioned one. One of them always has |q_w'| >= sqrt((1 - 0.25) / 3) = 0.5.
 constexpr double kSequentialRotationThreshold = 0.5;
@@ -29,20 +29,20 @@ constexpr double kSequentialRotationThreshold = 0.5;
 [[maybe_unused]] bool IsUnit(const Vec3& v) { return v.allFinite() && std::abs(v.norm() - 1.0) < 1e-6; }
 
 [[maybe_unused]] bool IsValidStar(const AttitudeStar& star) {
-  return IsUnit(star.w_sensor) && IsUnit(star.v_dp) && std::isfinite(star.sigma_rad) &&
+  return IsUnit(star.w_sensor) && IsUnit(star.v_ref) && std::isfinite(star.sigma_rad) &&
          star.sigma_rad > 0.0;
 }
 
 double Weight(const AttitudeStar& star) { return 1.0 / (star.sigma_rad * star.sigma_rad); }
 
 // Attitude profile matrix B = sum_i a_i w_i v_i^T with the weights normalised to sum 1.
-// R_sensor_from_dp maximises the gain tr(R B^T) = sum_i a_i w_i . (R v_i).
+// R_sensor_from_ref maximises the gain tr(R B^T) = sum_i a_i w_i . (R v_i).
 Mat3 ProfileMatrix(const std::vector<AttitudeStar>& stars, const Indices& used) {
   double weight_sum = 0.0;
   for (int i : used) weight_sum += Weight(stars[i]);
   Mat3 B = Mat3::Zero();
   for (int i : used) {
-    B.noalias() += (Weight(stars[i]) / weight_sum) * stars[i].w_sensor * stars[i].v_dp.transpose();
+    B.noalias() += (Weight(stars[i]) / weight_sum) * stars[i].w_sensor * stars[i].v_ref.transpose();
   }
   return B;
 }
@@ -52,16 +52,16 @@ Vec3 ZVector(const Mat3& B) {
   return Vec3(B(1, 2) - B(2, 1), B(2, 0) - B(0, 2), B(0, 1) - B(1, 0));
 }
 
-// Davenport's K matrix for the Hamilton quaternion q_dp_from_sensor = (w, x, y, z):
+// Davenport's K matrix for the Hamilton quaternion q_ref_from_sensor = (w, x, y, z):
 //
 //   K = [ sigma   z^T           ]      sigma = tr B, S = B + B^T, z as above,
 //       [ z       S - sigma I   ]
 //
-// with q^T K q = tr(R_sensor_from_dp B^T) for R_dp_from_sensor = R(q). Derivation: with
+// with q^T K q = tr(R_sensor_from_ref B^T) for R_ref_from_sensor = R(q). Derivation: with
 // R(q) = (w^2 - |v|^2) I + 2 v v^T + 2 w [v]x (Hamilton), tr(R(q) B) = (w^2 - |v|^2) tr B
 // + 2 v^T B v + 2 w v . z', where z' = (B32 - B23, B13 - B31, B21 - B12) (1-based); applied
-// to R_dp_from_sensor and B^T this is the K above. (Shuster writes the same matrix for his
-// JPL quaternion of A = R_sensor_from_dp, (q1, q2, q3, q4) = our (x, y, z, w).)
+// to R_ref_from_sensor and B^T this is the K above. (Shuster writes the same matrix for his
+// JPL quaternion of A = R_sensor_from_ref, (q1, q2, q3, q4) = our (x, y, z, w).)
 Eigen::Matrix4d KMatrix(const Mat3& B) {
   const double sigma = B.trace();
   const Mat3 S = B + B.transpose();
@@ -152,9 +152,9 @@ WahbaSolution SolveQuest(const Mat3& B, int max_newton_iterations) {
   GibbsCandidate best = QuestCandidate(B, lambda);
   int axis = -1;
   // Near 180 deg gamma and X both vanish: Shuster's method of sequential rotations. Rotate
-  // the reference (DP) frame by 180 deg about axis k, v' = T_k v with T_k = 2 e_k e_k^T - I,
+  // the reference frame by 180 deg about axis k, v' = T_k v with T_k = 2 e_k e_k^T - I,
   // so B' = B T_k (lambda is unchanged: K' is orthogonally similar to K), solve for
-  // q_dp'_from_sensor and undo with R_dp_from_sensor = T_k R_dp'_from_sensor.
+  // q_ref'_from_sensor and undo with R_ref_from_sensor = T_k R_ref'_from_sensor.
   if (best.norm() < kSequentialRotationThreshold * std::abs(slope)) {
     for (int k = 0; k < 3; ++k) {
       Mat3 B_rotated = -B;
@@ -173,12 +173,12 @@ WahbaSolution SolveQuest(const Mat3& B, int max_newton_iterations) {
   Quat q = QuatFromWxyz(best.gamma, best.X);
   q.normalize();
   if (axis >= 0) {
-    const Quat q_dp_from_rotated = QuatFromWxyz(0.0, Vec3::Unit(axis));  // 180 deg about e_k
-    q = q_dp_from_rotated * q;
+    const Quat q_ref_from_rotated = QuatFromWxyz(0.0, Vec3::Unit(axis));  // 180 deg about e_k
+    q = q_ref_from_rotated * q;
   }
   out.sequential_rotation_axis = axis;
-  out.q_dp_from_sensor = CanonicalSign(q);
-  out.R_sensor_from_dp = out.q_dp_from_sensor.toRotationMatrix().transpose();
+  out.q_ref_from_sensor = CanonicalSign(q);
+  out.R_sensor_from_ref = out.q_ref_from_sensor.toRotationMatrix().transpose();
   return out;
 }
 
@@ -188,13 +188,13 @@ WahbaSolution SolveQMethod(const Mat3& B) {
   out.converged = solver.info() == Eigen::Success;
   const Eigen::Vector4d q = solver.eigenvectors().col(3);  // eigenvalues ascend
   out.lambda_max = solver.eigenvalues()(3);
-  out.q_dp_from_sensor = CanonicalSign(QuatFromWxyz(q(0), q.tail<3>()));
-  out.R_sensor_from_dp = out.q_dp_from_sensor.toRotationMatrix().transpose();
+  out.q_ref_from_sensor = CanonicalSign(QuatFromWxyz(q(0), q.tail<3>()));
+  out.R_sensor_from_ref = out.q_ref_from_sensor.toRotationMatrix().transpose();
   return out;
 }
 
 WahbaSolution SolveSvd(const Mat3& B) {
-  // Markley 1988: B = U diag(s) V^T, R_sensor_from_dp = U diag(1, 1, det U det V) V^T.
+  // Markley 1988: B = U diag(s) V^T, R_sensor_from_ref = U diag(1, 1, det U det V) V^T.
   const Eigen::JacobiSVD<Mat3> svd(B, Eigen::ComputeFullU | Eigen::ComputeFullV);
   const Mat3& U = svd.matrixU();
   const Mat3& V = svd.matrixV();
@@ -202,11 +202,11 @@ WahbaSolution SolveSvd(const Mat3& B) {
   const Vec3 s = svd.singularValues();
   WahbaSolution out;
   out.converged = true;
-  out.R_sensor_from_dp = U * Vec3(1.0, 1.0, sign).asDiagonal() * V.transpose();
+  out.R_sensor_from_ref = U * Vec3(1.0, 1.0, sign).asDiagonal() * V.transpose();
   out.lambda_max = s(0) + s(1) + sign * s(2);
-  out.q_dp_from_sensor = CanonicalSign(Quat(Mat3(out.R_sensor_from_dp.transpose())));
+  out.q_ref_from_sensor = CanonicalSign(Quat(Mat3(out.R_sensor_from_ref.transpose())));
   // The matrix from the quaternion is orthonormal to rounding; keep the two consistent.
-  out.R_sensor_from_dp = out.q_dp_from_sensor.toRotationMatrix().transpose();
+  out.R_sensor_from_ref = out.q_ref_from_sensor.toRotationMatrix().transpose();
   return out;
 }
 
@@ -326,7 +326,7 @@ AttitudeResult EstimateAttitude(const AttitudeInput& input, const AttitudeConfig
     }
 
     for (std::size_t i = 0; i < stars.size(); ++i) {
-      const double angle = AngleBetween(stars[i].w_sensor, solution.R_sensor_from_dp * stars[i].v_dp);
+      const double angle = AngleBetween(stars[i].w_sensor, solution.R_sensor_from_ref * stars[i].v_ref);
       residuals[i] = {stars[i].id, angle * kRadToArcsec, angle / stars[i].sigma_rad, rejected[i]};
     }
     const auto worst = std::max_element(used.begin(), used.end(), [&](int l, int r) {
@@ -349,16 +349,16 @@ AttitudeResult EstimateAttitude(const AttitudeInput& input, const AttitudeConfig
   double sum_squared_arcsec = 0.0;
   for (int i : used) {
     sum_squared_arcsec += diag.residuals[i].residual_arcsec * diag.residuals[i].residual_arcsec;
-    const Vec3 difference = stars[i].w_sensor - solution.R_sensor_from_dp * stars[i].v_dp;
+    const Vec3 difference = stars[i].w_sensor - solution.R_sensor_from_ref * stars[i].v_ref;
     diag.loss += 0.5 * Weight(stars[i]) * difference.squaredNorm();
   }
   diag.residual_rms_arcsec = std::sqrt(sum_squared_arcsec / static_cast<double>(used.size()));
   diag.lambda_max = solution.lambda_max;
 
   AttitudeEstimate estimate;
-  estimate.R_sensor_from_dp = solution.R_sensor_from_dp;
-  estimate.R_dp_from_sensor = solution.R_sensor_from_dp.transpose();
-  estimate.q_dp_from_sensor = solution.q_dp_from_sensor;
+  estimate.R_sensor_from_ref = solution.R_sensor_from_ref;
+  estimate.R_ref_from_sensor = solution.R_sensor_from_ref.transpose();
+  estimate.q_ref_from_sensor = solution.q_ref_from_sensor;
   // P = F^-1 through the eigen-decomposition of the (symmetric, positive) information F.
   const Mat3& V = information.eigenvectors();
   estimate.covariance_sensor = V * information.eigenvalues().cwiseInverse().asDiagonal() * V.transpose();

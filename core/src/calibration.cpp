@@ -26,6 +26,14 @@ AngleTripleArcsec ToArcsec(const Vec3& radians) {
 
 }  // namespace
 
+AngleTripleArcsec InstallationDifferenceArcsec(const InstallationAngles& estimate, const InstallationAngles& reference) {
+  AngleTripleArcsec d;
+  d.azimuth = WrapPi(estimate.azimuth_rad - reference.azimuth_rad) / kArcsecToRad * std::cos(estimate.elevation_rad);
+  d.elevation = (estimate.elevation_rad - reference.elevation_rad) / kArcsecToRad;
+  d.roll = WrapPi(estimate.roll_rad - reference.roll_rad) / kArcsecToRad;
+  return d;
+}
+
 CalibrationFrame CalibrationFrameFrom(const FrameSolution& solution, const std::string& label, const UtcTime& utc) {
   CalibrationFrame frame;
   frame.label = label;
@@ -33,7 +41,7 @@ CalibrationFrame CalibrationFrameFrom(const FrameSolution& solution, const std::
   frame.solved = solution.ok();
   frame.reason = std::string(FrameStatusName(solution.status)) + ": " + solution.reason;
   if (!solution.ok()) return frame;
-  frame.R_dp_from_sensor = solution.attitude.estimate->R_dp_from_sensor;
+  frame.R_dp_from_sensor = solution.attitude.estimate->R_ref_from_sensor;
   frame.residual_rms_arcsec = solution.attitude.diagnostics.residual_rms_arcsec;
   for (const ObservedStar& star : solution.stars) {
     if (!star.rejected) frame.stars.push_back({star.hip, star.w_sensor, star.v_dp, star.sigma_rad});
@@ -78,23 +86,17 @@ Vec3 InstallationAngleSigmas(const Mat3& R_deck_from_sensor, const Mat3& covaria
   return Vec3(std::sqrt(std::max(S(0, 0), 0.0)), std::sqrt(std::max(S(1, 1), 0.0)), std::sqrt(std::max(S(2, 2), 0.0)));
 }
 
-CalibrationResult CalibrateInstallation(const std::vector<CalibrationFrame>& frames, const Mat3& R_dp_from_deck,
-                                        const CalibrationConfig& config) {
-  CalibrationResult result;
-  const ConfigIssues issues = config.Validate();
-  if (!issues.empty()) {
-    result.status = CalibrationStatus::kInvalidConfig;
-    result.reason = issues.front().key + " = " + issues.front().value + " outside " + issues.front().allowed;
-    return result;
-  }
-  const Mat3 R_deck_from_dp = R_dp_from_deck.transpose();
+namespace {
 
-  // Per-frame screening that does not need the joint estimate.
-  result.frames.resize(frames.size());
+// 1. Per-frame screening that does not need the joint estimate: solved, enough stars, a
+// small enough residual. Fills each frame's report; returns which frames are accepted.
+std::vector<bool> ScreenFrames(const std::vector<CalibrationFrame>& frames, const Mat3& R_deck_from_dp,
+                               const CalibrationConfig& config, CalibrationResult* result) {
+  result->frames.resize(frames.size());
   std::vector<bool> accepted(frames.size(), false);
   for (std::size_t k = 0; k < frames.size(); ++k) {
     const CalibrationFrame& frame = frames[k];
-    CalibrationFrameReport& report = result.frames[k];
+    CalibrationFrameReport& report = result->frames[k];
     report.label = frame.label;
     report.utc = frame.utc;
     report.stars = static_cast<int>(frame.stars.size());
@@ -119,52 +121,108 @@ CalibrationResult CalibrateInstallation(const std::vector<CalibrationFrame>& fra
     }
     accepted[k] = true;
   }
+  return accepted;
+}
 
-  // Joint solve; frames far from it are rejected and the solve repeated (at most twice).
+// The stars of the accepted frames with their references in the deck frame. EstimateAttitude's
+// reference frame is then the deck frame: its R_ref_from_sensor is R_deck_from_sensor.
+AttitudeInput DeckFrameInput(const std::vector<CalibrationFrame>& frames, const std::vector<bool>& accepted,
+                             const Mat3& R_deck_from_dp, int* used_frames) {
+  AttitudeInput input;
+  *used_frames = 0;
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    if (!accepted[k]) continue;
+    ++*used_frames;
+    for (const AttitudeStar& star : frames[k].stars) {
+      input.stars.push_back({star.id, star.w_sensor, R_deck_from_dp * star.v_ref, star.sigma_rad});
+    }
+  }
+  return input;
+}
+
+// Each solved frame's rotation from the joint estimate; accepted frames beyond
+// max_frame_deviation_arcsec are rejected. Returns whether any was.
+bool RejectDeviatingFrames(const std::vector<CalibrationFrame>& frames, const Mat3& R_deck_from_dp,
+                           const Mat3& R_deck_from_sensor, const CalibrationConfig& config, std::vector<bool>* accepted,
+                           CalibrationResult* result) {
+  bool rejected_any = false;
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    if (!frames[k].solved) continue;
+    const Mat3 R_k = R_deck_from_dp * frames[k].R_dp_from_sensor;
+    result->frames[k].deviation_arcsec = RotationAngleBetween(R_k, R_deck_from_sensor) / kArcsecToRad;
+    if ((*accepted)[k] && result->frames[k].deviation_arcsec > config.max_frame_deviation_arcsec) {
+      (*accepted)[k] = false;
+      rejected_any = true;
+      std::ostringstream why;
+      why.precision(3);
+      why << "deviates " << result->frames[k].deviation_arcsec << "\" from the joint estimate (> "
+          << config.max_frame_deviation_arcsec << "\")";
+      result->frames[k].reason = why.str();
+    }
+  }
+  return rejected_any;
+}
+
+// 2. The joint solve; frames far from it are rejected and the solve repeated (at most
+// twice). Sets result->status (and reason when not ok).
+AttitudeResult SolveJoint(const std::vector<CalibrationFrame>& frames, const Mat3& R_deck_from_dp,
+                          const CalibrationConfig& config, std::vector<bool>* accepted, CalibrationResult* result) {
   AttitudeResult joint;
   for (int pass = 0; pass < 3; ++pass) {
-    AttitudeInput input;
     int used_frames = 0;
-    for (std::size_t k = 0; k < frames.size(); ++k) {
-      if (!accepted[k]) continue;
-      ++used_frames;
-      for (const AttitudeStar& star : frames[k].stars) {
-        input.stars.push_back({star.id, star.w_sensor, R_deck_from_dp * star.v_dp, star.sigma_rad});
-      }
-    }
+    const AttitudeInput input = DeckFrameInput(frames, *accepted, R_deck_from_dp, &used_frames);
     if (used_frames < config.min_frames) {
-      result.status = CalibrationStatus::kTooFewFrames;
-      result.reason = std::to_string(used_frames) + " frames accepted, " + std::to_string(config.min_frames) + " needed";
+      result->status = CalibrationStatus::kTooFewFrames;
+      result->reason = std::to_string(used_frames) + " frames accepted, " + std::to_string(config.min_frames) + " needed";
       break;
     }
-    // EstimateAttitude's "DP" side is the deck frame here: R_dp_from_sensor is R_deck_from_sensor.
     joint = EstimateAttitude(input, config.attitude);
     if (!joint.ok()) {
-      result.status = CalibrationStatus::kSolveFailed;
-      result.reason = std::string("joint solve: ") + AttitudeStatusReason(joint.status);
+      result->status = CalibrationStatus::kSolveFailed;
+      result->reason = std::string("joint solve: ") + AttitudeStatusReason(joint.status);
       break;
     }
-    const Mat3& R_deck_from_sensor = joint.estimate->R_dp_from_sensor;
-    bool rejected_any = false;
-    for (std::size_t k = 0; k < frames.size(); ++k) {
-      if (!frames[k].solved) continue;
-      const Mat3 R_k = R_deck_from_dp * frames[k].R_dp_from_sensor;
-      result.frames[k].deviation_arcsec = RotationAngleBetween(R_k, R_deck_from_sensor) / kArcsecToRad;
-      if (accepted[k] && result.frames[k].deviation_arcsec > config.max_frame_deviation_arcsec) {
-        accepted[k] = false;
-        rejected_any = true;
-        std::ostringstream why;
-        why.precision(3);
-        why << "deviates " << result.frames[k].deviation_arcsec << "\" from the joint estimate (> "
-            << config.max_frame_deviation_arcsec << "\")";
-        result.frames[k].reason = why.str();
-      }
-    }
-    result.status = CalibrationStatus::kOk;
+    const bool rejected_any =
+        RejectDeviatingFrames(frames, R_deck_from_dp, joint.estimate->R_ref_from_sensor, config, accepted, result);
+    result->status = CalibrationStatus::kOk;
     if (!rejected_any) break;
-    result.status = CalibrationStatus::kSolveFailed;  // until a pass without rejections
-    result.reason = "frames kept deviating from the joint estimate";
+    result->status = CalibrationStatus::kSolveFailed;  // until a pass without rejections
+    result->reason = "frames kept deviating from the joint estimate";
   }
+  return joint;
+}
+
+// 3. The scatter of the per-frame angles about their mean offset from the joint estimate.
+void FrameScatter(CalibrationResult* result) {
+  Vec3 sum = Vec3::Zero(), sum2 = Vec3::Zero();
+  for (const CalibrationFrameReport& report : result->frames) {
+    if (!report.accepted) continue;
+    const Vec3 offset = AngleDifference(report.angles, result->angles);
+    sum += offset;
+    sum2 += offset.cwiseProduct(offset);
+  }
+  const double n = result->frames_used;
+  const Vec3 mean = sum / n;
+  Vec3 variance = Vec3::Zero();
+  if (n > 1) variance = ((sum2 - n * mean.cwiseProduct(mean)) / (n - 1)).cwiseMax(0.0);
+  result->mean_frame_offset_arcsec = ToArcsec(mean);
+  result->std_arcsec = ToArcsec(variance.cwiseSqrt());
+}
+
+}  // namespace
+
+CalibrationResult CalibrateInstallation(const std::vector<CalibrationFrame>& frames, const Mat3& R_dp_from_deck,
+                                        const CalibrationConfig& config) {
+  CalibrationResult result;
+  const ConfigIssues issues = config.Validate();
+  if (!issues.empty()) {
+    result.status = CalibrationStatus::kInvalidConfig;
+    result.reason = DescribeIssue(issues.front());
+    return result;
+  }
+  const Mat3 R_deck_from_dp = R_dp_from_deck.transpose();
+  std::vector<bool> accepted = ScreenFrames(frames, R_deck_from_dp, config, &result);
+  const AttitudeResult joint = SolveJoint(frames, R_deck_from_dp, config, &accepted, &result);
   for (std::size_t k = 0; k < frames.size(); ++k) {
     result.frames[k].accepted = accepted[k];
     if (accepted[k]) result.frames[k].reason = "ok";
@@ -173,28 +231,14 @@ CalibrationResult CalibrateInstallation(const std::vector<CalibrationFrame>& fra
   if (result.status != CalibrationStatus::kOk) return result;
 
   result.reason = "ok";
-  result.R_deck_from_sensor = joint.estimate->R_dp_from_sensor;
+  result.R_deck_from_sensor = joint.estimate->R_ref_from_sensor;
   result.angles = InstallationFromMatrix(result.R_deck_from_sensor);
   result.covariance_sensor = joint.estimate->covariance_sensor;
   result.sigma_arcsec = ToArcsec(InstallationAngleSigmas(result.R_deck_from_sensor, result.covariance_sensor));
   result.stars_used = joint.diagnostics.stars_used;
   result.stars_rejected = joint.diagnostics.stars_rejected;
   result.residual_rms_arcsec = joint.diagnostics.residual_rms_arcsec;
-
-  // Scatter of the per-frame angles about their mean offset from the joint estimate.
-  Vec3 sum = Vec3::Zero(), sum2 = Vec3::Zero();
-  for (const CalibrationFrameReport& report : result.frames) {
-    if (!report.accepted) continue;
-    const Vec3 offset = AngleDifference(report.angles, result.angles);
-    sum += offset;
-    sum2 += offset.cwiseProduct(offset);
-  }
-  const double n = result.frames_used;
-  const Vec3 mean = sum / n;
-  Vec3 variance = Vec3::Zero();
-  if (n > 1) variance = ((sum2 - n * mean.cwiseProduct(mean)) / (n - 1)).cwiseMax(0.0);
-  result.mean_frame_offset_arcsec = ToArcsec(mean);
-  result.std_arcsec = ToArcsec(variance.cwiseSqrt());
+  FrameScatter(&result);
   return result;
 }
 

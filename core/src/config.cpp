@@ -148,7 +148,7 @@ ConfigIssues RadarMountConfig::Validate() const {
   ConfigIssues issues;
   if (id == 0) issues.push_back({"id", "0", "an integer >= 1"});
   if (name.empty()) issues.push_back({"name", "\"\"", "a non-empty string"});
-  AppendIssues(issues, R_deck_from_mount_angles.Validate(), "installation");
+  AppendIssues(issues, installation.Validate(), "installation");
   return issues;
 }
 
@@ -176,6 +176,14 @@ ConfigIssues FusionConfig::Validate() const {
     }
   }
   return issues;
+}
+
+InstallationAngles InstallationAnglesFromDeg(const InstallationAnglesDeg& angles) {
+  return {angles.azimuth_deg * kDegToRad, angles.elevation_deg * kDegToRad, angles.roll_deg * kDegToRad};
+}
+
+std::string DescribeIssue(const ConfigIssue& issue, const std::string& prefix) {
+  return (prefix.empty() ? issue.key : prefix + "." + issue.key) + " = " + issue.value + " outside " + issue.allowed;
 }
 
 }  // namespace astrodeck

@@ -8,21 +8,29 @@
 #include <cassert>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <string>
 #include <utility>
 
 #include "astrodeck/core/frames.hpp"
+#include "centroid_fit.hpp"
 #include "validation.hpp"
 
 namespace astrodeck {
 namespace {
 
+using detail::Box;
 using detail::CheckClosed;
 using detail::CheckPositive;
+using detail::ClipBox;
+using detail::Covariance;
+using detail::kInvSqrtTwoPi;
+using detail::kSqrtHalf;
+using detail::PixelNoise;
+using detail::StreakFitResult;
+using detail::Usable;
 
 constexpr double kMadToSigma = 1.4826022185056018;  // 1 / Phi^-1(3/4)
-constexpr double kInvSqrtTwoPi = 0.39894228040143267794;
-constexpr double kSqrtHalf = 0.70710678118654752440;
 // A candidate is rejected as sharper than the PSF only at this significance (sigmas).
 constexpr double kSharpnessSignificance = 3.0;
 // The per-pixel loops work in blocks of kLanes independent lanes so that GCC vectorises them
@@ -274,14 +282,6 @@ float MedianOf(const cv::Mat& grid) {
 
 // ---- per-source measurements -----------------------------------------------------------------
 
-struct Box {
-  int x0, y0, x1, y1;  // inclusive
-};
-
-Box ClipBox(int x0, int y0, int x1, int y1, int width, int height) {
-  return {std::max(x0, 0), std::max(y0, 0), std::min(x1, width - 1), std::min(y1, height - 1)};
-}
-
 double BoxSum(const cv::Mat& residual, int x0, int y0, int size) {
   const Box b = ClipBox(x0, y0, x0 + size - 1, y0 + size - 1, residual.cols, residual.rows);
   double sum = 0.0;
@@ -313,11 +313,6 @@ bool SharperThan(const cv::Mat& residual, int col, int row, double limit, double
   const double excess_sigma =
       noise * std::sqrt(4.0 * (1.0 - limit) * (1.0 - limit) + 12.0 * limit * limit);
   return excess > significance * excess_sigma;
-}
-
-// Pixel (c, r) may enter the sums of component `label`: it is background or that component.
-inline bool Usable(const int* label_row, int c, int label) {
-  return label_row[c] == 0 || label_row[c] == label;
 }
 
 struct Footprint {
@@ -358,353 +353,6 @@ Footprint ScanFootprint(const cv::Mat& image, const cv::Mat& residual, const cv:
   return fp;
 }
 
-// A symmetric 2 x 2 covariance (pixels^2), column-row.
-struct Covariance {
-  double cc = 0.0, cr = 0.0, rr = 0.0;
-  double Det() const { return cc * rr - cr * cr; }
-};
-
-// Iterated Gaussian-weighted centroid: weights exp(-d' W^-1 d / 2) around the current
-// estimate, W = `weight`. For a Gaussian spot of covariance S the weighted mean moves only
-// W (S + W)^-1 of the way to the spot's centre; each step is scaled up by (S + W) W^-1 (this
-// sets the speed, not the fixed point, which for any point-symmetric spot, round or a linear
-// streak, is its centre). The weights make it far less noisy than a plain centroid over a
-// window, and insensitive to a background offset. False if it does not converge or wanders.
-bool WeightedCentroid(const cv::Mat& residual, const cv::Mat& labels, int label,
-                      const Covariance& weight, const Covariance& spot, double* col, double* row) {
-  const double det = weight.Det();
-  if (!(det > 0.0)) return false;
-  const double ia = weight.rr / det, ib = -weight.cr / det, ic = weight.cc / det;  // W^-1
-  // M = (S + W) W^-1
-  const double m11 = (spot.cc + weight.cc) * ia + (spot.cr + weight.cr) * ib;
-  const double m12 = (spot.cc + weight.cc) * ib + (spot.cr + weight.cr) * ic;
-  const double m21 = (spot.cr + weight.cr) * ia + (spot.rr + weight.rr) * ib;
-  const double m22 = (spot.cr + weight.cr) * ib + (spot.rr + weight.rr) * ic;
-  const int half_c = std::max(2, static_cast<int>(std::ceil(3.5 * std::sqrt(weight.cc))));
-  const int half_r = std::max(2, static_cast<int>(std::ceil(3.5 * std::sqrt(weight.rr))));
-  const double max_wander = 2.0 + std::sqrt(std::max(weight.cc, weight.rr));
-  const double start_col = *col, start_row = *row;
-  double x = start_col, y = start_row;
-  for (int iteration = 0; iteration < 100; ++iteration) {
-    const int cx = static_cast<int>(std::lround(x));
-    const int cy = static_cast<int>(std::lround(y));
-    const Box b = ClipBox(cx - half_c, cy - half_r, cx + half_c, cy + half_r, residual.cols, residual.rows);
-    double s0 = 0.0, sx = 0.0, sy = 0.0;
-    for (int r = b.y0; r <= b.y1; ++r) {
-      const float* res = residual.ptr<float>(r);
-      const int* lab = labels.ptr<int>(r);
-      const double dy = r - y;
-      for (int c = b.x0; c <= b.x1; ++c) {
-        if (!Usable(lab, c, label)) continue;
-        const double dx = c - x;
-        const double q = ia * dx * dx + 2.0 * ib * dx * dy + ic * dy * dy;
-        if (q > 16.0) continue;  // beyond 4 sigma of the weights: < 3.4e-4
-        const double v = std::exp(-0.5 * q) * static_cast<double>(res[c]);
-        s0 += v;
-        sx += v * dx;
-        sy += v * dy;
-      }
-    }
-    if (!(s0 > 0.0)) return false;
-    const double mx = sx / s0, my = sy / s0;
-    const double step_x = m11 * mx + m12 * my;
-    const double step_y = m21 * mx + m22 * my;
-    x += step_x;
-    y += step_y;
-    if (!std::isfinite(x) || !std::isfinite(y) || std::hypot(x - start_col, y - start_row) > max_wander) {
-      return false;
-    }
-    if (std::abs(step_x) < 1e-5 && std::abs(step_y) < 1e-5) {
-      *col = x;
-      *row = y;
-      return true;
-    }
-  }
-  return false;
-}
-
-// Levenberg-Marquardt fit of a motion-blurred star: a uniform line segment of half-length h
-// through (col, row) at angle phi (from +column toward +row), blurred by the PSF, plus an
-// offset b. With s = sqrt(psf^2 + 1/12) (pixel integration folded into the PSF), a the
-// coordinate along the segment and t across it, the model at a pixel centre is
-//     m = b + F / (2h) * N(t; s) * [Phi((a + h) / s) - Phi((a - h) / s)],
-// N the normal density and Phi its integral. Parameters (col, row, h, phi, F, b); the
-// Jacobian is analytic. The weighted centroid of a flat-topped streak has almost no
-// restoring force along it (noise moves it freely); the fit uses the two ends, where the
-// position information is. On success returns the centre, the fitted length and the 1-sigma
-// along-streak error from the fit's covariance (pixel noise `noise`, shot noise with `gain`).
-struct StreakFitResult {
-  double col = 0.0, row = 0.0;
-  double length_px = 0.0;
-  double sigma_along_px = 0.0;
-  double sigma_across_px = 0.0;
-};
-
-bool StreakFit(const cv::Mat& residual, const cv::Mat& labels, int label, double psf_sigma, double noise,
-               double gain, int max_iterations, double col0, double row0, double sigma_major, double angle,
-               double flux, StreakFitResult* out) {
-  const double s = std::sqrt(psf_sigma * psf_sigma + 1.0 / 12.0);
-  const double s2 = s * s;
-  using Vec6 = Eigen::Matrix<double, 6, 1>;
-  using Mat6 = Eigen::Matrix<double, 6, 6>;
-  // A uniform segment of half-length h has variance h^2 / 3 along it, plus the PSF's.
-  const double h0 = std::sqrt(3.0 * std::max(sigma_major * sigma_major - s2, 0.25));
-  Vec6 p;
-  p << col0, row0, h0, angle, std::max(flux, 1.0), 0.0;
-  const double reach = h0 * 1.5 + 4.0 * s + 2.0;
-  const Box b = ClipBox(static_cast<int>(std::floor(col0 - reach)), static_cast<int>(std::floor(row0 - reach)),
-                        static_cast<int>(std::ceil(col0 + reach)), static_cast<int>(std::ceil(row0 + reach)),
-                        residual.cols, residual.rows);
-  struct Sample {
-    double c, r, value, weight;
-  };
-  std::vector<Sample> samples;
-  const double ca0 = std::cos(angle), sa0 = std::sin(angle);
-  for (int r = b.y0; r <= b.y1; ++r) {
-    const float* res = residual.ptr<float>(r);
-    const int* lab = labels.ptr<int>(r);
-    for (int c = b.x0; c <= b.x1; ++c) {
-      if (!Usable(lab, c, label)) continue;
-      const double dx = c - col0, dy = r - row0;
-      const double along = dx * ca0 + dy * sa0, across = -dx * sa0 + dy * ca0;
-      if (std::abs(along) > h0 * 1.5 + 4.0 * s || std::abs(across) > 4.0 * s + 1.0) continue;
-      const double v = res[c];
-      const double var = noise * noise + (gain > 0.0 ? std::max(v, 0.0) / gain : 0.0);
-      samples.push_back({static_cast<double>(c), static_cast<double>(r), v, 1.0 / var});
-    }
-  }
-  if (samples.size() < 20) return false;
-
-  const double inv_sqrt2_s = kSqrtHalf / s;
-  const double norm = kInvSqrtTwoPi / s;
-  // Model and Jacobian at one sample.
-  auto evaluate = [&](const Vec6& q, const Sample& x, Vec6* jacobian) {
-    const double cphi = std::cos(q[3]), sphi = std::sin(q[3]);
-    const double dx = x.c - q[0], dy = x.r - q[1];
-    const double a = dx * cphi + dy * sphi;
-    const double t = -dx * sphi + dy * cphi;
-    const double h = q[2];
-    const double g = norm * std::exp(-0.5 * t * t / s2);
-    const double e = 0.5 * (std::erf((a + h) * inv_sqrt2_s) - std::erf((a - h) * inv_sqrt2_s));
-    const double n_plus = norm * std::exp(-0.5 * (a + h) * (a + h) / s2);
-    const double n_minus = norm * std::exp(-0.5 * (a - h) * (a - h) / s2);
-    const double k = q[4] / (2.0 * h);
-    const double model = q[5] + k * g * e;
-    if (jacobian != nullptr) {
-      const double de_da = n_plus - n_minus;
-      const double de_dh = n_plus + n_minus;
-      const double dg_dt = -t / s2 * g;
-      // da/dcol = -cos, da/drow = -sin, dt/dcol = sin, dt/drow = -cos, da/dphi = t, dt/dphi = -a
-      (*jacobian)[0] = k * (dg_dt * sphi * e + g * de_da * -cphi);
-      (*jacobian)[1] = k * (dg_dt * -cphi * e + g * de_da * -sphi);
-      (*jacobian)[2] = q[4] * g * (de_dh / (2.0 * h) - e / (2.0 * h * h));
-      (*jacobian)[3] = k * (dg_dt * -a * e + g * de_da * t);
-      (*jacobian)[4] = g * e / (2.0 * h);
-      (*jacobian)[5] = 1.0;
-    }
-    return model;
-  };
-  auto chi2_at = [&](const Vec6& q) {
-    double chi2 = 0.0;
-    for (const Sample& x : samples) {
-      const double d = x.value - evaluate(q, x, nullptr);
-      chi2 += x.weight * d * d;
-    }
-    return chi2;
-  };
-  double chi2 = chi2_at(p);
-  double lambda = 1e-3;
-  bool converged = false;
-  Mat6 normal = Mat6::Zero();
-  for (int iteration = 0; iteration < max_iterations && !converged; ++iteration) {
-    normal.setZero();
-    Vec6 gradient = Vec6::Zero();
-    for (const Sample& x : samples) {
-      Vec6 j;
-      const double d = x.value - evaluate(p, x, &j);
-      normal.noalias() += x.weight * j * j.transpose();
-      gradient.noalias() += x.weight * d * j;
-    }
-    bool improved = false;
-    for (int attempt = 0; attempt < 8 && !improved; ++attempt) {
-      Mat6 damped = normal;
-      damped.diagonal() *= 1.0 + lambda;
-      const Vec6 step = damped.ldlt().solve(gradient);
-      const Vec6 candidate = p + step;
-      if (!step.allFinite() || !(candidate[2] > 0.25) || !(candidate[4] > 0.0)) {
-        lambda *= 10.0;
-        continue;
-      }
-      const double candidate_chi2 = chi2_at(candidate);
-      if (candidate_chi2 <= chi2) {
-        improved = true;
-        converged = std::abs(step[0]) < 1e-4 && std::abs(step[1]) < 1e-4;
-        p = candidate;
-        chi2 = candidate_chi2;
-        lambda = std::max(lambda * 0.1, 1e-7);
-      } else {
-        lambda *= 10.0;
-      }
-    }
-    if (!improved) converged = true;
-  }
-  const bool plausible = std::hypot(p[0] - col0, p[1] - row0) < 2.0 + 0.5 * h0 && p[2] < 3.0 * h0 + 3.0;
-  if (!converged || !plausible) return false;
-  // Covariance of the centre from the Gauss-Newton normal matrix at the solution.
-  normal.setZero();
-  for (const Sample& x : samples) {
-    Vec6 j;
-    evaluate(p, x, &j);
-    normal.noalias() += x.weight * j * j.transpose();
-  }
-  const Mat6 covariance = normal.inverse();
-  if (!covariance.allFinite()) return false;
-  const double cphi = std::cos(p[3]), sphi = std::sin(p[3]);
-  const Eigen::Vector2d u(cphi, sphi), v(-sphi, cphi);
-  const Eigen::Matrix2d c2 = covariance.topLeftCorner<2, 2>();
-  out->col = p[0];
-  out->row = p[1];
-  out->length_px = 2.0 * p[2];
-  out->sigma_along_px = std::sqrt(std::max(u.dot(c2 * u), 0.0));
-  out->sigma_across_px = std::sqrt(std::max(v.dot(c2 * v), 0.0));
-  return true;
-}
-
-// Fraction of a unit Gaussian (centre mu, sigma s) in pixel [p - 0.5, p + 0.5] and its
-// derivatives with respect to mu and s.
-struct AxisProfile {
-  double value, d_mu, d_sigma;
-};
-
-AxisProfile PixelFraction(int p, double mu, double s) {
-  const double u_hi = (p + 0.5 - mu) / s;
-  const double u_lo = (p - 0.5 - mu) / s;
-  const double phi_hi = kInvSqrtTwoPi * std::exp(-0.5 * u_hi * u_hi);
-  const double phi_lo = kInvSqrtTwoPi * std::exp(-0.5 * u_lo * u_lo);
-  AxisProfile a;
-  a.value = 0.5 * (std::erf(u_hi * kSqrtHalf) - std::erf(u_lo * kSqrtHalf));
-  a.d_mu = (phi_lo - phi_hi) / s;
-  a.d_sigma = (u_lo * phi_lo - u_hi * phi_hi) / s;
-  return a;
-}
-
-// Levenberg-Marquardt fit of b + A * X(c) * Y(r), X and Y pixel-integrated Gaussians
-// (column, row, sigma_c, sigma_r), weighted by the inverse pixel variance. Starts at (col, row)
-// with the PSF sigma; false (and no change) unless it converges to a plausible spot.
-bool GaussianFit(const cv::Mat& residual, const cv::Mat& labels, int label, double psf_sigma,
-                 double noise, double gain, int max_iterations, double* col, double* row) {
-  const double sigma_eff = std::sqrt(psf_sigma * psf_sigma + 1.0 / 12.0);
-  const int half = std::max(3, static_cast<int>(std::ceil(3.0 * sigma_eff)) + 1);
-  const int cx = static_cast<int>(std::lround(*col));
-  const int cy = static_cast<int>(std::lround(*row));
-  const Box b = ClipBox(cx - half, cy - half, cx + half, cy + half, residual.cols, residual.rows);
-  struct Sample {
-    int c, r;
-    double value, weight;
-  };
-  std::vector<Sample> samples;
-  samples.reserve(static_cast<std::size_t>((b.x1 - b.x0 + 1) * (b.y1 - b.y0 + 1)));
-  const double noise_var = noise * noise;
-  for (int r = b.y0; r <= b.y1; ++r) {
-    const float* res = residual.ptr<float>(r);
-    const int* lab = labels.ptr<int>(r);
-    for (int c = b.x0; c <= b.x1; ++c) {
-      if (!Usable(lab, c, label)) continue;
-      const double v = res[c];
-      const double var = noise_var + (gain > 0.0 ? std::max(v, 0.0) / gain : 0.0);
-      samples.push_back({c, r, v, 1.0 / var});
-    }
-  }
-  if (samples.size() < 12) return false;
-
-  using Vec6 = Eigen::Matrix<double, 6, 1>;
-  using Mat6 = Eigen::Matrix<double, 6, 6>;
-  // p = [A, col, row, sigma_c, sigma_r, b]
-  Vec6 p;
-  p << 0.0, *col, *row, psf_sigma, psf_sigma, 0.0;
-  const int n_cols = b.x1 - b.x0 + 1, n_rows = b.y1 - b.y0 + 1;
-  std::vector<AxisProfile> px(static_cast<std::size_t>(n_cols)), py(static_cast<std::size_t>(n_rows));
-  auto profiles = [&](const Vec6& q) {
-    for (int c = b.x0; c <= b.x1; ++c) px[static_cast<std::size_t>(c - b.x0)] = PixelFraction(c, q[1], q[3]);
-    for (int r = b.y0; r <= b.y1; ++r) py[static_cast<std::size_t>(r - b.y0)] = PixelFraction(r, q[2], q[4]);
-  };
-  // Start: amplitude and offset by linear least squares for the starting shape.
-  {
-    profiles(p);
-    double sgg = 0, sg = 0, s1 = 0, sgv = 0, sv = 0;
-    for (const Sample& s : samples) {
-      const double g = px[static_cast<std::size_t>(s.c - b.x0)].value * py[static_cast<std::size_t>(s.r - b.y0)].value;
-      sgg += s.weight * g * g;
-      sg += s.weight * g;
-      s1 += s.weight;
-      sgv += s.weight * g * s.value;
-      sv += s.weight * s.value;
-    }
-    const double det = sgg * s1 - sg * sg;
-    if (!(det > 0.0)) return false;
-    p[0] = (sgv * s1 - sg * sv) / det;
-    p[5] = (sgg * sv - sg * sgv) / det;
-    if (!(p[0] > 0.0)) return false;
-  }
-  auto chi2_at = [&](const Vec6& q) {
-    profiles(q);
-    double chi2 = 0.0;
-    for (const Sample& s : samples) {
-      const double m = q[5] + q[0] * px[static_cast<std::size_t>(s.c - b.x0)].value *
-                                  py[static_cast<std::size_t>(s.r - b.y0)].value;
-      chi2 += s.weight * (s.value - m) * (s.value - m);
-    }
-    return chi2;
-  };
-  double chi2 = chi2_at(p);
-  double lambda = 1e-3;
-  bool converged = false;
-  for (int iteration = 0; iteration < max_iterations && !converged; ++iteration) {
-    profiles(p);
-    Mat6 h = Mat6::Zero();
-    Vec6 g = Vec6::Zero();
-    for (const Sample& s : samples) {
-      const AxisProfile& ax = px[static_cast<std::size_t>(s.c - b.x0)];
-      const AxisProfile& ay = py[static_cast<std::size_t>(s.r - b.y0)];
-      Vec6 j;
-      j << ax.value * ay.value, p[0] * ax.d_mu * ay.value, p[0] * ax.value * ay.d_mu,
-          p[0] * ax.d_sigma * ay.value, p[0] * ax.value * ay.d_sigma, 1.0;
-      const double residual_value = s.value - (p[5] + p[0] * ax.value * ay.value);
-      h.noalias() += s.weight * j * j.transpose();
-      g.noalias() += s.weight * residual_value * j;
-    }
-    bool improved = false;
-    for (int attempt = 0; attempt < 8 && !improved; ++attempt) {
-      Mat6 damped = h;
-      damped.diagonal() *= 1.0 + lambda;
-      const Vec6 step = damped.ldlt().solve(g);
-      const Vec6 candidate = p + step;
-      if (!step.allFinite() || !(candidate[3] > 0.05) || !(candidate[4] > 0.05)) {
-        lambda *= 10.0;
-        continue;
-      }
-      const double candidate_chi2 = chi2_at(candidate);
-      if (candidate_chi2 <= chi2) {
-        improved = true;
-        converged = std::abs(step[1]) < 1e-5 && std::abs(step[2]) < 1e-5;
-        p = candidate;
-        chi2 = candidate_chi2;
-        lambda = std::max(lambda * 0.1, 1e-7);
-      } else {
-        lambda *= 10.0;
-      }
-    }
-    if (!improved) converged = true;  // no step lowers chi^2: at the minimum (to precision)
-  }
-  const bool plausible = p[0] > 0.0 && p[3] > 0.3 * psf_sigma && p[3] < 4.0 * psf_sigma &&
-                         p[4] > 0.3 * psf_sigma && p[4] < 4.0 * psf_sigma &&
-                         std::abs(p[1] - *col) < 1.0 && std::abs(p[2] - *row) < 1.0;
-  if (!converged || !plausible) return false;
-  *col = p[1];
-  *row = p[2];
-  return true;
-}
-
 std::uint64_t PixelKey(int col, int row) {
   return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(row)) << 32) |
          static_cast<std::uint64_t>(static_cast<std::uint32_t>(col));
@@ -729,308 +377,397 @@ struct detail::ExtractionWorkspace {
 
 namespace {
 
+// One frame through the extractor, step by step (extraction.hpp): each numbered step a
+// method, over the workspace's buffers.
 template <typename Pixel>
-void ExtractTyped(const cv::Mat& image, const std::vector<cv::Point>& hot_pixels,
-                  const ExtractionConfig& config, double saturation,
-                  detail::ExtractionWorkspace& work, ExtractionResult& result) {
-  const int width = image.cols, height = image.rows;
+class FrameExtraction {
+ public:
+  FrameExtraction(const cv::Mat& image, const ExtractionConfig& config, double saturation,
+                  detail::ExtractionWorkspace& work, ExtractionResult& result)
+      : image_(image),
+        config_(config),
+        saturation_(saturation),
+        work_(work),
+        result_(result),
+        width_(image.cols),
+        height_(image.rows),
+        axis_x_(MakeTileAxis(width_, config.background_tile_px)),
+        axis_y_(MakeTileAxis(height_, config.background_tile_px)),
+        sigma_eff2_(config.psf_sigma_px * config.psf_sigma_px + 1.0 / 12.0) {}
 
-  // 1. Background level per tile (and the saturated pixels).
-  const TileAxis axis_x = MakeTileAxis(width, config.background_tile_px);
-  const TileAxis axis_y = MakeTileAxis(height, config.background_tile_px);
-  const int nx = static_cast<int>(axis_x.centres.size());
-  const int ny = static_cast<int>(axis_y.centres.size());
-  auto bound_x = [&axis_x](int i) { return axis_x.bounds[static_cast<std::size_t>(i)]; };
-  auto bound_y = [&axis_y](int j) { return axis_y.bounds[static_cast<std::size_t>(j)]; };
-  work.level_grid.create(ny, nx, CV_32F);
-  work.noise_grid.create(ny, nx, CV_32F);
-  const double truncated_sigma = TruncatedSigma(config.background_clip_sigma);
-  // Level: the mean of the pixels within clip sigmas of a subsample's median (sigma from its
-  // MAD, floored); robust against stars, and continuous (the median of integer data is not).
-  // The first sigma also seeds the noise below.
-  int saturated_pixels = 0;
-  const double clip = config.background_clip_sigma;
-  for (int j = 0; j < ny; ++j) {
-    for (int i = 0; i < nx; ++i) {
-      const int x0 = bound_x(i), x1 = bound_x(i + 1), y0 = bound_y(j), y1 = bound_y(j + 1);
-      const auto [median, mad_sigma] = SubsampleMedianSigma<Pixel>(image, x0, x1, y0, y1, work.samples);
-      const double sigma0 = std::max(mad_sigma, config.min_noise_adu);
-      const ClippedMoments m = ClippedPass<Pixel, true>(image, x0, x1, y0, y1, median, clip * sigma0, saturation);
-      work.level_grid.at<float>(j, i) = static_cast<float>(median + m.mean);
-      work.noise_grid.at<float>(j, i) = static_cast<float>(sigma0);
-      saturated_pixels += m.saturated;
-    }
-  }
-  result.saturated_pixels = saturated_pixels;
-  result.background_level_adu = static_cast<double>(MedianOf(work.level_grid));
-  if (static_cast<double>(saturated_pixels) >
-      config.max_saturated_fraction * static_cast<double>(width) * static_cast<double>(height)) {
-    result.status = ExtractionStatus::kBadImage;
-    result.reason = BadImageReason::kSaturated;
-    return;
+  void Run(const std::vector<cv::Point>& hot_pixels) {
+    if (!EstimateBackgroundLevel()) return;
+    SubtractBackground();
+    EstimateNoise();
+    PatchHotPixels(hot_pixels);
+    ThresholdDetectionImage();
+    MeasureComponents();
   }
 
-  // 2. Residual = image - interpolated background.
-  const std::vector<Tap> cubic_x = AxisTaps(axis_x.centres, width, Interpolation::kCubic);
-  const std::vector<Tap> cubic_y = AxisTaps(axis_y.centres, height, Interpolation::kCubic);
-  const std::vector<Tap> linear_x = AxisTaps(axis_x.centres, width, Interpolation::kLinearClamped);
-  const std::vector<Tap> linear_y = AxisTaps(axis_y.centres, height, Interpolation::kLinearClamped);
-  InterpolateRows(work.level_grid, cubic_x, work.level_rows);
-  work.residual.create(height, width, CV_32F);
-  work.row_buffer.resize(static_cast<std::size_t>(width));
-  float* level_row = work.row_buffer.data();
-  for (int r = 0; r < height; ++r) {
-    InterpolateColumn(work.level_rows, cubic_y[static_cast<std::size_t>(r)], level_row);
-    const Pixel* in = image.ptr<Pixel>(r);
-    float* out = work.residual.ptr<float>(r);
-    int c = 0;
-    for (; c + kLanes <= width; c += kLanes) {
-      std::array<float, kLanes> block;
-      for (int k = 0; k < kLanes; ++k) {
-        block[static_cast<std::size_t>(k)] = static_cast<float>(in[c + k]) - level_row[c + k];
+ private:
+  int nx() const { return static_cast<int>(axis_x_.centres.size()); }
+  int ny() const { return static_cast<int>(axis_y_.centres.size()); }
+  int BoundX(int i) const { return axis_x_.bounds[static_cast<std::size_t>(i)]; }
+  int BoundY(int j) const { return axis_y_.bounds[static_cast<std::size_t>(j)]; }
+  double NoiseAt(int c, int r) const {
+    return GridAt(work_.noise_grid, linear_x_[static_cast<std::size_t>(c)], linear_y_[static_cast<std::size_t>(r)]);
+  }
+  // A single hot or cosmic pixel: above threshold and most of its 3 x 3 block's flux.
+  bool IsSinglePixelEvent(int c, int r, double value) const {
+    const double block = BoxSum(work_.residual, c - 1, r - 1, 3);
+    return value >= config_.threshold_sigma * NoiseAt(c, r) &&
+           (block <= 0.0 || value > config_.single_pixel_fraction * block);
+  }
+
+  // 1. Background level per tile (and the saturated pixels). Level: the mean of the pixels
+  // within clip sigmas of a subsample's median (sigma from its MAD, floored); robust against
+  // stars, and continuous (the median of integer data is not). The first sigma also seeds
+  // the noise. False (a bad image) when too much of the frame is saturated.
+  bool EstimateBackgroundLevel() {
+    work_.level_grid.create(ny(), nx(), CV_32F);
+    work_.noise_grid.create(ny(), nx(), CV_32F);
+    int saturated_pixels = 0;
+    const double clip = config_.background_clip_sigma;
+    for (int j = 0; j < ny(); ++j) {
+      for (int i = 0; i < nx(); ++i) {
+        const int x0 = BoundX(i), x1 = BoundX(i + 1), y0 = BoundY(j), y1 = BoundY(j + 1);
+        const auto [median, mad_sigma] = SubsampleMedianSigma<Pixel>(image_, x0, x1, y0, y1, work_.samples);
+        const double sigma0 = std::max(mad_sigma, config_.min_noise_adu);
+        const ClippedMoments m = ClippedPass<Pixel, true>(image_, x0, x1, y0, y1, median, clip * sigma0, saturation_);
+        work_.level_grid.at<float>(j, i) = static_cast<float>(median + m.mean);
+        work_.noise_grid.at<float>(j, i) = static_cast<float>(sigma0);
+        saturated_pixels += m.saturated;
       }
-      std::copy(block.begin(), block.end(), out + c);
     }
-    for (; c < width; ++c) out[c] = static_cast<float>(in[c]) - level_row[c];
+    result_.saturated_pixels = saturated_pixels;
+    result_.background_level_adu = static_cast<double>(MedianOf(work_.level_grid));
+    if (static_cast<double>(saturated_pixels) >
+        config_.max_saturated_fraction * static_cast<double>(width_) * static_cast<double>(height_)) {
+      result_.status = ExtractionStatus::kBadImage;
+      result_.reason = BadImageReason::kSaturated;
+      return false;
+    }
+    return true;
   }
+
+  // 2. Residual = image - the background interpolated (bicubic) between tile centres.
+  void SubtractBackground() {
+    cubic_x_ = AxisTaps(axis_x_.centres, width_, Interpolation::kCubic);
+    cubic_y_ = AxisTaps(axis_y_.centres, height_, Interpolation::kCubic);
+    linear_x_ = AxisTaps(axis_x_.centres, width_, Interpolation::kLinearClamped);
+    linear_y_ = AxisTaps(axis_y_.centres, height_, Interpolation::kLinearClamped);
+    InterpolateRows(work_.level_grid, cubic_x_, work_.level_rows);
+    work_.residual.create(height_, width_, CV_32F);
+    work_.row_buffer.resize(static_cast<std::size_t>(width_));
+    float* level_row = work_.row_buffer.data();
+    for (int r = 0; r < height_; ++r) {
+      InterpolateColumn(work_.level_rows, cubic_y_[static_cast<std::size_t>(r)], level_row);
+      const Pixel* in = image_.ptr<Pixel>(r);
+      float* out = work_.residual.ptr<float>(r);
+      int c = 0;
+      for (; c + kLanes <= width_; c += kLanes) {
+        std::array<float, kLanes> block;
+        for (int k = 0; k < kLanes; ++k) {
+          block[static_cast<std::size_t>(k)] = static_cast<float>(in[c + k]) - level_row[c + k];
+        }
+        std::copy(block.begin(), block.end(), out + c);
+      }
+      for (; c < width_; ++c) out[c] = static_cast<float>(in[c]) - level_row[c];
+    }
+  }
+
   // Noise per tile from the residual (a gradient or glow inside a tile does not count): the
   // clipped standard deviation, corrected for the truncation, twice (the first window comes
   // from the level's rough sigma).
-  for (int j = 0; j < ny; ++j) {
-    for (int i = 0; i < nx; ++i) {
-      const int x0 = bound_x(i), x1 = bound_x(i + 1), y0 = bound_y(j), y1 = bound_y(j + 1);
-      double centre = 0.0;
-      double sigma = static_cast<double>(work.noise_grid.at<float>(j, i));
-      for (int pass = 0; pass < 2; ++pass) {
-        const ClippedMoments m = ClippedPass<float, false>(work.residual, x0, x1, y0, y1, centre, clip * sigma, 0.0);
-        if (m.n < 2.0) break;
-        centre += m.mean;
-        sigma = std::max(std::sqrt(m.variance) / truncated_sigma, config.min_noise_adu);
+  void EstimateNoise() {
+    const double truncated_sigma = TruncatedSigma(config_.background_clip_sigma);
+    const double clip = config_.background_clip_sigma;
+    for (int j = 0; j < ny(); ++j) {
+      for (int i = 0; i < nx(); ++i) {
+        const int x0 = BoundX(i), x1 = BoundX(i + 1), y0 = BoundY(j), y1 = BoundY(j + 1);
+        double centre = 0.0;
+        double sigma = static_cast<double>(work_.noise_grid.at<float>(j, i));
+        for (int pass = 0; pass < 2; ++pass) {
+          const ClippedMoments m =
+              ClippedPass<float, false>(work_.residual, x0, x1, y0, y1, centre, clip * sigma, 0.0);
+          if (m.n < 2.0) break;
+          centre += m.mean;
+          sigma = std::max(std::sqrt(m.variance) / truncated_sigma, config_.min_noise_adu);
+        }
+        work_.noise_grid.at<float>(j, i) = static_cast<float>(sigma);
       }
-      work.noise_grid.at<float>(j, i) = static_cast<float>(sigma);
     }
+    result_.background_noise_adu = static_cast<double>(MedianOf(work_.noise_grid));
   }
-  result.background_noise_adu = static_cast<double>(MedianOf(work.noise_grid));
-  auto noise_at = [&](int c, int r) {
-    return GridAt(work.noise_grid, linear_x[static_cast<std::size_t>(c)], linear_y[static_cast<std::size_t>(r)]);
-  };
 
   // 3. Known hot pixels: record those still firing, then replace each by the median of its
   // non-hot neighbours.
-  std::vector<std::uint64_t> hot_keys;
-  hot_keys.reserve(hot_pixels.size());
-  for (const cv::Point& p : hot_pixels) {
-    if (p.x >= 0 && p.x < width && p.y >= 0 && p.y < height) hot_keys.push_back(PixelKey(p.x, p.y));
-  }
-  std::sort(hot_keys.begin(), hot_keys.end());
-  hot_keys.erase(std::unique(hot_keys.begin(), hot_keys.end()), hot_keys.end());
-  result.hot_pixels_masked = static_cast<int>(hot_keys.size());
-  if (!hot_keys.empty()) {
-    auto is_hot = [&hot_keys](int c, int r) {
-      return std::binary_search(hot_keys.begin(), hot_keys.end(), PixelKey(c, r));
-    };
+  void PatchHotPixels(const std::vector<cv::Point>& hot_pixels) {
+    std::vector<std::uint64_t> hot_keys;
+    hot_keys.reserve(hot_pixels.size());
+    for (const cv::Point& p : hot_pixels) {
+      if (p.x >= 0 && p.x < width_ && p.y >= 0 && p.y < height_) hot_keys.push_back(PixelKey(p.x, p.y));
+    }
+    std::sort(hot_keys.begin(), hot_keys.end());
+    hot_keys.erase(std::unique(hot_keys.begin(), hot_keys.end()), hot_keys.end());
+    result_.hot_pixels_masked = static_cast<int>(hot_keys.size());
+    if (hot_keys.empty()) return;
     std::vector<float> patches(hot_keys.size());
-    std::array<float, 8> neighbours{};
     for (std::size_t k = 0; k < hot_keys.size(); ++k) {
       const int c = static_cast<int>(hot_keys[k] & 0xffffffffu);
       const int r = static_cast<int>(hot_keys[k] >> 32);
-      const double value = work.residual.at<float>(r, c);
-      const double block = BoxSum(work.residual, c - 1, r - 1, 3);
-      if (value >= config.threshold_sigma * noise_at(c, r) &&
-          (block <= 0.0 || value > config.single_pixel_fraction * block)) {
-        result.single_pixel_events.emplace_back(c, r);
-      }
-      std::size_t n = 0;
-      for (int dr = -1; dr <= 1; ++dr) {
-        for (int dc = -1; dc <= 1; ++dc) {
-          const int cc = c + dc, rr = r + dr;
-          if ((dc == 0 && dr == 0) || cc < 0 || rr < 0 || cc >= width || rr >= height) continue;
-          if (is_hot(cc, rr)) continue;
-          neighbours[n++] = work.residual.at<float>(rr, cc);
-        }
-      }
-      float patch = 0.0F;
-      if (n > 0) {
-        for (std::size_t a = 1; a < n; ++a) {  // insertion sort of <= 8 values
-          for (std::size_t b = a; b > 0 && neighbours[b - 1] > neighbours[b]; --b) {
-            std::swap(neighbours[b - 1], neighbours[b]);
-          }
-        }
-        patch = n % 2 == 1 ? neighbours[n / 2] : 0.5F * (neighbours[n / 2 - 1] + neighbours[n / 2]);
-      }
-      patches[k] = patch;
+      if (IsSinglePixelEvent(c, r, work_.residual.at<float>(r, c))) result_.single_pixel_events.emplace_back(c, r);
+      patches[k] = MedianOfNonHotNeighbours(hot_keys, c, r);
     }
     for (std::size_t k = 0; k < hot_keys.size(); ++k) {
-      work.residual.at<float>(static_cast<int>(hot_keys[k] >> 32),
-                              static_cast<int>(hot_keys[k] & 0xffffffffu)) = patches[k];
+      work_.residual.at<float>(static_cast<int>(hot_keys[k] >> 32), static_cast<int>(hot_keys[k] & 0xffffffffu)) =
+          patches[k];
     }
   }
 
-  // 4. Detection image and threshold.
-  double noise_gain = 1.0;
-  const cv::Mat* detection = &work.residual;
-  if (config.matched_filter) {
-    const int ksize = 2 * static_cast<int>(std::ceil(3.0 * config.psf_sigma_px)) + 1;
-    const cv::Mat kernel = cv::getGaussianKernel(ksize, config.psf_sigma_px, CV_32F);
-    noise_gain = kernel.dot(kernel);  // 2-D: sqrt(sum k2d^2) = sum k1d^2
-    cv::sepFilter2D(work.residual, work.detection, CV_32F, kernel, kernel, cv::Point(-1, -1), 0.0,
-                    cv::BORDER_REFLECT_101);
-    detection = &work.detection;
-  }
-  work.noise_grid.convertTo(work.threshold_grid, CV_32F, config.threshold_sigma * noise_gain);
-  InterpolateRows(work.threshold_grid, linear_x, work.threshold_rows);
-  work.mask.create(height, width, CV_8U);
-  float* threshold_row = work.row_buffer.data();
-  for (int r = 0; r < height; ++r) {
-    InterpolateColumn(work.threshold_rows, linear_y[static_cast<std::size_t>(r)], threshold_row);
-    const float* det = detection->ptr<float>(r);
-    std::uint8_t* out = work.mask.ptr<std::uint8_t>(r);
-    int c = 0;
-    for (; c + 2 * kLanes <= width; c += 2 * kLanes) {
-      std::array<std::uint8_t, 2 * kLanes> block;
-      for (int k = 0; k < 2 * kLanes; ++k) {
-        block[static_cast<std::size_t>(k)] = det[c + k] > threshold_row[c + k] ? 255 : 0;
+  float MedianOfNonHotNeighbours(const std::vector<std::uint64_t>& hot_keys, int c, int r) const {
+    std::array<float, 8> neighbours{};
+    std::size_t n = 0;
+    for (int dr = -1; dr <= 1; ++dr) {
+      for (int dc = -1; dc <= 1; ++dc) {
+        const int cc = c + dc, rr = r + dr;
+        if ((dc == 0 && dr == 0) || cc < 0 || rr < 0 || cc >= width_ || rr >= height_) continue;
+        if (std::binary_search(hot_keys.begin(), hot_keys.end(), PixelKey(cc, rr))) continue;
+        neighbours[n++] = work_.residual.at<float>(rr, cc);
       }
-      std::copy(block.begin(), block.end(), out + c);
     }
-    for (; c < width; ++c) out[c] = det[c] > threshold_row[c] ? 255 : 0;
+    if (n == 0) return 0.0F;
+    for (std::size_t a = 1; a < n; ++a) {  // insertion sort of <= 8 values
+      for (std::size_t b = a; b > 0 && neighbours[b - 1] > neighbours[b]; --b) std::swap(neighbours[b - 1], neighbours[b]);
+    }
+    return n % 2 == 1 ? neighbours[n / 2] : 0.5F * (neighbours[n / 2 - 1] + neighbours[n / 2]);
   }
 
-  // 5. Components.
-  const int n_labels =
-      cv::connectedComponentsWithStats(work.mask, work.labels, work.stats, work.centroids, 8, CV_32S);
-  result.candidates = std::max(0, n_labels - 1);
-  const cv::Mat& residual = work.residual;
-  const cv::Mat& labels = work.labels;
-  const double sigma_eff2 = config.psf_sigma_px * config.psf_sigma_px + 1.0 / 12.0;
-  const double sigma_eff = std::sqrt(sigma_eff2);
-  const double weight_scale2 = config.centroid_weight_scale * config.centroid_weight_scale;
-  for (int label = 1; label < n_labels; ++label) {
-    const int* s = work.stats.ptr<int>(label);
-    const int left = s[cv::CC_STAT_LEFT], top = s[cv::CC_STAT_TOP];
-    const int box_w = s[cv::CC_STAT_WIDTH], box_h = s[cv::CC_STAT_HEIGHT];
-    const int area = s[cv::CC_STAT_AREA];
-    if (area > config.max_area_px) {
-      ++result.rejected.too_large;
-      continue;
+  // 4. Detection image (the residual, or matched-filtered by the PSF) above the threshold
+  // interpolated (bilinear) between tiles.
+  void ThresholdDetectionImage() {
+    double noise_gain = 1.0;
+    const cv::Mat* detection = &work_.residual;
+    if (config_.matched_filter) {
+      const int ksize = 2 * static_cast<int>(std::ceil(3.0 * config_.psf_sigma_px)) + 1;
+      const cv::Mat kernel = cv::getGaussianKernel(ksize, config_.psf_sigma_px, CV_32F);
+      noise_gain = kernel.dot(kernel);  // 2-D: sqrt(sum k2d^2) = sum k1d^2
+      cv::sepFilter2D(work_.residual, work_.detection, CV_32F, kernel, kernel, cv::Point(-1, -1), 0.0,
+                      cv::BORDER_REFLECT_101);
+      detection = &work_.detection;
     }
-    const Footprint fp = ScanFootprint<Pixel>(image, residual, labels, label, left, top, box_w, box_h, saturation);
-    const double peak_noise = noise_at(fp.peak_col, fp.peak_row);
-    const double block = BoxSum(residual, fp.peak_col - 1, fp.peak_row - 1, 3);
-    if (fp.peak >= config.threshold_sigma * peak_noise &&
-        (block <= 0.0 || fp.peak > config.single_pixel_fraction * block)) {
-      ++result.rejected.single_pixel;
-      result.single_pixel_events.emplace_back(fp.peak_col, fp.peak_row);
-      continue;
+    work_.noise_grid.convertTo(work_.threshold_grid, CV_32F, config_.threshold_sigma * noise_gain);
+    InterpolateRows(work_.threshold_grid, linear_x_, work_.threshold_rows);
+    work_.mask.create(height_, width_, CV_8U);
+    float* threshold_row = work_.row_buffer.data();
+    for (int r = 0; r < height_; ++r) {
+      InterpolateColumn(work_.threshold_rows, linear_y_[static_cast<std::size_t>(r)], threshold_row);
+      const float* det = detection->ptr<float>(r);
+      std::uint8_t* out = work_.mask.ptr<std::uint8_t>(r);
+      int c = 0;
+      for (; c + 2 * kLanes <= width_; c += 2 * kLanes) {
+        std::array<std::uint8_t, 2 * kLanes> block;
+        for (int k = 0; k < 2 * kLanes; ++k) {
+          block[static_cast<std::size_t>(k)] = det[c + k] > threshold_row[c + k] ? 255 : 0;
+        }
+        std::copy(block.begin(), block.end(), out + c);
+      }
+      for (; c < width_; ++c) out[c] = det[c] > threshold_row[c] ? 255 : 0;
     }
-    if (area < config.min_area_px) {
-      ++result.rejected.too_small;
-      continue;
-    }
-    if (fp.saturated_pixels == 0 &&
-        SharperThan(residual, fp.peak_col, fp.peak_row, config.sharpness_limit, peak_noise, kSharpnessSignificance)) {
-      ++result.rejected.cosmic_ray;
-      continue;
-    }
+  }
 
+  // 5. Components: each one screened (too large, single pixel, too small, cosmic ray), then
+  // measured; brightest first.
+  void MeasureComponents() {
+    const int n_labels = cv::connectedComponentsWithStats(work_.mask, work_.labels, work_.stats, work_.centroids, 8, CV_32S);
+    result_.candidates = std::max(0, n_labels - 1);
+    for (int label = 1; label < n_labels; ++label) {
+      if (std::optional<DetectedStar> star = MeasureComponent(label)) result_.stars.push_back(*star);
+    }
+    std::sort(result_.stars.begin(), result_.stars.end(),
+              [](const DetectedStar& a, const DetectedStar& b) { return a.flux_adu > b.flux_adu; });
+  }
+
+  struct Component {
+    int label = 0;
+    int left = 0, top = 0, box_w = 0, box_h = 0, area = 0;
+    Footprint fp;
+    double peak_noise = 0.0;
+  };
+
+  std::optional<DetectedStar> MeasureComponent(int label) {
+    Component k;
+    k.label = label;
+    const int* s = work_.stats.ptr<int>(label);
+    k.left = s[cv::CC_STAT_LEFT];
+    k.top = s[cv::CC_STAT_TOP];
+    k.box_w = s[cv::CC_STAT_WIDTH];
+    k.box_h = s[cv::CC_STAT_HEIGHT];
+    k.area = s[cv::CC_STAT_AREA];
+    if (Rejected(&k)) return std::nullopt;
     DetectedStar star;
-    star.area_px = area;
-    star.peak_adu = fp.peak;
-    star.saturated_pixels = fp.saturated_pixels;
-    star.saturated = fp.saturated_pixels > 0;
+    star.area_px = k.area;
+    star.peak_adu = k.fp.peak;
+    star.saturated_pixels = k.fp.saturated_pixels;
+    star.saturated = k.fp.saturated_pixels > 0;
+    double fp_col = 0.0, fp_row = 0.0;
+    FootprintShape(k, &star, &fp_col, &fp_row);
+    double col = fp_col, row = fp_row;
+    WindowSums(k, &star, &col, &row);
+    star.method = CentroidMethod::kMoments;
+    if (!star.saturated) RefineCentroid(k, fp_col, fp_row, &star, &col, &row);
+    star.centroid = {col, row};
+    Photometry(&star);
+    return star;
+  }
 
-    // Footprint shape.
-    double fp_col = left + 0.5 * (box_w - 1), fp_row = top + 0.5 * (box_h - 1);
+  // The artefact screens, in order; counts the reason. Fills k->fp and k->peak_noise.
+  bool Rejected(Component* k) {
+    if (k->area > config_.max_area_px) {
+      ++result_.rejected.too_large;
+      return true;
+    }
+    k->fp = ScanFootprint<Pixel>(image_, work_.residual, work_.labels, k->label, k->left, k->top, k->box_w, k->box_h,
+                                 saturation_);
+    k->peak_noise = NoiseAt(k->fp.peak_col, k->fp.peak_row);
+    if (IsSinglePixelEvent(k->fp.peak_col, k->fp.peak_row, k->fp.peak)) {
+      ++result_.rejected.single_pixel;
+      result_.single_pixel_events.emplace_back(k->fp.peak_col, k->fp.peak_row);
+      return true;
+    }
+    if (k->area < config_.min_area_px) {
+      ++result_.rejected.too_small;
+      return true;
+    }
+    if (k->fp.saturated_pixels == 0 && SharperThan(work_.residual, k->fp.peak_col, k->fp.peak_row,
+                                                   config_.sharpness_limit, k->peak_noise, kSharpnessSignificance)) {
+      ++result_.rejected.cosmic_ray;
+      return true;
+    }
+    return false;
+  }
+
+  // The footprint's centroid and second moments: major/minor axes and angle, elongation.
+  void FootprintShape(const Component& k, DetectedStar* star, double* fp_col, double* fp_row) const {
+    const Footprint& fp = k.fp;
+    *fp_col = k.left + 0.5 * (k.box_w - 1);
+    *fp_row = k.top + 0.5 * (k.box_h - 1);
     if (fp.m0 > 0.0) {
-      fp_col = fp.m_c / fp.m0;
-      fp_row = fp.m_r / fp.m0;
-      const double var_c = std::max(fp.m_cc / fp.m0 - fp_col * fp_col, 0.0);
-      const double var_r = std::max(fp.m_rr / fp.m0 - fp_row * fp_row, 0.0);
-      const double cov = fp.m_cr / fp.m0 - fp_col * fp_row;
+      *fp_col = fp.m_c / fp.m0;
+      *fp_row = fp.m_r / fp.m0;
+      const double var_c = std::max(fp.m_cc / fp.m0 - *fp_col * *fp_col, 0.0);
+      const double var_r = std::max(fp.m_rr / fp.m0 - *fp_row * *fp_row, 0.0);
+      const double cov = fp.m_cr / fp.m0 - *fp_col * *fp_row;
       const double mean = 0.5 * (var_c + var_r);
       const double spread = std::sqrt(0.25 * (var_c - var_r) * (var_c - var_r) + cov * cov);
-      star.sigma_major_px = std::sqrt(std::max(mean + spread, 0.0));
-      star.sigma_minor_px = std::sqrt(std::max(mean - spread, 0.0));
-      star.angle_rad = 0.5 * std::atan2(2.0 * cov, var_c - var_r);
-      if (star.angle_rad <= -0.5 * kPi) star.angle_rad += kPi;
+      star->sigma_major_px = std::sqrt(std::max(mean + spread, 0.0));
+      star->sigma_minor_px = std::sqrt(std::max(mean - spread, 0.0));
+      star->angle_rad = 0.5 * std::atan2(2.0 * cov, var_c - var_r);
+      if (star->angle_rad <= -0.5 * kPi) star->angle_rad += kPi;
     }
-    star.elongated = star.sigma_major_px > sigma_eff &&
-                     star.sigma_major_px > config.elongation_limit * star.sigma_minor_px;
-    // The spot's shape for the centroid weights: the PSF for a compact source; for a streak
-    // its footprint's axes, each at least the PSF's.
-    Covariance spot{sigma_eff2, 0.0, sigma_eff2};
-    if (star.elongated) {
-      const double major2 = std::max(star.sigma_major_px * star.sigma_major_px, sigma_eff2);
-      const double minor2 = std::max(star.sigma_minor_px * star.sigma_minor_px, sigma_eff2);
-      const double ca = std::cos(star.angle_rad), sa = std::sin(star.angle_rad);
-      spot = {major2 * ca * ca + minor2 * sa * sa, (major2 - minor2) * ca * sa,
-              major2 * sa * sa + minor2 * ca * ca};
-    }
-    const Covariance weight{weight_scale2 * spot.cc, weight_scale2 * spot.cr, weight_scale2 * spot.rr};
+    star->elongated = star->sigma_major_px > std::sqrt(sigma_eff2_) &&
+                      star->sigma_major_px > config_.elongation_limit * star->sigma_minor_px;
+  }
 
-    // Window sums: flux and the plain centroid.
-    const int margin = config.window_margin_px;
-    const Box window = ClipBox(left - margin, top - margin, left + box_w - 1 + margin,
-                               top + box_h - 1 + margin, width, height);
-    star.at_edge = window.x0 != left - margin || window.y0 != top - margin ||
-                   window.x1 != left + box_w - 1 + margin || window.y1 != top + box_h - 1 + margin;
+  // Window sums over the footprint's box plus a margin: flux and the plain centroid (kept
+  // when it is the footprint's, i.e. the flux is not positive).
+  void WindowSums(const Component& k, DetectedStar* star, double* col, double* row) const {
+    const int margin = config_.window_margin_px;
+    const Box window = ClipBox(k.left - margin, k.top - margin, k.left + k.box_w - 1 + margin,
+                               k.top + k.box_h - 1 + margin, width_, height_);
+    star->at_edge = window.x0 != k.left - margin || window.y0 != k.top - margin ||
+                    window.x1 != k.left + k.box_w - 1 + margin || window.y1 != k.top + k.box_h - 1 + margin;
     double sum = 0.0, sum_c = 0.0, sum_r = 0.0;
     for (int r = window.y0; r <= window.y1; ++r) {
-      const float* res = residual.ptr<float>(r);
-      const int* lab = labels.ptr<int>(r);
+      const float* res = work_.residual.ptr<float>(r);
+      const int* lab = work_.labels.ptr<int>(r);
       for (int c = window.x0; c <= window.x1; ++c) {
-        if (!Usable(lab, c, label)) continue;
+        if (!Usable(lab, c, k.label)) continue;
         const double v = res[c];
         sum += v;
         sum_c += v * c;
         sum_r += v * r;
       }
     }
-    star.flux_adu = sum;
-
-    double col = sum > 0.0 ? sum_c / sum : fp_col;
-    double row = sum > 0.0 ? sum_r / sum : fp_row;
-    star.method = CentroidMethod::kMoments;
-    if (!star.saturated) {
-      double wc = fp_col, wr = fp_row;
-      if (WeightedCentroid(residual, labels, label, weight, spot, &wc, &wr)) {
-        col = wc;
-        row = wr;
-        star.method = CentroidMethod::kWeighted;
-        StreakFitResult streak;
-        if (config.streak_fit && star.elongated &&
-            StreakFit(residual, labels, label, config.psf_sigma_px, noise_at(fp.peak_col, fp.peak_row),
-                      config.gain_e_per_adu, config.streak_fit_max_iterations, wc, wr, star.sigma_major_px,
-                      star.angle_rad, star.flux_adu, &streak)) {
-          col = streak.col;
-          row = streak.row;
-          star.method = CentroidMethod::kStreakFit;
-          star.streak_length_px = streak.length_px;
-          star.centroid_sigma_px = streak.sigma_along_px;
-        }
-        if (config.gaussian_fit && !star.elongated &&
-            GaussianFit(residual, labels, label, config.psf_sigma_px, noise_at(fp.peak_col, fp.peak_row),
-                        config.gain_e_per_adu, config.gaussian_fit_max_iterations, &wc, &wr)) {
-          col = wc;
-          row = wr;
-          star.method = CentroidMethod::kGaussianFit;
-        }
-      }
+    star->flux_adu = sum;
+    if (sum > 0.0) {
+      *col = sum_c / sum;
+      *row = sum_r / sum;
     }
-    star.centroid = {col, row};
-    const int pc = std::clamp(static_cast<int>(std::lround(col)), 0, width - 1);
-    const int pr = std::clamp(static_cast<int>(std::lround(row)), 0, height - 1);
-    star.background_adu = GridAt(work.level_grid, cubic_x[static_cast<std::size_t>(pc)], cubic_y[static_cast<std::size_t>(pr)]);
-    star.noise_adu = noise_at(pc, pr);
-    if (config.gain_e_per_adu > 0.0) star.flux_e = star.flux_adu * config.gain_e_per_adu;
-    const double area_eff = 4.0 * kPi * std::max(star.sigma_major_px * star.sigma_minor_px, sigma_eff2);
-    double variance = area_eff * star.noise_adu * star.noise_adu;
-    if (config.gain_e_per_adu > 0.0) variance += std::max(star.flux_adu, 0.0) / config.gain_e_per_adu;
-    star.snr = variance > 0.0 ? star.flux_adu / std::sqrt(variance) : 0.0;
-    result.stars.push_back(star);
   }
-  std::sort(result.stars.begin(), result.stars.end(),
-            [](const DetectedStar& a, const DetectedStar& b) { return a.flux_adu > b.flux_adu; });
+
+  // The spot's shape for the centroid weights: the PSF for a compact source; for a streak its
+  // footprint's axes, each at least the PSF's.
+  Covariance SpotShape(const DetectedStar& star) const {
+    if (!star.elongated) return {sigma_eff2_, 0.0, sigma_eff2_};
+    const double major2 = std::max(star.sigma_major_px * star.sigma_major_px, sigma_eff2_);
+    const double minor2 = std::max(star.sigma_minor_px * star.sigma_minor_px, sigma_eff2_);
+    const double ca = std::cos(star.angle_rad), sa = std::sin(star.angle_rad);
+    return {major2 * ca * ca + minor2 * sa * sa, (major2 - minor2) * ca * sa, major2 * sa * sa + minor2 * ca * ca};
+  }
+
+  // The weighted centroid, then for a streak the segment fit, for a round spot the Gaussian
+  // fit (each when configured); the best that succeeds is kept.
+  void RefineCentroid(const Component& k, double fp_col, double fp_row, DetectedStar* star, double* col,
+                      double* row) const {
+    const Covariance spot = SpotShape(*star);
+    const double weight_scale2 = config_.centroid_weight_scale * config_.centroid_weight_scale;
+    const Covariance weight{weight_scale2 * spot.cc, weight_scale2 * spot.cr, weight_scale2 * spot.rr};
+    double wc = fp_col, wr = fp_row;
+    if (!detail::WeightedCentroid(work_.residual, work_.labels, k.label, weight, spot, &wc, &wr)) return;
+    *col = wc;
+    *row = wr;
+    star->method = CentroidMethod::kWeighted;
+    const PixelNoise noise{NoiseAt(k.fp.peak_col, k.fp.peak_row), config_.gain_e_per_adu};
+    StreakFitResult streak;
+    if (config_.streak_fit && star->elongated &&
+        detail::StreakFit(work_.residual, work_.labels, k.label, config_.psf_sigma_px, noise,
+                          config_.streak_fit_max_iterations, {wc, wr, star->sigma_major_px, star->angle_rad, star->flux_adu},
+                          &streak)) {
+      *col = streak.col;
+      *row = streak.row;
+      star->method = CentroidMethod::kStreakFit;
+      star->streak_length_px = streak.length_px;
+      star->centroid_sigma_px = streak.sigma_along_px;
+    }
+    if (config_.gaussian_fit && !star->elongated &&
+        detail::GaussianFit(work_.residual, work_.labels, k.label, config_.psf_sigma_px, noise,
+                            config_.gaussian_fit_max_iterations, &wc, &wr)) {
+      *col = wc;
+      *row = wr;
+      star->method = CentroidMethod::kGaussianFit;
+    }
+  }
+
+  // Background and noise at the centroid, flux in electrons, SNR.
+  void Photometry(DetectedStar* star) const {
+    const int pc = std::clamp(static_cast<int>(std::lround(star->centroid.col_px)), 0, width_ - 1);
+    const int pr = std::clamp(static_cast<int>(std::lround(star->centroid.row_px)), 0, height_ - 1);
+    star->background_adu =
+        GridAt(work_.level_grid, cubic_x_[static_cast<std::size_t>(pc)], cubic_y_[static_cast<std::size_t>(pr)]);
+    star->noise_adu = NoiseAt(pc, pr);
+    if (config_.gain_e_per_adu > 0.0) star->flux_e = star->flux_adu * config_.gain_e_per_adu;
+    const double area_eff = 4.0 * kPi * std::max(star->sigma_major_px * star->sigma_minor_px, sigma_eff2_);
+    double variance = area_eff * star->noise_adu * star->noise_adu;
+    if (config_.gain_e_per_adu > 0.0) variance += std::max(star->flux_adu, 0.0) / config_.gain_e_per_adu;
+    star->snr = variance > 0.0 ? star->flux_adu / std::sqrt(variance) : 0.0;
+  }
+
+  const cv::Mat& image_;
+  const ExtractionConfig& config_;
+  const double saturation_;
+  detail::ExtractionWorkspace& work_;
+  ExtractionResult& result_;
+  const int width_, height_;
+  const TileAxis axis_x_, axis_y_;
+  const double sigma_eff2_;  // PSF variance with the pixel's 1/12, px^2
+  std::vector<Tap> cubic_x_, cubic_y_, linear_x_, linear_y_;
+};
+
+template <typename Pixel>
+void ExtractTyped(const cv::Mat& image, const std::vector<cv::Point>& hot_pixels, const ExtractionConfig& config,
+                  double saturation, detail::ExtractionWorkspace& work, ExtractionResult& result) {
+  FrameExtraction<Pixel>(image, config, saturation, work, result).Run(hot_pixels);
 }
 
 }  // namespace

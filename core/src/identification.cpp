@@ -6,7 +6,9 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <cstdint>
 #include <numeric>
+#include <optional>
 
 #include "astrodeck/core/attitude.hpp"
 
@@ -49,10 +51,10 @@ Mat3 SolveSensorFromIcrs(const std::vector<Vec3>& w, const std::vector<Vec3>& v)
   std::vector<AttitudeStar> stars(w.size());
   for (std::size_t i = 0; i < w.size(); ++i) {
     stars[i].w_sensor = w[i];
-    stars[i].v_dp = v[i];
+    stars[i].v_ref = v[i];
     stars[i].sigma_rad = 1e-4;
   }
-  return SolveWahba(stars, WahbaMethod::kQuest).R_sensor_from_dp;
+  return SolveWahba(stars, WahbaMethod::kQuest).R_sensor_from_ref;
 }
 
 struct Match {
@@ -206,65 +208,54 @@ IdentificationDatabase BuildIdentificationDatabase(const StarCatalog& catalog,
   return db;
 }
 
-IdentificationResult IdentifyStars(const IdentificationDatabase& db, const PinholeCamera& camera,
-                                   const std::vector<DetectedStar>& detections,
-                                   const IdentificationConfig& config) {
+namespace {
+
+// One lost-in-space search: the steps of IdentifyStars (see identification.hpp) as methods
+// over shared state. The search visits detection triples (i, j, k) brightest first with
+// growing index gaps; each triple is tried against every catalog triangle whose sides match
+// (TryTriple); a hypothesis needs a 4th (pyramid) star, then must pass verification against
+// the predicted field (Verify). A triple whose passing hypotheses agree gives a solution,
+// accepted at once when its false-match probability is tiny, else kept as tentative.
+class LostInSpaceSearch {
+ public:
   using Clock = std::chrono::steady_clock;
-  const Clock::time_point t0 = Clock::now();
-  IdentificationResult result;
-  auto finish = [&](IdentificationStatus status) {
-    result.status = status;
-    result.elapsed_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-    return result;
-  };
 
-  const int min_stars = std::max(4, config.min_matched_stars);
-  // Brightest first.
-  std::vector<Detection> dets;
-  dets.reserve(detections.size());
-  for (std::size_t i = 0; i < detections.size(); ++i) {
-    dets.push_back({i, camera.PixelToSensor(detections[i].centroid), detections[i].flux_adu});
-  }
-  std::stable_sort(dets.begin(), dets.end(),
-                   [](const Detection& x, const Detection& y) { return x.flux > y.flux; });
-  if (static_cast<int>(dets.size()) > config.max_verify_detections) {
-    dets.resize(static_cast<std::size_t>(config.max_verify_detections));
-  }
-  if (static_cast<int>(dets.size()) < min_stars || db.empty()) {
-    return finish(IdentificationStatus::kTooFewStars);
-  }
-  const int n = std::min<int>(static_cast<int>(dets.size()), config.max_detections);
-  result.detections_used = n;
+  LostInSpaceSearch(const IdentificationDatabase& db, const PinholeCamera& camera, const IdentificationConfig& config)
+      : db_(db), camera_(camera), config_(config), t0_(Clock::now()) {}
 
-  const double tol = config.pair_tolerance_rad;
-  const double gate = config.verify_gate_rad;
-  const double p_chance = -std::expm1(-db.density_per_sr * kPi * gate * gate);
-  const double p_chance_pyramid =
-      -std::expm1(-db.density_per_sr * kPi * (gate + tol) * (gate + tol));
-  const double min_side = 2.0 * tol;
-  // Triple products of the smallest useful triangles are ~side^2 * sin(angle); below this the
-  // sign is not trusted.
-  const double sign_threshold = 4.0 * tol * db.max_separation_rad;
+  IdentificationResult Run(const std::vector<DetectedStar>& detections) {
+    PrepareDetections(detections);
+    if (static_cast<int>(dets_.size()) < min_stars_ || db_.empty()) return Finish(IdentificationStatus::kTooFewStars);
+    const int n = std::min<int>(static_cast<int>(dets_.size()), config_.max_detections);
+    result_.detections_used = n;
+    PrepareThresholds();
+    for (int dj = 1; dj <= n - 2 && !limit_hit_; ++dj) {
+      for (int dk = 1; dk <= n - dj - 1 && !limit_hit_; ++dk) {
+        for (int i = 0; i + dj + dk < n && !limit_hit_; ++i) {
+          std::optional<Solution> solution = SolveTriple(i, i + dj, i + dj + dk);
+          if (!solution) continue;
+          if (solution->p_false <= config_.immediate_false_match_probability) return Accept(*solution);
+          KeepTentative(*solution);
+        }
+      }
+    }
+    return FinishWithTentative();
+  }
 
-  // Candidate (star, partner) lists for one observed angle, both orientations, sorted.
+ private:
+  // A catalog pair oriented (star, partner), for one observed angle.
   struct Half {
     std::uint32_t star;
     std::uint32_t partner;
-    bool operator<(const Half& o) const {
-      return star < o.star || (star == o.star && partner < o.partner);
-    }
+    bool operator<(const Half& o) const { return star < o.star || (star == o.star && partner < o.partner); }
   };
-  auto candidates = [&](double angle, std::vector<Half>& out) {
-    out.clear();
-    const auto [first, last] = db.PairsInRange(angle - tol, angle + tol);
-    result.candidate_pairs_scanned += static_cast<int>(last - first);
-    for (std::size_t p = first; p < last; ++p) {
-      out.push_back({db.pairs[p].a, db.pairs[p].b});
-      out.push_back({db.pairs[p].b, db.pairs[p].a});
-    }
-    std::sort(out.begin(), out.end());
+  // A hypothesis that passed verification.
+  struct Passing {
+    std::vector<Match> matches;
+    Mat3 R_sensor_from_icrs;
+    double p_false;
+    int in_field;
   };
-
   struct Solution {
     std::vector<IdentifiedStar> matches;
     Mat3 R_sensor_from_icrs = Mat3::Identity();
@@ -272,254 +263,331 @@ IdentificationResult IdentifyStars(const IdentificationDatabase& db, const Pinho
     double p_false = 1.0;
     double rms_arcsec = 0.0;
   };
-  std::vector<Solution> tentative;
-  auto accept = [&](const Solution& sol) {
-    result.matches = sol.matches;
-    result.R_icrs_from_sensor = sol.R_sensor_from_icrs.transpose();
-    result.verified_stars = static_cast<int>(sol.matches.size());
-    result.predicted_in_field = sol.in_field;
-    result.false_match_probability = sol.p_false;
-    result.residual_rms_arcsec = sol.rms_arcsec;
-    result.tentative_solutions = static_cast<int>(tentative.size());
-    return finish(IdentificationStatus::kOk);
-  };
-  bool saw_ambiguous = false;
-  bool limit_hit = false;
-  std::vector<Half> c_ij, c_ik;
-  struct Passing {
-    std::vector<Match> matches;
-    Mat3 R_sensor_from_icrs;
-    double p_false;
-    int in_field;
-  };
 
-  for (int dj = 1; dj <= n - 2 && !limit_hit; ++dj) {
-    for (int dk = 1; dk <= n - dj - 1 && !limit_hit; ++dk) {
-      for (int i = 0; i + dj + dk < n && !limit_hit; ++i) {
-        const int j = i + dj;
-        const int k = j + dk;
-        ++result.triples_tried;
-        const Vec3& wi = dets[i].w;
-        const Vec3& wj = dets[j].w;
-        const Vec3& wk = dets[k].w;
-        const double d_ij = AngleBetween(wi, wj);
-        const double d_ik = AngleBetween(wi, wk);
-        const double d_jk = AngleBetween(wj, wk);
-        if (std::min({d_ij, d_ik, d_jk}) < min_side) continue;
-        if (std::max({d_ij, d_ik, d_jk}) > db.max_separation_rad + tol) continue;
-        const int sign_w = TripleSign(wi, wj, wk, sign_threshold);
-        candidates(d_ij, c_ij);
-        candidates(d_ik, c_ik);
-        std::vector<Passing> passing;
-        // Merge on the star assigned to detection i.
-        std::size_t x = 0, y = 0;
-        while (x < c_ij.size() && y < c_ik.size() && !limit_hit) {
-          if (c_ij[x].star < c_ik[y].star) { ++x; continue; }
-          if (c_ik[y].star < c_ij[x].star) { ++y; continue; }
-          const std::uint32_t a = c_ij[x].star;
-          const std::size_t x_end = static_cast<std::size_t>(
-              std::find_if(c_ij.begin() + static_cast<long>(x), c_ij.end(),
-                           [a](const Half& h) { return h.star != a; }) - c_ij.begin());
-          const std::size_t y_end = static_cast<std::size_t>(
-              std::find_if(c_ik.begin() + static_cast<long>(y), c_ik.end(),
-                           [a](const Half& h) { return h.star != a; }) - c_ik.begin());
-          for (std::size_t xb = x; xb < x_end && !limit_hit; ++xb) {
-            for (std::size_t yc = y; yc < y_end && !limit_hit; ++yc) {
-              const std::uint32_t b = c_ij[xb].partner;
-              const std::uint32_t c = c_ik[yc].partner;
-              if (b == c) continue;
-              const Vec3& va = db.stars[a].u_icrs;
-              const Vec3& vb = db.stars[b].u_icrs;
-              const Vec3& vc = db.stars[c].u_icrs;
-              if (std::abs(AngleBetween(vb, vc) - d_jk) > tol) continue;
-              const int sign_v = TripleSign(va, vb, vc, sign_threshold);
-              if (sign_w != 0 && sign_v != 0 && sign_w != sign_v) continue;
-              // Hypothesis: (i, j, k) -> (a, b, c).
-              ++result.hypotheses_tested;
-              if (result.hypotheses_tested >= config.max_hypotheses) limit_hit = true;
-              if (config.time_limit_ms > 0.0 &&
-                  std::chrono::duration<double, std::milli>(Clock::now() - t0).count() >
-                      config.time_limit_ms) {
-                limit_hit = true;
-              }
-              Mat3 R = SolveSensorFromIcrs({wi, wj, wk}, {va, vb, vc});
-              // Pyramid: a 4th detection whose catalog star (nearest to its rotated
-              // direction, among a's neighbours) matches all three angles.
-              int fourth = -1;
-              std::uint32_t fourth_star = 0;
-              for (int r = 0; r < static_cast<int>(dets.size()) && fourth < 0; ++r) {
-                if (r == i || r == j || r == k) continue;
-                const Vec3 v_pred = R.transpose() * dets[r].w;
-                double best = gate + tol;
-                std::uint32_t best_s = 0;
-                bool found = false;
-                for (std::uint32_t q = db.neighbour_offsets[a]; q < db.neighbour_offsets[a + 1]; ++q) {
-                  const std::uint32_t s = db.neighbours[q];
-                  if (s == b || s == c) continue;
-                  const double e = AngleBetween(db.stars[s].u_icrs, v_pred);
-                  if (e < best) { best = e; best_s = s; found = true; }
-                }
-                if (!found) continue;
-                const Vec3& vd = db.stars[best_s].u_icrs;
-                const Vec3& wr = dets[r].w;
-                if (std::abs(AngleBetween(va, vd) - AngleBetween(wi, wr)) <= tol &&
-                    std::abs(AngleBetween(vb, vd) - AngleBetween(wj, wr)) <= tol &&
-                    std::abs(AngleBetween(vc, vd) - AngleBetween(wk, wr)) <= tol) {
-                  fourth = r;
-                  fourth_star = best_s;
-                }
-              }
-              if (fourth < 0) continue;
-              R = SolveSensorFromIcrs({wi, wj, wk, dets[fourth].w},
-                                      {va, vb, vc, db.stars[fourth_star].u_icrs});
-              // Verification: two passes, re-solving on all matched stars.
-              std::vector<Match> matches;
-              int in_field = 0;
-              for (int pass = 0; pass < 2; ++pass) {
-                matches = MatchField(db, camera, dets, a, R, gate, &in_field);
-                if (static_cast<int>(matches.size()) < min_stars) break;
-                std::vector<Vec3> w, v;
-                for (const Match& mt : matches) {
-                  w.push_back(dets[mt.det].w);
-                  v.push_back(db.stars[mt.nav].u_icrs);
-                }
-                R = SolveSensorFromIcrs(w, v);
-              }
-              // Leave-one-out: each matched star must be predicted within the gate by the
-              // attitude from all the others. Catches a far false match that twists a tight
-              // cluster (e.g. the Pleiades) about its own axis; the worst is dropped and the
-              // check repeated.
-              while (static_cast<int>(matches.size()) >= std::max(min_stars, 5)) {
-                double worst = 0.0;
-                std::size_t worst_q = 0;
-                for (std::size_t q = 0; q < matches.size(); ++q) {
-                  std::vector<Vec3> w, v;
-                  for (std::size_t o = 0; o < matches.size(); ++o) {
-                    if (o == q) continue;
-                    w.push_back(dets[matches[o].det].w);
-                    v.push_back(db.stars[matches[o].nav].u_icrs);
-                  }
-                  const Mat3 R_loo = SolveSensorFromIcrs(w, v);
-                  const double e =
-                      AngleBetween(dets[matches[q].det].w, R_loo * db.stars[matches[q].nav].u_icrs);
-                  if (e > worst) { worst = e; worst_q = q; }
-                }
-                if (worst <= gate) break;
-                matches.erase(matches.begin() + static_cast<long>(worst_q));
-                std::vector<Vec3> w, v;
-                for (const Match& mt : matches) {
-                  w.push_back(dets[mt.det].w);
-                  v.push_back(db.stars[mt.nav].u_icrs);
-                }
-                R = SolveSensorFromIcrs(w, v);
-              }
-              if (static_cast<int>(matches.size()) < min_stars) continue;
-              // The triangle's own three stars must be among the matches.
-              int triangle_in = 0;
-              for (const Match& mt : matches) {
-                if ((mt.det == static_cast<std::size_t>(i) && mt.nav == a) ||
-                    (mt.det == static_cast<std::size_t>(j) && mt.nav == b) ||
-                    (mt.det == static_cast<std::size_t>(k) && mt.nav == c)) {
-                  ++triangle_in;
-                }
-              }
-              if (triangle_in < 3) continue;
-              // The pyramid star was searched for among all m other detections with a
-              // cone of gate + tol: chance min(1, m p4). The rest are chance matches
-              // within the gate: binomial tail over the remaining m - 1.
-              const int others = static_cast<int>(matches.size()) - 3;
-              const int m_trials = static_cast<int>(dets.size()) - 3;
-              const double p_pyramid = std::min(1.0, m_trials * p_chance_pyramid);
-              const double p_false = std::min(
-                  1.0, static_cast<double>(result.hypotheses_tested) * p_pyramid *
-                           BinomialTail(others - 1, m_trials - 1, p_chance));
-              if (p_false > config.max_false_match_probability) continue;
-              passing.push_back({matches, R, p_false, in_field});
-            }
-          }
-          x = x_end;
-          y = y_end;
+  // 1. Detections as sensor vectors, brightest first, at most max_verify_detections.
+  void PrepareDetections(const std::vector<DetectedStar>& detections) {
+    min_stars_ = std::max(4, config_.min_matched_stars);
+    dets_.reserve(detections.size());
+    for (std::size_t i = 0; i < detections.size(); ++i) {
+      dets_.push_back({i, camera_.PixelToSensor(detections[i].centroid), detections[i].flux_adu});
+    }
+    std::stable_sort(dets_.begin(), dets_.end(), [](const Detection& x, const Detection& y) { return x.flux > y.flux; });
+    if (static_cast<int>(dets_.size()) > config_.max_verify_detections) {
+      dets_.resize(static_cast<std::size_t>(config_.max_verify_detections));
+    }
+  }
+
+  // 2. Tolerances and chance-match probabilities for the field's star density.
+  void PrepareThresholds() {
+    tol_ = config_.pair_tolerance_rad;
+    gate_ = config_.verify_gate_rad;
+    p_chance_ = -std::expm1(-db_.density_per_sr * kPi * gate_ * gate_);
+    p_chance_pyramid_ = -std::expm1(-db_.density_per_sr * kPi * (gate_ + tol_) * (gate_ + tol_));
+    min_side_ = 2.0 * tol_;
+    // Triple products of the smallest useful triangles are ~side^2 * sin(angle); below this
+    // the sign is not trusted.
+    sign_threshold_ = 4.0 * tol_ * db_.max_separation_rad;
+  }
+
+  // Candidate (star, partner) lists for one observed angle, both orientations, sorted.
+  void CandidatePairs(double angle, std::vector<Half>& out) {
+    out.clear();
+    const auto [first, last] = db_.PairsInRange(angle - tol_, angle + tol_);
+    result_.candidate_pairs_scanned += static_cast<int>(last - first);
+    for (std::size_t p = first; p < last; ++p) {
+      out.push_back({db_.pairs[p].a, db_.pairs[p].b});
+      out.push_back({db_.pairs[p].b, db_.pairs[p].a});
+    }
+    std::sort(out.begin(), out.end());
+  }
+
+  // Counts a hypothesis; the search stops after this one once a limit is reached.
+  void CountHypothesis() {
+    ++result_.hypotheses_tested;
+    if (result_.hypotheses_tested >= config_.max_hypotheses) limit_hit_ = true;
+    if (config_.time_limit_ms > 0.0 &&
+        std::chrono::duration<double, std::milli>(Clock::now() - t0_).count() > config_.time_limit_ms) {
+      limit_hit_ = true;
+    }
+  }
+
+  // 3. One detection triple: every catalog triangle (a, b, c) with matching sides and
+  // handedness, each verified. Returns the solution when the passing hypotheses agree.
+  std::optional<Solution> SolveTriple(int i, int j, int k) {
+    ++result_.triples_tried;
+    const Vec3& wi = dets_[i].w;
+    const Vec3& wj = dets_[j].w;
+    const Vec3& wk = dets_[k].w;
+    const double d_ij = AngleBetween(wi, wj);
+    const double d_ik = AngleBetween(wi, wk);
+    const double d_jk = AngleBetween(wj, wk);
+    if (std::min({d_ij, d_ik, d_jk}) < min_side_) return std::nullopt;
+    if (std::max({d_ij, d_ik, d_jk}) > db_.max_separation_rad + tol_) return std::nullopt;
+    const int sign_w = TripleSign(wi, wj, wk, sign_threshold_);
+    CandidatePairs(d_ij, c_ij_);
+    CandidatePairs(d_ik, c_ik_);
+    std::vector<Passing> passing;
+    // Merge on the star assigned to detection i.
+    std::size_t x = 0, y = 0;
+    while (x < c_ij_.size() && y < c_ik_.size() && !limit_hit_) {
+      if (c_ij_[x].star < c_ik_[y].star) { ++x; continue; }
+      if (c_ik_[y].star < c_ij_[x].star) { ++y; continue; }
+      const std::uint32_t a = c_ij_[x].star;
+      const std::size_t x_end = EndOfStar(c_ij_, x, a);
+      const std::size_t y_end = EndOfStar(c_ik_, y, a);
+      for (std::size_t xb = x; xb < x_end && !limit_hit_; ++xb) {
+        for (std::size_t yc = y; yc < y_end && !limit_hit_; ++yc) {
+          const std::uint32_t b = c_ij_[xb].partner;
+          const std::uint32_t c = c_ik_[yc].partner;
+          if (b == c) continue;
+          const Vec3& va = db_.stars[a].u_icrs;
+          const Vec3& vb = db_.stars[b].u_icrs;
+          const Vec3& vc = db_.stars[c].u_icrs;
+          if (std::abs(AngleBetween(vb, vc) - d_jk) > tol_) continue;
+          const int sign_v = TripleSign(va, vb, vc, sign_threshold_);
+          if (sign_w != 0 && sign_v != 0 && sign_w != sign_v) continue;
+          // Hypothesis: (i, j, k) -> (a, b, c).
+          CountHypothesis();
+          if (std::optional<Passing> verified = TestHypothesis(i, j, k, a, b, c)) passing.push_back(std::move(*verified));
         }
-        if (passing.empty()) continue;
-        // Distinct attitudes among the passing hypotheses of this triple?
-        bool distinct = false;
-        for (std::size_t h = 1; h < passing.size(); ++h) {
-          if (RotationAngleBetween(passing[0].R_sensor_from_icrs, passing[h].R_sensor_from_icrs) > gate) {
-            distinct = true;
-          }
-        }
-        if (distinct) {
-          saw_ambiguous = true;
-          continue;
-        }
-        // Best of the (equivalent) passing hypotheses: most matches.
-        const Passing* best = &passing[0];
-        for (const Passing& p : passing) {
-          if (p.matches.size() > best->matches.size()) best = &p;
-        }
-        // Final attitude and residuals with QUEST (EstimateAttitude, outlier rejection on).
-        AttitudeInput input;
-        for (const Match& mt : best->matches) {
-          AttitudeStar s;
-          s.id = static_cast<std::uint32_t>(mt.det);
-          s.w_sensor = dets[mt.det].w;
-          s.v_dp = db.stars[mt.nav].u_icrs;
-          s.sigma_rad = gate / 3.0;
-          input.stars.push_back(s);
-        }
-        const AttitudeResult att = EstimateAttitude(input);
-        if (!att.ok() || !att.estimate) continue;
-        Solution sol;
-        sol.R_sensor_from_icrs = att.estimate->R_sensor_from_dp;
-        for (std::size_t q = 0; q < best->matches.size(); ++q) {
-          const Match& mt = best->matches[q];
-          if (att.diagnostics.residuals[q].rejected) continue;
-          IdentifiedStar is;
-          is.detection_index = dets[mt.det].index;
-          is.nav_index = mt.nav;
-          is.hip = db.stars[mt.nav].hip;
-          is.residual_arcsec =
-              AngleBetween(dets[mt.det].w, sol.R_sensor_from_icrs * db.stars[mt.nav].u_icrs) *
-              kRadToArcsec;
-          sol.matches.push_back(is);
-        }
-        std::sort(sol.matches.begin(), sol.matches.end(),
-                  [](const IdentifiedStar& u, const IdentifiedStar& v) {
-                    return u.detection_index < v.detection_index;
-                  });
-        sol.in_field = best->in_field;
-        sol.p_false = best->p_false;
-        sol.rms_arcsec = att.diagnostics.residual_rms_arcsec;
-        if (sol.p_false <= config.immediate_false_match_probability) {
-          return accept(sol);
-        }
-        // Tentative: keep searching for a stronger solution; merge with an equivalent one.
-        bool merged = false;
-        for (Solution& t : tentative) {
-          if (RotationAngleBetween(t.R_sensor_from_icrs, sol.R_sensor_from_icrs) <= gate) {
-            if (sol.matches.size() > t.matches.size()) t = sol;
-            merged = true;
-            break;
-          }
-        }
-        if (!merged) tentative.push_back(sol);
+      }
+      x = x_end;
+      y = y_end;
+    }
+    if (passing.empty()) return std::nullopt;
+    // Distinct attitudes among the passing hypotheses of this triple: ambiguous.
+    for (std::size_t h = 1; h < passing.size(); ++h) {
+      if (RotationAngleBetween(passing[0].R_sensor_from_icrs, passing[h].R_sensor_from_icrs) > gate_) {
+        saw_ambiguous_ = true;
+        return std::nullopt;
       }
     }
-  }
-  if (!tentative.empty()) {
-    // The tentative solution with the most matches wins if it is the only one with that many.
-    std::size_t best = 0;
-    for (std::size_t t = 1; t < tentative.size(); ++t) {
-      if (tentative[t].matches.size() > tentative[best].matches.size()) best = t;
+    // Best of the (equivalent) passing hypotheses: most matches.
+    const Passing* best = &passing[0];
+    for (const Passing& p : passing) {
+      if (p.matches.size() > best->matches.size()) best = &p;
     }
-    int ties = 0;
-    for (const Solution& t : tentative) {
-      if (t.matches.size() == tentative[best].matches.size()) ++ties;
-    }
-    if (ties == 1) return accept(tentative[best]);
-    saw_ambiguous = true;
+    return Refine(*best);
   }
-  return finish(saw_ambiguous ? IdentificationStatus::kAmbiguous : IdentificationStatus::kNoMatch);
+
+  static std::size_t EndOfStar(const std::vector<Half>& halves, std::size_t from, std::uint32_t star) {
+    return static_cast<std::size_t>(std::find_if(halves.begin() + static_cast<long>(from), halves.end(),
+                                                 [star](const Half& h) { return h.star != star; }) -
+                                    halves.begin());
+  }
+
+  // 4. A hypothesis: the pyramid star, then verification against the field.
+  std::optional<Passing> TestHypothesis(int i, int j, int k, std::uint32_t a, std::uint32_t b, std::uint32_t c) {
+    const Vec3& va = db_.stars[a].u_icrs;
+    const Vec3& vb = db_.stars[b].u_icrs;
+    const Vec3& vc = db_.stars[c].u_icrs;
+    Mat3 R = SolveSensorFromIcrs({dets_[i].w, dets_[j].w, dets_[k].w}, {va, vb, vc});
+    const std::optional<Match> fourth = PyramidStar(R, i, j, k, a, b, c);
+    if (!fourth) return std::nullopt;
+    R = SolveSensorFromIcrs({dets_[i].w, dets_[j].w, dets_[k].w, dets_[fourth->det].w},
+                            {va, vb, vc, db_.stars[fourth->nav].u_icrs});
+    return Verify(R, i, j, k, a, b, c);
+  }
+
+  // A 4th detection whose catalog star (nearest to its rotated direction, among a's
+  // neighbours) matches all three angles of the triangle.
+  std::optional<Match> PyramidStar(const Mat3& R_sensor_from_icrs, int i, int j, int k, std::uint32_t a,
+                                   std::uint32_t b, std::uint32_t c) const {
+    const Vec3& va = db_.stars[a].u_icrs;
+    const Vec3& vb = db_.stars[b].u_icrs;
+    const Vec3& vc = db_.stars[c].u_icrs;
+    for (int r = 0; r < static_cast<int>(dets_.size()); ++r) {
+      if (r == i || r == j || r == k) continue;
+      const Vec3 v_pred = R_sensor_from_icrs.transpose() * dets_[r].w;
+      double best = gate_ + tol_;
+      std::uint32_t best_s = 0;
+      bool found = false;
+      for (std::uint32_t q = db_.neighbour_offsets[a]; q < db_.neighbour_offsets[a + 1]; ++q) {
+        const std::uint32_t s = db_.neighbours[q];
+        if (s == b || s == c) continue;
+        const double e = AngleBetween(db_.stars[s].u_icrs, v_pred);
+        if (e < best) { best = e; best_s = s; found = true; }
+      }
+      if (!found) continue;
+      const Vec3& vd = db_.stars[best_s].u_icrs;
+      const Vec3& wr = dets_[r].w;
+      if (std::abs(AngleBetween(va, vd) - AngleBetween(dets_[i].w, wr)) <= tol_ &&
+          std::abs(AngleBetween(vb, vd) - AngleBetween(dets_[j].w, wr)) <= tol_ &&
+          std::abs(AngleBetween(vc, vd) - AngleBetween(dets_[k].w, wr)) <= tol_) {
+        return Match{static_cast<std::size_t>(r), best_s, 0.0};
+      }
+    }
+    return std::nullopt;
+  }
+
+  Mat3 SolveOnMatches(const std::vector<Match>& matches, std::size_t skip = SIZE_MAX) const {
+    std::vector<Vec3> w, v;
+    for (std::size_t q = 0; q < matches.size(); ++q) {
+      if (q == skip) continue;
+      w.push_back(dets_[matches[q].det].w);
+      v.push_back(db_.stars[matches[q].nav].u_icrs);
+    }
+    return SolveSensorFromIcrs(w, v);
+  }
+
+  // 5. Verification: the field predicted by the attitude (two passes, re-solving on all
+  // matched stars), leave-one-out, the triangle among the matches, and the false-match
+  // probability.
+  std::optional<Passing> Verify(Mat3 R, int i, int j, int k, std::uint32_t a, std::uint32_t b, std::uint32_t c) {
+    std::vector<Match> matches;
+    int in_field = 0;
+    for (int pass = 0; pass < 2; ++pass) {
+      matches = MatchField(db_, camera_, dets_, a, R, gate_, &in_field);
+      if (static_cast<int>(matches.size()) < min_stars_) break;
+      R = SolveOnMatches(matches);
+    }
+    DropLeaveOneOutOutliers(&matches, &R);
+    if (static_cast<int>(matches.size()) < min_stars_) return std::nullopt;
+    int triangle_in = 0;
+    for (const Match& mt : matches) {
+      if ((mt.det == static_cast<std::size_t>(i) && mt.nav == a) || (mt.det == static_cast<std::size_t>(j) && mt.nav == b) ||
+          (mt.det == static_cast<std::size_t>(k) && mt.nav == c)) {
+        ++triangle_in;
+      }
+    }
+    if (triangle_in < 3) return std::nullopt;
+    const double p_false = FalseMatchProbability(static_cast<int>(matches.size()));
+    if (p_false > config_.max_false_match_probability) return std::nullopt;
+    return Passing{std::move(matches), R, p_false, in_field};
+  }
+
+  // Each matched star must be predicted within the gate by the attitude from all the others.
+  // Catches a far false match that twists a tight cluster (e.g. the Pleiades) about its own
+  // axis; the worst is dropped and the check repeated.
+  void DropLeaveOneOutOutliers(std::vector<Match>* matches, Mat3* R) const {
+    while (static_cast<int>(matches->size()) >= std::max(min_stars_, 5)) {
+      double worst = 0.0;
+      std::size_t worst_q = 0;
+      for (std::size_t q = 0; q < matches->size(); ++q) {
+        const Mat3 R_loo = SolveOnMatches(*matches, q);
+        const Match& mt = (*matches)[q];
+        const double e = AngleBetween(dets_[mt.det].w, R_loo * db_.stars[mt.nav].u_icrs);
+        if (e > worst) { worst = e; worst_q = q; }
+      }
+      if (worst <= gate_) return;
+      matches->erase(matches->begin() + static_cast<long>(worst_q));
+      *R = SolveOnMatches(*matches);
+    }
+  }
+
+  // The pyramid star was searched for among all m other detections with a cone of
+  // gate + tol: chance min(1, m p4). The rest are chance matches within the gate: binomial
+  // tail over the remaining m - 1. Times the hypotheses tested so far (look-elsewhere).
+  double FalseMatchProbability(int matched) const {
+    const int others = matched - 3;
+    const int m_trials = static_cast<int>(dets_.size()) - 3;
+    const double p_pyramid = std::min(1.0, m_trials * p_chance_pyramid_);
+    return std::min(1.0, static_cast<double>(result_.hypotheses_tested) * p_pyramid *
+                             BinomialTail(others - 1, m_trials - 1, p_chance_));
+  }
+
+  // 6. The final attitude and residuals with QUEST (EstimateAttitude, outlier rejection on).
+  std::optional<Solution> Refine(const Passing& best) const {
+    AttitudeInput input;
+    for (const Match& mt : best.matches) {
+      AttitudeStar s;
+      s.id = static_cast<std::uint32_t>(mt.det);
+      s.w_sensor = dets_[mt.det].w;
+      s.v_ref = db_.stars[mt.nav].u_icrs;
+      s.sigma_rad = gate_ / 3.0;
+      input.stars.push_back(s);
+    }
+    const AttitudeResult att = EstimateAttitude(input);
+    if (!att.ok() || !att.estimate) return std::nullopt;
+    Solution sol;
+    sol.R_sensor_from_icrs = att.estimate->R_sensor_from_ref;
+    for (std::size_t q = 0; q < best.matches.size(); ++q) {
+      const Match& mt = best.matches[q];
+      if (att.diagnostics.residuals[q].rejected) continue;
+      IdentifiedStar is;
+      is.detection_index = dets_[mt.det].index;
+      is.nav_index = mt.nav;
+      is.hip = db_.stars[mt.nav].hip;
+      is.residual_arcsec = AngleBetween(dets_[mt.det].w, sol.R_sensor_from_icrs * db_.stars[mt.nav].u_icrs) * kRadToArcsec;
+      sol.matches.push_back(is);
+    }
+    std::sort(sol.matches.begin(), sol.matches.end(),
+              [](const IdentifiedStar& u, const IdentifiedStar& v) { return u.detection_index < v.detection_index; });
+    sol.in_field = best.in_field;
+    sol.p_false = best.p_false;
+    sol.rms_arcsec = att.diagnostics.residual_rms_arcsec;
+    return sol;
+  }
+
+  // 7. Tentative solutions: keep searching for a stronger one; merge equivalent ones.
+  void KeepTentative(const Solution& sol) {
+    for (Solution& t : tentative_) {
+      if (RotationAngleBetween(t.R_sensor_from_icrs, sol.R_sensor_from_icrs) <= gate_) {
+        if (sol.matches.size() > t.matches.size()) t = sol;
+        return;
+      }
+    }
+    tentative_.push_back(sol);
+  }
+
+  // The tentative solution with the most matches wins if it is the only one with that many.
+  IdentificationResult FinishWithTentative() {
+    if (!tentative_.empty()) {
+      std::size_t best = 0;
+      for (std::size_t t = 1; t < tentative_.size(); ++t) {
+        if (tentative_[t].matches.size() > tentative_[best].matches.size()) best = t;
+      }
+      int ties = 0;
+      for (const Solution& t : tentative_) {
+        if (t.matches.size() == tentative_[best].matches.size()) ++ties;
+      }
+      if (ties == 1) return Accept(tentative_[best]);
+      saw_ambiguous_ = true;
+    }
+    return Finish(saw_ambiguous_ ? IdentificationStatus::kAmbiguous : IdentificationStatus::kNoMatch);
+  }
+
+  IdentificationResult Accept(const Solution& sol) {
+    result_.matches = sol.matches;
+    result_.R_icrs_from_sensor = sol.R_sensor_from_icrs.transpose();
+    result_.verified_stars = static_cast<int>(sol.matches.size());
+    result_.predicted_in_field = sol.in_field;
+    result_.false_match_probability = sol.p_false;
+    result_.residual_rms_arcsec = sol.rms_arcsec;
+    result_.tentative_solutions = static_cast<int>(tentative_.size());
+    return Finish(IdentificationStatus::kOk);
+  }
+
+  IdentificationResult Finish(IdentificationStatus status) {
+    result_.status = status;
+    result_.elapsed_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0_).count();
+    return result_;
+  }
+
+  const IdentificationDatabase& db_;
+  const PinholeCamera& camera_;
+  const IdentificationConfig& config_;
+  const Clock::time_point t0_;
+  IdentificationResult result_;
+  std::vector<Detection> dets_;
+  int min_stars_ = 4;
+  double tol_ = 0.0;
+  double gate_ = 0.0;
+  double p_chance_ = 0.0;
+  double p_chance_pyramid_ = 0.0;
+  double min_side_ = 0.0;
+  double sign_threshold_ = 0.0;
+  bool saw_ambiguous_ = false;
+  bool limit_hit_ = false;
+  std::vector<Half> c_ij_, c_ik_;
+  std::vector<Solution> tentative_;
+};
+
+}  // namespace
+
+IdentificationResult IdentifyStars(const IdentificationDatabase& db, const PinholeCamera& camera,
+                                   const std::vector<DetectedStar>& detections, const IdentificationConfig& config) {
+  return LostInSpaceSearch(db, camera, config).Run(detections);
 }
 
 }  // namespace astrodeck

@@ -24,10 +24,6 @@ double MillisecondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
 
-double SecondsBetween(const UtcTime& from, const UtcTime& to) {
-  return static_cast<double>(UnixNsFromUtc(to) - UnixNsFromUtc(from)) * 1e-9;
-}
-
 Refraction RefractionFor(const SensorConfig& sensor, const WeatherConfig& weather) {
   RefractionParams params;
   params.model = sensor.refraction_model;
@@ -144,11 +140,7 @@ const char* IdentificationModeName(IdentificationMode mode) {
 
 std::optional<Mat3> FrameSolution::R_dp_from_sensor() const {
   if (!ok() || !attitude.estimate) return std::nullopt;
-  return attitude.estimate->R_dp_from_sensor;
-}
-
-Mat3 ShipFromSensorAttitude(const Mat3& R_dp_from_sensor, const Mat3& R_deck_from_sensor) {
-  return NearestRotation(R_dp_from_sensor * R_deck_from_sensor.transpose());
+  return attitude.estimate->R_ref_from_sensor;  // the pipeline's reference frame is DP
 }
 
 // --- pipeline ------------------------------------------------------------------------------
@@ -219,18 +211,15 @@ struct SensorPipeline::Candidate {
   PixelCoord pixel;
 };
 
-bool SensorPipeline::Track(const SkyFrame& sky, const Refraction& refraction,
-                           const Mat3& R_dp_from_sensor_prior, FrameSolution* solution) const {
-  const std::vector<DetectedStar>& detections = solution->extraction.stars;
-  const int min_stars = config_.tracking.min_tracked_stars;
-  if (static_cast<int>(detections.size()) < min_stars) return false;
-
-  // 1. Navigation stars near the predicted boresight, observed and projected.
+std::vector<SensorPipeline::Candidate> SensorPipeline::PredictTrackingStars(const SkyFrame& sky,
+                                                                            const Refraction& refraction,
+                                                                            const Mat3& R_dp_from_sensor_prior) const {
   const Vec3 boresight_icrs = sky.CoarseIcrsFromDp() * R_dp_from_sensor_prior.col(0);
   const double coarse_gate_rad = config_.tracking.coarse_gate_px * plate_scale_rad_per_px_;
   const double radius_rad = camera_.FieldOfViewDiagonalRad() / 2 + coarse_gate_rad + 0.2 * kDegToRad;
   const double min_dot = std::cos(radius_rad);
   const Mat3 R_sensor_from_dp_prior = R_dp_from_sensor_prior.transpose();
+  const double margin = config_.tracking.coarse_gate_px;
   std::vector<Candidate> candidates;
   for (const IdentificationStar& nav : tracking_stars_) {
     if (nav.u_icrs.dot(boresight_icrs) < min_dot) continue;
@@ -239,54 +228,57 @@ bool SensorPipeline::Track(const SkyFrame& sky, const Refraction& refraction,
     const Projection projection = camera_.SensorToPixel(R_sensor_from_dp_prior * place.v_dp);
     if (projection.status == ProjectionStatus::kBehindCamera) continue;
     const PixelCoord& p = projection.pixel;
-    const double margin = config_.tracking.coarse_gate_px;
     if (p.col_px < -margin || p.row_px < -margin || p.col_px > camera_.config().width_px + margin ||
         p.row_px > camera_.config().height_px + margin) {
       continue;
     }
     candidates.push_back({nav.catalog_index, place, p});
   }
-  if (static_cast<int>(candidates.size()) < min_stars) return false;
+  return candidates;
+}
 
-  // Nearest detection of each candidate (shifted by `offset`) within `gate_px`, and
-  // nearest candidate of each detection: mutual nearest pairs (candidate, detection).
-  auto mutual_nearest = [&](double offset_col, double offset_row, double gate_px) {
-    const double gate2 = gate_px * gate_px;
-    constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
-    std::vector<std::size_t> best_detection(candidates.size(), kNone);
-    std::vector<double> best_detection_d2(candidates.size(), gate2);
-    std::vector<std::size_t> best_candidate(detections.size(), kNone);
-    std::vector<double> best_candidate_d2(detections.size(), gate2);
-    for (std::size_t c = 0; c < candidates.size(); ++c) {
-      const double col = candidates[c].pixel.col_px + offset_col;
-      const double row = candidates[c].pixel.row_px + offset_row;
-      for (std::size_t d = 0; d < detections.size(); ++d) {
-        const double dc = detections[d].centroid.col_px - col;
-        const double dr = detections[d].centroid.row_px - row;
-        const double d2 = dc * dc + dr * dr;
-        if (d2 < best_detection_d2[c]) {
-          best_detection_d2[c] = d2;
-          best_detection[c] = d;
-        }
-        if (d2 < best_candidate_d2[d]) {
-          best_candidate_d2[d] = d2;
-          best_candidate[d] = c;
-        }
+SensorPipeline::CandidateDetectionPairs SensorPipeline::MutualNearest(const std::vector<Candidate>& candidates,
+                                                                      const std::vector<DetectedStar>& detections,
+                                                                      double offset_col, double offset_row,
+                                                                      double gate_px) {
+  // Nearest detection of each candidate (shifted by the offset) within the gate, and nearest
+  // candidate of each detection: the pairs that are each other's nearest.
+  const double gate2 = gate_px * gate_px;
+  constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
+  std::vector<std::size_t> best_detection(candidates.size(), kNone);
+  std::vector<double> best_detection_d2(candidates.size(), gate2);
+  std::vector<std::size_t> best_candidate(detections.size(), kNone);
+  std::vector<double> best_candidate_d2(detections.size(), gate2);
+  for (std::size_t c = 0; c < candidates.size(); ++c) {
+    const double col = candidates[c].pixel.col_px + offset_col;
+    const double row = candidates[c].pixel.row_px + offset_row;
+    for (std::size_t d = 0; d < detections.size(); ++d) {
+      const double dc = detections[d].centroid.col_px - col;
+      const double dr = detections[d].centroid.row_px - row;
+      const double d2 = dc * dc + dr * dr;
+      if (d2 < best_detection_d2[c]) {
+        best_detection_d2[c] = d2;
+        best_detection[c] = d;
+      }
+      if (d2 < best_candidate_d2[d]) {
+        best_candidate_d2[d] = d2;
+        best_candidate[d] = c;
       }
     }
-    std::vector<std::pair<std::size_t, std::size_t>> pairs;
-    for (std::size_t c = 0; c < candidates.size(); ++c) {
-      const std::size_t d = best_detection[c];
-      if (d != kNone && best_candidate[d] == c) pairs.emplace_back(c, d);
-    }
-    return pairs;
-  };
+  }
+  CandidateDetectionPairs pairs;
+  for (std::size_t c = 0; c < candidates.size(); ++c) {
+    const std::size_t d = best_detection[c];
+    if (d != kNone && best_candidate[d] == c) pairs.emplace_back(c, d);
+  }
+  return pairs;
+}
 
-  // 2. Coarse: the median image-plane offset of the prior.
-  const auto coarse = mutual_nearest(0.0, 0.0, config_.tracking.coarse_gate_px);
-  if (static_cast<int>(coarse.size()) < min_stars) return false;
+PixelCoord SensorPipeline::MedianOffset(const std::vector<Candidate>& candidates,
+                                        const std::vector<DetectedStar>& detections,
+                                        const CandidateDetectionPairs& pairs) {
   std::vector<double> d_col, d_row;
-  for (const auto& [c, d] : coarse) {
+  for (const auto& [c, d] : pairs) {
     d_col.push_back(detections[d].centroid.col_px - candidates[c].pixel.col_px);
     d_row.push_back(detections[d].centroid.row_px - candidates[c].pixel.row_px);
   }
@@ -294,21 +286,48 @@ bool SensorPipeline::Track(const SkyFrame& sky, const Refraction& refraction,
     std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
     return values[values.size() / 2];
   };
-  const double offset_col = median(d_col);
-  const double offset_row = median(d_row);
+  return {median(d_col), median(d_row)};
+}
+
+std::vector<ObservedStar> SensorPipeline::TrackedStars(const std::vector<Candidate>& candidates,
+                                                       const std::vector<DetectedStar>& detections,
+                                                       const CandidateDetectionPairs& pairs) const {
+  std::vector<ObservedStar> stars;
+  for (const auto& [c, d] : pairs) {
+    stars.push_back(MakeStar(detections[d], d, candidates[c].catalog_index, candidates[c].place));
+  }
+  std::sort(stars.begin(), stars.end(),
+            [](const ObservedStar& a, const ObservedStar& b) { return a.detection_index < b.detection_index; });
+  return stars;
+}
+
+void SensorPipeline::ProjectCandidates(const Mat3& R_sensor_from_dp, std::vector<Candidate>* candidates) const {
+  for (Candidate& candidate : *candidates) {
+    const Projection projection = camera_.SensorToPixel(R_sensor_from_dp * candidate.place.v_dp);
+    candidate.pixel = projection.status == ProjectionStatus::kBehindCamera ? PixelCoord{-1e9, -1e9} : projection.pixel;
+  }
+}
+
+bool SensorPipeline::Track(const SkyFrame& sky, const Refraction& refraction,
+                           const Mat3& R_dp_from_sensor_prior, FrameSolution* solution) const {
+  const std::vector<DetectedStar>& detections = solution->extraction.stars;
+  const int min_stars = config_.tracking.min_tracked_stars;
+  if (static_cast<int>(detections.size()) < min_stars) return false;
+
+  // 1. Navigation stars near the predicted boresight, observed and projected.
+  std::vector<Candidate> candidates = PredictTrackingStars(sky, refraction, R_dp_from_sensor_prior);
+  if (static_cast<int>(candidates.size()) < min_stars) return false;
+
+  // 2. Coarse: the median image-plane offset of the prior.
+  const CandidateDetectionPairs coarse =
+      MutualNearest(candidates, detections, 0.0, 0.0, config_.tracking.coarse_gate_px);
+  if (static_cast<int>(coarse.size()) < min_stars) return false;
+  const PixelCoord offset = MedianOffset(candidates, detections, coarse);
 
   // 3. Fine: shifted match, attitude, then re-prediction with it and the final match.
   const double fine_gate_px = config_.tracking.fine_gate_arcsec * kArcsecToRad / plate_scale_rad_per_px_;
-  auto to_stars = [&](const std::vector<std::pair<std::size_t, std::size_t>>& pairs) {
-    std::vector<ObservedStar> stars;
-    for (const auto& [c, d] : pairs) {
-      stars.push_back(MakeStar(detections[d], d, candidates[c].catalog_index, candidates[c].place));
-    }
-    std::sort(stars.begin(), stars.end(),
-              [](const ObservedStar& a, const ObservedStar& b) { return a.detection_index < b.detection_index; });
-    return stars;
-  };
-  std::vector<ObservedStar> stars = to_stars(mutual_nearest(offset_col, offset_row, fine_gate_px));
+  std::vector<ObservedStar> stars =
+      TrackedStars(candidates, detections, MutualNearest(candidates, detections, offset.col_px, offset.row_px, fine_gate_px));
   if (static_cast<int>(stars.size()) < min_stars) {
     solution->tracking_matches = static_cast<int>(stars.size());
     return false;
@@ -317,12 +336,8 @@ bool SensorPipeline::Track(const SkyFrame& sky, const Refraction& refraction,
   for (const ObservedStar& star : stars) input.stars.push_back({star.hip, star.w_sensor, star.v_dp, star.sigma_rad});
   const AttitudeResult first = EstimateAttitude(input, config_.attitude);
   if (!first.ok()) return false;
-  const Mat3 R_sensor_from_dp = first.estimate->R_sensor_from_dp;
-  for (Candidate& candidate : candidates) {
-    const Projection projection = camera_.SensorToPixel(R_sensor_from_dp * candidate.place.v_dp);
-    candidate.pixel = projection.status == ProjectionStatus::kBehindCamera ? PixelCoord{-1e9, -1e9} : projection.pixel;
-  }
-  stars = to_stars(mutual_nearest(0.0, 0.0, fine_gate_px));
+  ProjectCandidates(first.estimate->R_sensor_from_ref, &candidates);  // the reference frame is DP
+  stars = TrackedStars(candidates, detections, MutualNearest(candidates, detections, 0.0, 0.0, fine_gate_px));
   solution->tracking_matches = static_cast<int>(stars.size());
   if (static_cast<int>(stars.size()) < min_stars) return false;
   solution->stars = std::move(stars);
@@ -465,8 +480,7 @@ FrameSolution SensorPipeline::Process(const cv::Mat& image, const FrameCondition
   const ConfigIssues weather_issues = conditions.weather.Validate();
   if (!weather_issues.empty()) {
     solution.status = FrameStatus::kBadConditions;
-    solution.reason = "weather." + weather_issues.front().key + " = " + weather_issues.front().value + " outside " +
-                      weather_issues.front().allowed;
+    solution.reason = DescribeIssue(weather_issues.front(), "weather");
     return solution;
   }
   const SkyFrame sky = PrepareSkyFrame({conditions.utc, conditions.site, conditions.earth_orientation});

@@ -142,4 +142,12 @@ UtcTime UtcFromUnixNs(std::int64_t unix_ns) {
   return utc;
 }
 
+double SecondsBetween(std::int64_t earlier_unix_ns, std::int64_t later_unix_ns) {
+  return static_cast<double>(later_unix_ns - earlier_unix_ns) * 1e-9;
+}
+
+double SecondsBetween(const UtcTime& earlier, const UtcTime& later) {
+  return SecondsBetween(UnixNsFromUtc(earlier), UnixNsFromUtc(later));
+}
+
 }  // namespace astrodeck

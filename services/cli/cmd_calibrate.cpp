@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "astrodeck/core/calibration.hpp"
+#include "astrodeck/core/dock_calibration.hpp"
 #include "astrodeck/io/calibration_file.hpp"
 #include "astrodeck/io/atomic_file.hpp"
 #include "commands.hpp"
@@ -85,7 +86,7 @@ std::string CalibrationPlot(const CalibrationResult& result, SensorId sensor) {
   const std::int64_t t0 = result.frames.empty() ? 0 : UnixNsFromUtc(result.frames.front().utc);
   for (const CalibrationFrameReport& f : result.frames) {
     if (f.stars == 0 && !f.accepted) continue;
-    const double t = static_cast<double>(UnixNsFromUtc(f.utc) - t0) * 1e-9;
+    const double t = SecondsBetween(t0, UnixNsFromUtc(f.utc));
     const double d[3] = {WrapPi(f.angles.azimuth_rad - result.angles.azimuth_rad) / kArcsecToRad,
                          (f.angles.elevation_rad - result.angles.elevation_rad) / kArcsecToRad,
                          WrapPi(f.angles.roll_rad - result.angles.roll_rad) / kArcsecToRad};
@@ -119,8 +120,8 @@ int RunCalibrate(const std::vector<std::string>& argv) {
   args.Required("sensor");
   const std::string out = args.Required("out");
   CalibrationConfig config;
-  if (const auto n = args.Number("min-frames", 1, 100000)) config.min_frames = static_cast<int>(*n);
-  if (const auto n = args.Number("min-stars", 2, 1000)) config.min_stars_per_frame = static_cast<int>(*n);
+  if (const auto n = args.Integer("min-frames", 1, 100000)) config.min_frames = static_cast<int>(*n);
+  if (const auto n = args.Integer("min-stars", 2, 1000)) config.min_stars_per_frame = static_cast<int>(*n);
   if (const auto x = args.Number("max-frame-residual", 0.01, 3600, " arcsec")) config.max_frame_residual_arcsec = *x;
 
   const std::string dir = args.positionals()[0];
@@ -130,20 +131,20 @@ int RunCalibrate(const std::vector<std::string>& argv) {
     throw Failure(dir + "/session.yaml: no reference_attitude: dock calibration needs the theodolite heading and "
                         "the level's pitch and roll");
   }
-  const ShipAttitudeAngles reference_angles{reference->heading_deg * kDegToRad, reference->pitch_deg * kDegToRad,
-                                            reference->roll_deg * kDegToRad};
-  std::vector<CalibrationFrame> frames;
-  RunFrames(runner, !args.Flag("no-tracking"), "calibrate",
-            [&](const FrameOutcome& outcome) {
-              frames.push_back(CalibrationFrameFrom(outcome.solution, outcome.record->file, outcome.record->utc));
-            });
-
-  const CalibrationResult result = CalibrateInstallation(frames, DpFromDeck(reference_angles), config);
-  if (!result.ok()) {
-    throw Failure(std::string("calibration failed (") + CalibrationStatusName(result.status) + "): " + result.reason);
-  }
-  const InstallationCalibration calibration = MakeCalibration(
-      runner.resources->setup.sensor.id, result, reference_angles, runner.resources->setup.sensor.refraction_model);
+  // The same session class as the sensor service's, over every frame of the folder.
+  DockCalibrationSettings settings;
+  settings.sensor = runner.resources->setup.sensor.id;
+  settings.refraction_model = runner.resources->setup.sensor.refraction_model;
+  settings.calibration = config;
+  DockCalibration dock(settings);
+  dock.Start();
+  RunFrames(runner, !args.Flag("no-tracking"), "calibrate", [&](const FrameOutcome& outcome) {
+    dock.Add(outcome.solution, outcome.record->file, outcome.record->utc);
+  });
+  const DockCalibrationOutcome outcome = dock.Finish(ShipAttitudeAnglesFromDeg(*reference));
+  if (!outcome.ok()) throw Failure(outcome.reason);
+  const CalibrationResult& result = outcome.result;
+  const InstallationCalibration& calibration = *outcome.calibration;
   std::string error;
   if (!io::WriteCalibrationFile(out, calibration, &error)) throw Failure(error);
   PrintTable(result, calibration, !args.Flag("summary-only"));

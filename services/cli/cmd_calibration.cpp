@@ -5,7 +5,6 @@
 #include <cstdio>
 #include <thread>
 
-#include "args.hpp"
 #include "astrodeck/dds/convert.hpp"
 #include "astrodeck/dds/participant.hpp"
 #include "astrodeck/dds/reader.hpp"
@@ -52,7 +51,7 @@ int RunCalibration(const std::vector<std::string>& argv) {
   const std::string sensor_text = args.Required("sensor");
   if (!ParseSensorId(sensor_text, &sensor)) throw UsageError("calibration: --sensor " + sensor_text + ": " + kSensorIdAllowed);
   dds::ParticipantOptions options;
-  options.domain_id = static_cast<std::uint32_t>(args.Number("domain", 0, 232).value_or(0));
+  options.domain_id = static_cast<std::uint32_t>(args.Integer("domain", 0, 232).value_or(0));
   options.profile = args.Value("dds-profile").value_or(dds::kParticipantProfile);
   options.name = "astrodeck-calibration";
   const double timeout_s = args.Number("timeout", 1, 3600, " s").value_or(60);
@@ -71,7 +70,7 @@ int RunCalibration(const std::vector<std::string>& argv) {
   }
   msg::CalibrationCommand command;
   command.sensor_id(static_cast<std::uint32_t>(sensor));
-  command.request_id(static_cast<std::uint32_t>(args.Number("request-id", 0, 4294967295.0).value_or(1)));
+  command.request_id(static_cast<std::uint32_t>(args.Integer("request-id", 0, 4294967295LL).value_or(1)));
   command.command(kind);
   command.utc_unix_ns(dds::NowUtcUnixNs());
   if (!commands.Write(command) || !commands.WaitForAcknowledgments(std::chrono::seconds(5))) {

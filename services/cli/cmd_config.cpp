@@ -2,7 +2,6 @@
 // for, validates it and prints every error (file:line: key: problem).
 #include <cstdio>
 
-#include "args.hpp"
 #include "astrodeck/io/config_loader.hpp"
 #include "commands.hpp"
 

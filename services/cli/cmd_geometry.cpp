@@ -2,7 +2,6 @@
 // and the design installation in words and numbers, for checking a config by eye.
 #include <cstdio>
 
-#include "args.hpp"
 #include "astrodeck/core/camera.hpp"
 #include "astrodeck/core/frames.hpp"
 #include "astrodeck/io/config_loader.hpp"
@@ -64,8 +63,7 @@ int RunGeometry(const std::vector<std::string>& argv) {
               camera.FieldOfViewDiagonalRad() * kRadToDeg, camera.PlateScaleArcsecPerPx());
 
   const InstallationAnglesDeg& d = sensor.design_installation;
-  const Mat3 R_deck_from_sensor =
-      DeckFromSensor({d.azimuth_deg * kDegToRad, d.elevation_deg * kDegToRad, d.roll_deg * kDegToRad});
+  const Mat3 R_deck_from_sensor = DeckFromSensor(InstallationAnglesFromDeg(d));
   std::printf("  design installation: azimuth %.6f deg, elevation %.6f deg, roll %.6f deg\n",
               d.azimuth_deg, d.elevation_deg, d.roll_deg);
   PrintMatrix("R_deck_from_sensor", R_deck_from_sensor);

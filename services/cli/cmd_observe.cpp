@@ -4,11 +4,10 @@
 #include <cstdlib>
 #include <string>
 
-#include "args.hpp"
 #include "astrodeck/core/apparent_place.hpp"
 #include "astrodeck/io/catalog_file.hpp"
 #include "commands.hpp"
-#include "defaults.hpp"
+#include "astrodeck/app/program.hpp"
 
 namespace astrodeck::cli {
 namespace {
@@ -77,7 +76,7 @@ int RunObserve(const std::vector<std::string>& argv) {
     }
   }
 
-  const std::string catalog_path = args.Value("catalog").value_or(DefaultCatalogPath());
+  const std::string catalog_path = args.Value("catalog").value_or(app::DefaultCatalogPath());
   const io::Loaded<StarCatalog> catalog = io::LoadCatalog(catalog_path);
   if (!catalog.ok()) {
     std::fputs(catalog.ErrorText().c_str(), stderr);

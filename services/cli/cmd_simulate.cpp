@@ -7,7 +7,6 @@
 #include <cstdlib>
 #include <thread>
 
-#include "args.hpp"
 #include "astrodeck/core/simulator.hpp"
 #include "astrodeck/dds/convert.hpp"
 #include "astrodeck/dds/participant.hpp"
@@ -15,10 +14,11 @@
 #include "astrodeck/dds/topics.hpp"
 #include "astrodeck/dds/writer.hpp"
 #include "astrodeck/io/catalog_file.hpp"
+#include "astrodeck/io/atomic_file.hpp"
 #include "astrodeck/io/frame_folder.hpp"
 #include "astrodeck/io/truth_file.hpp"
 #include "commands.hpp"
-#include "defaults.hpp"
+#include "astrodeck/app/program.hpp"
 #include "progress.hpp"
 
 namespace astrodeck::cli {
@@ -164,36 +164,17 @@ int Publish(const ScenarioConfig& scenario, const StarCatalog& catalog, double r
 
     if (event.t_s - last_state_s >= 1.0) {  // slow-changing state once per simulated second
       last_state_s = event.t_s;
-      msg::Weather w;
-      w.station_id(1);
-      w.utc_unix_ns(frame.utc_unix_ns);
-      w.temperature_c(scenario.weather.temperature_c);
-      w.pressure_hpa(scenario.weather.pressure_hpa);
-      w.relative_humidity(scenario.weather.relative_humidity);
-      (void)weather.Write(w);
+      (void)weather.Write(dds::WeatherMsg(1, frame.utc_unix_ns, scenario.weather));
       if (scenario.dock) {
-        msg::ReferenceAttitude r;
-        r.reference_id(1);
-        r.utc_unix_ns(frame.utc_unix_ns);
-        dds::SetAngles(ShipAttitudeAngles{scenario.attitude.heading_deg * kDegToRad,
-                                          scenario.attitude.pitch_deg * kDegToRad,
-                                          scenario.attitude.roll_deg * kDegToRad},
-                       &r);
-        (void)reference.Write(r);
+        (void)reference.Write(
+            dds::ReferenceAttitudeMsg(1, frame.utc_unix_ns, ShipAttitudeAnglesFromDeg(scenario.attitude)));
       }
     }
     if (!scenario.dock || event.t_s - last_state_s == 0.0) {
-      msg::ShipPosition p;
-      p.source_id(1);
-      p.utc_unix_ns(frame.utc_unix_ns);
-      p.latitude_deg(frame.position.latitude_deg);
-      p.longitude_deg(frame.position.longitude_deg);
-      p.height_m(frame.position.height_m);
       const double course = scenario.track.course_deg * kDegToRad;
-      p.velocity_north_mps(scenario.track.speed_mps * std::cos(course));
-      p.velocity_east_mps(scenario.track.speed_mps * std::sin(course));
-      p.velocity_up_mps(0.0);
-      (void)positions.Write(p);
+      const Vec3 velocity_neu_mps(scenario.track.speed_mps * std::cos(course),
+                                  scenario.track.speed_mps * std::sin(course), 0.0);
+      (void)positions.Write(dds::ShipPositionMsg(1, frame.utc_unix_ns, frame.position, velocity_neu_mps));
     }
     msg::RawImage image;
     image.sensor_id(static_cast<std::uint32_t>(scenario.sensors[event.sensor].sensor.id));
@@ -231,8 +212,8 @@ int RunSimulate(const std::vector<std::string>& argv) {
   const auto out_dir = args.Value("out");
   if (publish == out_dir.has_value()) throw UsageError("simulate: give exactly one of --out DIR and --publish");
   const double rate = args.Number("rate", 0.01, 100.0).value_or(1.0);
-  const auto domain = static_cast<std::uint32_t>(args.Number("domain", 0, 232).value_or(0));
-  const auto frames_limit = args.Number("frames", 1, 1e6);
+  const auto domain = static_cast<std::uint32_t>(args.Integer("domain", 0, 232).value_or(0));
+  const auto frames_limit = args.Integer("frames", 1, 1000000);
 
   io::Loaded<ScenarioConfig> scenario = io::LoadScenarioConfig(args.positionals()[0]);
   if (!scenario.ok()) {
@@ -244,7 +225,7 @@ int RunSimulate(const std::vector<std::string>& argv) {
       sensor.frames = std::min(sensor.frames, static_cast<int>(*frames_limit));
     }
   }
-  const std::string catalog_path = args.Value("catalog").value_or(DefaultCatalogPath());
+  const std::string catalog_path = args.Value("catalog").value_or(app::DefaultCatalogPath());
   const io::Loaded<StarCatalog> catalog = io::LoadCatalog(catalog_path);
   if (!catalog.ok()) {
     std::fputs(catalog.ErrorText().c_str(), stderr);
@@ -253,7 +234,7 @@ int RunSimulate(const std::vector<std::string>& argv) {
   if (publish) {
     return Publish(scenario.value, catalog.value, rate, domain,
                    args.Value("dds-profile").value_or(dds::kParticipantProfile),
-                   static_cast<int>(args.Number("wait-for-readers", 0, 100).value_or(0)));
+                   static_cast<int>(args.Integer("wait-for-readers", 0, 100).value_or(0)));
   }
   return WriteFolders(scenario.value, catalog.value, *out_dir);
 }

@@ -5,6 +5,7 @@
 #include <map>
 #include <sstream>
 
+#include "astrodeck/core/format.hpp"
 #include "astrodeck/io/atomic_file.hpp"
 #include "astrodeck/io/calibration_file.hpp"
 #include "commands.hpp"
@@ -20,12 +21,6 @@ std::vector<OptionSpec> Options() {
   options.push_back({"out", "FILE", "write the CSV here (atomically) instead of stdout"});
   options.push_back({"plot", "FILE.svg", "picture of the solved angles over time (ship attitude with --calibration)"});
   return options;
-}
-
-std::string Fixed(double value, int decimals) {
-  char text[64];
-  std::snprintf(text, sizeof text, "%.*f", decimals, value);
-  return text;
 }
 
 // CSV field: quoted when it holds a comma, quote or newline.
@@ -111,17 +106,17 @@ int RunSolve(const std::vector<std::string>& argv) {
         << s.identified << ",";
     if (s.ok()) {
       const AttitudeEstimate& estimate = *s.attitude.estimate;
-      const SensorPointingAngles pointing = SensorPointingFromMatrix(estimate.R_dp_from_sensor);
-      plot_t.push_back(static_cast<double>(UnixNsFromUtc(outcome.record->utc) - t0) * 1e-9);
+      const SensorPointingAngles pointing = SensorPointingFromMatrix(estimate.R_ref_from_sensor);
+      plot_t.push_back(SecondsBetween(t0, UnixNsFromUtc(outcome.record->utc)));
       double plotted[3] = {pointing.azimuth_rad, pointing.elevation_rad, WrapPi(pointing.roll_rad)};
-      csv << Fixed(s.attitude.diagnostics.residual_rms_arcsec, 3) << "," << Fixed(pointing.azimuth_rad * kRadToDeg, 8)
-          << "," << Fixed(pointing.elevation_rad * kRadToDeg, 8) << "," << Fixed(pointing.roll_rad * kRadToDeg, 8)
-          << "," << Fixed(estimate.sigma_cross_arcsec, 3) << "," << Fixed(estimate.sigma_roll_arcsec, 3);
+      csv << FormatFixed(s.attitude.diagnostics.residual_rms_arcsec, 3) << "," << FormatFixed(pointing.azimuth_rad * kRadToDeg, 8)
+          << "," << FormatFixed(pointing.elevation_rad * kRadToDeg, 8) << "," << FormatFixed(pointing.roll_rad * kRadToDeg, 8)
+          << "," << FormatFixed(estimate.sigma_cross_arcsec, 3) << "," << FormatFixed(estimate.sigma_roll_arcsec, 3);
       if (calibration) {
         const ShipAttitudeAngles ship =
-            ShipAttitudeFromMatrix(ShipFromSensorAttitude(estimate.R_dp_from_sensor, calibration->R_deck_from_sensor));
-        csv << "," << Fixed(ship.heading_rad * kRadToDeg, 8) << "," << Fixed(ship.pitch_rad * kRadToDeg, 8) << ","
-            << Fixed(ship.roll_rad * kRadToDeg, 8);
+            ShipAttitudeFromMatrix(DeckAttitudeFromSensor(estimate, *calibration).R_dp_from_deck);
+        csv << "," << FormatFixed(ship.heading_rad * kRadToDeg, 8) << "," << FormatFixed(ship.pitch_rad * kRadToDeg, 8) << ","
+            << FormatFixed(ship.roll_rad * kRadToDeg, 8);
         plotted[0] = ship.heading_rad;
         plotted[1] = ship.pitch_rad;
         plotted[2] = WrapPi(ship.roll_rad);

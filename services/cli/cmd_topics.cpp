@@ -1,7 +1,6 @@
 // astrodeck topics: the DDS topic table, for the teams whose systems subscribe.
 #include <cstdio>
 
-#include "args.hpp"
 #include "astrodeck/dds/participant.hpp"
 #include "astrodeck/dds/topics.hpp"
 #include "commands.hpp"

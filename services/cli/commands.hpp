@@ -3,7 +3,17 @@
 #include <string>
 #include <vector>
 
+#include "astrodeck/app/args.hpp"
+#include "astrodeck/app/program.hpp"
+
 namespace astrodeck::cli {
+
+// The shared executable pieces (services/app), used unqualified by every command.
+using app::Failure;
+using app::FormatOptions;
+using app::OptionSpec;
+using app::ParsedArgs;
+using app::UsageError;
 
 // A subcommand: returns the process exit code (0 success, 1 failure). Usage problems are
 // thrown as UsageError and become exit code 2 in main().

@@ -3,7 +3,7 @@
 #include <cstdio>
 
 #include "astrodeck/io/identification_cache.hpp"
-#include "defaults.hpp"
+#include "astrodeck/app/program.hpp"
 #include "progress.hpp"
 
 namespace astrodeck::cli {
@@ -25,7 +25,7 @@ FolderRunner OpenFolderRun(const ParsedArgs& args, const std::string& dir) {
   const std::string cache_dir = args.Flag("no-cache") ? "" : args.Value("cache-dir").value_or(io::DefaultCacheDir());
   std::string error;
   runner.resources =
-      io::LoadSensorResources(sensor_path, args.Value("catalog").value_or(DefaultCatalogPath()), cache_dir, &error);
+      io::LoadSensorResources(sensor_path, args.Value("catalog").value_or(app::DefaultCatalogPath()), cache_dir, &error);
   if (!runner.resources) throw Failure(error);
   const SensorId sensor = runner.resources->setup.sensor.id;
   if (runner.folder.session.sensor != sensor) {
@@ -43,14 +43,10 @@ FolderRunner OpenFolderRun(const ParsedArgs& args, const std::string& dir) {
 void RunFrames(FolderRunner& runner, bool tracking, const std::string& label,
                const std::function<void(const FrameOutcome&)>& on_frame) {
   io::SensorResources& resources = *runner.resources;
-  AttitudeTracker tracker(resources.setup.pipeline.tracking);
+  SensorRun run(*resources.pipeline, DeckFromSensor(InstallationAnglesFromDeg(resources.setup.sensor.design_installation)),
+                tracking);
   if (const auto& reference = runner.folder.session.reference_attitude) {
-    const InstallationAnglesDeg& design = resources.setup.sensor.design_installation;
-    const Mat3 R_dp_from_deck = DpFromDeck(
-        {reference->heading_deg * kDegToRad, reference->pitch_deg * kDegToRad, reference->roll_deg * kDegToRad});
-    const Mat3 R_deck_from_sensor = DeckFromSensor(
-        {design.azimuth_deg * kDegToRad, design.elevation_deg * kDegToRad, design.roll_deg * kDegToRad});
-    tracker.SetFallbackPrior(R_dp_from_deck * R_deck_from_sensor);
+    run.SetShipAttitude(DpFromDeck(ShipAttitudeAnglesFromDeg(*reference)));
   }
   ProgressBar progress(label, static_cast<long>(runner.folder.frames.size()));
   long done = 0;
@@ -62,9 +58,7 @@ void RunFrames(FolderRunner& runner, bool tracking, const std::string& label,
       outcome.solution.status = FrameStatus::kBadImage;
       outcome.solution.reason = image.error;
     } else {
-      const std::optional<Mat3> prior = tracking ? tracker.Predict(record.utc) : std::nullopt;
-      outcome.solution = resources.pipeline->Process(image.image, io::ConditionsOf(runner.folder, record), prior);
-      if (const auto R_dp_from_sensor = outcome.solution.R_dp_from_sensor()) tracker.Update(record.utc, *R_dp_from_sensor);
+      outcome.solution = run.Process(image.image, io::ConditionsOf(runner.folder, record));
     }
     on_frame(outcome);
     progress.Update(++done);

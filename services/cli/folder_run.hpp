@@ -7,8 +7,9 @@
 #include <string>
 #include <vector>
 
-#include "args.hpp"
+#include "commands.hpp"
 #include "astrodeck/core/pipeline.hpp"
+#include "astrodeck/core/sensor_run.hpp"
 #include "astrodeck/io/frame_folder.hpp"
 #include "astrodeck/io/sensor_resources.hpp"
 

@@ -1,13 +1,9 @@
 // astrodeck: the command-line entry point. Exit codes: 0 success, 1 failure, 2 usage error.
 // Errors go to stderr, results to stdout.
 #include <cstdio>
-#include <cstring>
-#include <exception>
-#include <iostream>
 #include <string>
 #include <vector>
 
-#include "args.hpp"
 #include "commands.hpp"
 
 namespace {
@@ -59,7 +55,7 @@ void PrintHelp(std::FILE* out) {
 int main(int argc, char** argv) {
   if (argc < 2) {
     PrintHelp(stderr);
-    return 2;
+    return astrodeck::app::kExitUsage;
   }
   const std::string name = argv[1];
   if (name == "-h" || name == "--help" || name == "help") {
@@ -73,22 +69,15 @@ int main(int argc, char** argv) {
   const std::vector<std::string> args(argv + 2, argv + argc);
   for (const Command& command : kCommands) {
     if (name != command.name) continue;
-    try {
-      return command.run(args);
-    } catch (const astrodeck::cli::UsageError& e) {
-      std::fprintf(stderr, "astrodeck %s\n", e.what());
-      return 2;
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "astrodeck %s: error: %s\n", command.name, e.what());
-      return 1;
-    }
+    return astrodeck::app::RunGuarded(std::string("astrodeck ") + command.name, "astrodeck ",
+                                      [&] { return command.run(args); });
   }
   for (const char* planned : kPlanned) {
     if (name == planned) {
       std::fprintf(stderr, "astrodeck: '%s' is not in this build yet\n", planned);
-      return 1;
+      return astrodeck::app::kExitFailure;
     }
   }
   std::fprintf(stderr, "astrodeck: unknown command '%s' (see astrodeck --help)\n", name.c_str());
-  return 2;
+  return astrodeck::app::kExitUsage;
 }

@@ -28,10 +28,26 @@ io::EnvironmentConfig LoadEnvironment(const std::string& path) {
   return loaded.value;
 }
 
-double Seconds(std::int64_t from_ns, std::int64_t to_ns) { return static_cast<double>(to_ns - from_ns) * 1e-9; }
-
 void Log(SensorId sensor, const std::string& text) {
   std::fprintf(stderr, "astrodeck-sensor %s: %s\n", SensorIdName(sensor), text.c_str());
+}
+
+DockCalibrationSettings DockSettings(const io::SensorSetup& setup, const SensorServiceConfig& service) {
+  DockCalibrationSettings settings;
+  settings.sensor = setup.sensor.id;
+  settings.refraction_model = setup.sensor.refraction_model;
+  settings.calibration = service.calibration;
+  settings.target_solved_frames = service.calibration_frames;
+  return settings;
+}
+
+SensorServiceConfig ServiceConfig(const io::SensorSetup& setup, const ServiceOptions& options) {
+  SensorServiceConfig config = setup.service;
+  if (options.start_mode) config.start_mode = *options.start_mode;
+  if (options.calibration_frames) config.calibration_frames = *options.calibration_frames;
+  const ConfigIssues issues = config.Validate();
+  if (!issues.empty()) throw std::runtime_error(DescribeIssue(issues.front(), "service"));
+  return config;
 }
 
 }  // namespace
@@ -40,7 +56,7 @@ SensorService::SensorService(const ServiceOptions& options)
     : options_(options),
       resources_(LoadResources(options)),
       sensor_id_(resources_->setup.sensor.id),
-      service_config_(resources_->setup.service),
+      service_config_(ServiceConfig(resources_->setup, options)),
       environment_(LoadEnvironment(options.environment_file)),
       participant_(options.participant),
       images_(participant_, dds::topics::kRawImage.name, dds::kRawImageDeadlineReaderProfile),
@@ -53,14 +69,9 @@ SensorService::SensorService(const ServiceOptions& options)
       ship_attitudes_(participant_, dds::topics::kShipAttitude),
       calibrations_(participant_, dds::topics::kInstallationCalibration),
       status_(participant_, dds::topics::kServiceStatus),
-      tracker_(resources_->setup.pipeline.tracking) {
-  if (options.start_mode) service_config_.start_mode = *options.start_mode;
-  if (options.calibration_frames) service_config_.calibration_frames = *options.calibration_frames;
-  const ConfigIssues issues = service_config_.Validate();
-  if (!issues.empty()) {
-    throw std::runtime_error("service." + issues.front().key + ": " + issues.front().value + " outside " +
-                             issues.front().allowed);
-  }
+      run_(*resources_->pipeline, DeckFromSensor(InstallationAnglesFromDeg(resources_->setup.sensor.design_installation))),
+      dock_(DockSettings(resources_->setup, service_config_)),
+      raw_image_deadline_s_(images_.DeadlinePeriodSeconds().value_or(0.0)) {
   service_id_ = service_config_.service_id != 0 ? service_config_.service_id : 100 + static_cast<std::uint32_t>(sensor_id_);
   if (!options.environment_file.empty()) {
     position_.value = environment_.site;
@@ -79,6 +90,7 @@ SensorService::SensorService(const ServiceOptions& options)
       SetError(path + ": calibration of sensor " + SensorIdName(loaded.value.sensor) + ", not loaded");
     } else {
       calibration_ = loaded.value;
+      run_.SetInstallation(calibration_->R_deck_from_sensor);
       Log(sensor_id_, "loaded calibration " + path);
     }
   } else {
@@ -103,30 +115,25 @@ void SensorService::SetError(const std::string& error) {
 
 void SensorService::PollInputs() {
   for (const msg::ShipPosition& m : positions_.TakeAll()) {
-    SiteConfig site{m.latitude_deg(), m.longitude_deg(), m.height_m()};
-    const ConfigIssues issues = site.Validate();
-    if (!issues.empty()) {
-      SetError("ship position rejected: " + issues.front().key + " = " + issues.front().value + " outside " +
-               issues.front().allowed);
+    const SiteConfig site = dds::SiteFromMsg(m);
+    if (const ConfigIssues issues = site.Validate(); !issues.empty()) {
+      SetError("ship position rejected: " + DescribeIssue(issues.front()));
       continue;
     }
     position_ = {site, m.utc_unix_ns(), true};
   }
   for (const msg::Weather& m : weather_reader_.TakeAll()) {
-    WeatherConfig weather = environment_.weather;
-    weather.temperature_c = m.temperature_c();
-    weather.pressure_hpa = m.pressure_hpa();
-    weather.relative_humidity = m.relative_humidity();
-    const ConfigIssues issues = weather.Validate();
-    if (!issues.empty()) {
-      SetError("weather rejected: " + issues.front().key + " = " + issues.front().value + " outside " +
-               issues.front().allowed);
+    const WeatherConfig weather = dds::WeatherFromMsg(m, environment_.weather);
+    if (const ConfigIssues issues = weather.Validate(); !issues.empty()) {
+      SetError("weather rejected: " + DescribeIssue(issues.front()));
       continue;
     }
     weather_ = {weather, m.utc_unix_ns(), true};
   }
   for (const msg::ReferenceAttitude& m : references_.TakeAll()) {
     reference_ = {dds::ShipAttitudeAnglesFromMsg(m), m.utc_unix_ns(), true};
+    // The dock reference with the installation predicts the first frame's attitude.
+    run_.SetShipAttitude(DpFromDeck(*reference_.value));
   }
 }
 
@@ -138,7 +145,7 @@ std::string SensorService::InputProblems(std::int64_t frame_ns) const {
     add("no ship position");
   } else if (!position_.live) {
     add("no live ship position, using the configured site");
-  } else if (const double age = Seconds(position_.utc_unix_ns, frame_ns); age > service_config_.max_position_age_s) {
+  } else if (const double age = SecondsBetween(position_.utc_unix_ns, frame_ns); age > service_config_.max_position_age_s) {
     std::snprintf(text, sizeof text, "ship position stale: %.1f s old (max %.1f s)", age,
                   service_config_.max_position_age_s);
     add(text);
@@ -147,7 +154,7 @@ std::string SensorService::InputProblems(std::int64_t frame_ns) const {
     add("no weather");
   } else if (!weather_.live) {
     add("no live weather, using the configured defaults");
-  } else if (const double age = Seconds(weather_.utc_unix_ns, frame_ns); age > weather_.value->max_age_s) {
+  } else if (const double age = SecondsBetween(weather_.utc_unix_ns, frame_ns); age > weather_.value->max_age_s) {
     std::snprintf(text, sizeof text, "weather stale: %.1f s old (max %.1f s)", age, weather_.value->max_age_s);
     add(text);
   }
@@ -174,7 +181,7 @@ void SensorService::HandleImage(const msg::RawImage& image) {
   } else {
     const FrameConditions conditions{UtcFromUnixNs(frame_ns), *position_.value, *weather_.value,
                                      environment_.earth_orientation};
-    solution = resources_->pipeline->Process(pixels, conditions, tracker_.Predict(conditions.utc));
+    solution = run_.Process(pixels, conditions);
   }
   if (!solution.ok()) {
     ++frames_rejected_;
@@ -183,68 +190,49 @@ void SensorService::HandleImage(const msg::RawImage& image) {
     SetError(prefix + std::string(FrameStatusName(solution.status)) + ": " + solution.reason);
   }
   const UtcTime utc = UtcFromUnixNs(frame_ns);
-  if (const auto R_dp_from_sensor = solution.R_dp_from_sensor()) tracker_.Update(utc, *R_dp_from_sensor);
 
   if (!attitudes_.Write(dds::SensorAttitudeMsg(sensor_id_, seq, frame_ns, solution))) SetError("sensor attitude not written");
   if (solution.ok()) {
     if (!observations_.Write(dds::StarObservationsMsg(sensor_id_, seq, frame_ns, solution))) {
       SetError("star observations not written");
     }
-    if (calibration_) {
-      const Mat3& R_deck_from_sensor = calibration_->R_deck_from_sensor;
-      const Mat3 R_dp_from_deck = ShipFromSensorAttitude(*solution.R_dp_from_sensor(), R_deck_from_sensor);
-      // Sensor-frame covariances (attitude and calibration) in deck axes.
-      const Mat3 covariance_deck =
-          R_deck_from_sensor * (solution.attitude.estimate->covariance_sensor + calibration_->covariance_sensor) *
-          R_deck_from_sensor.transpose();
-      const msg::SolutionStatus status = degraded_reason_.empty() ? msg::SOLUTION_OK : msg::SOLUTION_DEGRADED;
-      if (!ship_attitudes_.Write(dds::ShipAttitudeMsg(static_cast<std::uint32_t>(sensor_id_), frame_ns, R_dp_from_deck,
-                                                      covariance_deck, status))) {
-        SetError("ship attitude not written");
-      }
-    }
+    PublishShipAttitude(frame_ns, solution);
   }
 
-  if (calibrating_) {
-    char label[32];
-    std::snprintf(label, sizeof label, "frame %llu", static_cast<unsigned long long>(seq));
-    if (solution.ok()) ++calibration_solved_frames_;
-    calibration_frames_.push_back(CalibrationFrameFrom(solution, label, utc));
-    if (service_config_.calibration_frames > 0 && calibration_solved_frames_ >= service_config_.calibration_frames) {
-      FinishCalibration();
-    }
+  if (dock_.collecting() && dock_.Add(solution, "frame " + std::to_string(seq), utc)) FinishCalibration();
+}
+
+void SensorService::PublishShipAttitude(std::int64_t frame_ns, const FrameSolution& solution) {
+  if (!calibration_ || !solution.ok()) return;
+  const DeckAttitudeEstimate deck = DeckAttitudeFromSensor(*solution.attitude.estimate, *calibration_);
+  const msg::SolutionStatus status = degraded_reason_.empty() ? msg::SOLUTION_OK : msg::SOLUTION_DEGRADED;
+  if (!ship_attitudes_.Write(dds::ShipAttitudeMsg(static_cast<std::uint32_t>(sensor_id_), frame_ns, deck.R_dp_from_deck,
+                                                  deck.covariance_deck, status))) {
+    SetError("ship attitude not written");
   }
 }
 
 void SensorService::StartCalibration(const std::string& why) {
-  calibrating_ = true;
-  calibration_frames_.clear();
-  calibration_solved_frames_ = 0;
+  dock_.Start();
   Log(sensor_id_, "dock calibration started (" + why + ")");
 }
 
 void SensorService::AbortCalibration(const std::string& why) {
-  if (!calibrating_) return;
-  calibrating_ = false;
-  calibration_frames_.clear();
-  Log(sensor_id_, "dock calibration aborted (" + why + ")");
+  if (dock_.Abort()) Log(sensor_id_, "dock calibration aborted (" + why + ")");
 }
 
 void SensorService::FinishCalibration() {
-  calibrating_ = false;
-  std::vector<CalibrationFrame> frames = std::move(calibration_frames_);
-  calibration_frames_.clear();
-  if (!reference_.value) {
+  const DockCalibrationOutcome outcome = dock_.Finish(reference_.value);
+  if (outcome.status == DockCalibrationStatus::kNoReference) {
     SetError("calibration not computed: no reference attitude received (theodolite heading, level)");
     return;
   }
-  const CalibrationResult result = CalibrateInstallation(frames, DpFromDeck(*reference_.value), service_config_.calibration);
-  if (!result.ok()) {
-    SetError(std::string("calibration failed (") + CalibrationStatusName(result.status) + "): " + result.reason);
+  if (!outcome.ok()) {
+    SetError(outcome.reason);
     return;
   }
-  InstallationCalibration calibration =
-      MakeCalibration(sensor_id_, result, *reference_.value, resources_->setup.sensor.refraction_model);
+  const InstallationCalibration& calibration = *outcome.calibration;
+  const CalibrationResult& result = outcome.result;
   std::string error;
   const std::string path = CalibrationPath();
   if (!io::WriteCalibrationFile(path, calibration, &error)) {
@@ -252,6 +240,7 @@ void SensorService::FinishCalibration() {
     return;
   }
   calibration_ = calibration;
+  run_.SetInstallation(calibration.R_deck_from_sensor);
   char text[200];
   std::snprintf(text, sizeof text, "calibration saved to %s: A %.6f E %.6f g %.6f deg, %d frames, %d stars",
                 path.c_str(), calibration.angles.azimuth_rad * kRadToDeg, calibration.angles.elevation_rad * kRadToDeg,
@@ -276,7 +265,7 @@ void SensorService::HandleCommands() {
         StartCalibration(id);
         break;
       case msg::CALIBRATION_STOP:
-        if (calibrating_) {
+        if (dock_.collecting()) {
           FinishCalibration();
         } else {
           SetError("CALIBRATION_STOP (" + id + ") while not calibrating: ignored");
@@ -298,10 +287,14 @@ void SensorService::PublishStatus(std::int64_t now_ns) {
   m.service_id(service_id_);
   m.kind(msg::SERVICE_KIND_SENSOR);
   m.sensor_id(static_cast<std::uint32_t>(sensor_id_));
-  m.mode(calibrating_ ? msg::SERVICE_MODE_CALIBRATING : msg::SERVICE_MODE_MEASURING);
+  m.mode(dock_.collecting() ? msg::SERVICE_MODE_CALIBRATING : msg::SERVICE_MODE_MEASURING);
   std::string degraded = degraded_reason_;
-  if (frames_stopped_) degraded = std::string("no frames for more than 2 s (raw-image deadline missed)") + (degraded.empty() ? "" : "; " + degraded);
-  if (!calibration_ && !calibrating_) degraded += std::string(degraded.empty() ? "" : "; ") + "no installation calibration";
+  if (frames_stopped_) {
+    char text[96];
+    std::snprintf(text, sizeof text, "no frames for more than %g s (raw-image deadline missed)", raw_image_deadline_s_);
+    degraded = text + (degraded.empty() ? "" : "; " + degraded);
+  }
+  if (!calibration_ && !dock_.collecting()) degraded += std::string(degraded.empty() ? "" : "; ") + "no installation calibration";
   m.state(degraded.empty() ? msg::SERVICE_STATE_OK : msg::SERVICE_STATE_DEGRADED);
   m.frame_rate_hz(static_cast<double>(recent_frames_.size()) / 5.0);
   m.frames_processed(frames_processed_);
@@ -315,7 +308,7 @@ void SensorService::PublishStatus(std::int64_t now_ns) {
 
 void SensorService::Run(const std::atomic<bool>& stop) {
   Log(sensor_id_, "running on domain " + std::to_string(participant_.domain_id()) + ", mode " +
-                      (calibrating_ ? "calibrate" : "measure"));
+                      (dock_.collecting() ? "calibrate" : "measure"));
   const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
       std::chrono::duration<double>(service_config_.status_period_s));
   next_status_ = std::chrono::steady_clock::now();
@@ -337,7 +330,9 @@ void SensorService::Run(const std::atomic<bool>& stop) {
         deadline_missed_seen_ = missed;
         if (frames_processed_ > 0 && !frames_stopped_) {
           frames_stopped_ = true;
-          SetError("raw images stopped: deadline of 2 s missed");
+          char text[80];
+          std::snprintf(text, sizeof text, "raw images stopped: deadline of %g s missed", raw_image_deadline_s_);
+          SetError(text);
         }
       }
       if (std::chrono::steady_clock::now() >= next_status_) {

@@ -16,7 +16,9 @@
 #include <vector>
 
 #include "astrodeck/core/calibration.hpp"
+#include "astrodeck/core/dock_calibration.hpp"
 #include "astrodeck/core/pipeline.hpp"
+#include "astrodeck/core/sensor_run.hpp"
 #include "astrodeck/dds/participant.hpp"
 #include "astrodeck/dds/reader.hpp"
 #include "astrodeck/dds/topics.hpp"
@@ -65,6 +67,7 @@ class SensorService {
   void StartCalibration(const std::string& why);
   void FinishCalibration();
   void AbortCalibration(const std::string& why);
+  void PublishShipAttitude(std::int64_t frame_ns, const FrameSolution& solution);
   void PublishCalibration();
   void PublishStatus(std::int64_t now_ns);
   void SetError(const std::string& error);
@@ -95,11 +98,10 @@ class SensorService {
   Latest<WeatherConfig> weather_;
   Latest<ShipAttitudeAngles> reference_;
 
-  AttitudeTracker tracker_;
+  SensorRun run_;  // pipeline, tracker and fallback prior (reference attitude x installation)
   std::optional<InstallationCalibration> calibration_;
-  bool calibrating_ = false;
-  std::vector<CalibrationFrame> calibration_frames_;
-  int calibration_solved_frames_ = 0;
+  DockCalibration dock_;
+  double raw_image_deadline_s_ = 0.0;  // from the reader's QoS profile; 0: none
 
   std::uint64_t frames_processed_ = 0;
   std::uint64_t frames_rejected_ = 0;

@@ -67,8 +67,7 @@ struct PointingError {
 };
 
 inline Mat3 TruthDpFromSensor(const io::TruthSensorRecord& sensor, const io::TruthFrameRecord& frame) {
-  const ShipAttitudeAngles ship{frame.ship_attitude.heading_deg * kDegToRad, frame.ship_attitude.pitch_deg * kDegToRad,
-                                frame.ship_attitude.roll_deg * kDegToRad};
+  const ShipAttitudeAngles ship = ShipAttitudeAnglesFromDeg(frame.ship_attitude);
   return DpFromDeck(ship) * sensor.R_deck_from_sensor;
 }
 

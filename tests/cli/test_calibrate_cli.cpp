@@ -40,11 +40,9 @@ TEST(CalibrateCli, BothSensorsMeetTheInstallationTargetsAgainstTruth) {
     const auto cal = io::ReadCalibrationFile(out);
     ASSERT_TRUE(cal.ok()) << cal.ErrorText();
     EXPECT_EQ(cal.value.sensor, id);
-    const InstallationAnglesDeg& t = sensor.true_installation;
-    const double cos_e = std::cos(cal.value.angles.elevation_rad);
-    const double d_az = WrapPi(cal.value.angles.azimuth_rad - t.azimuth_deg * kDegToRad) / kArcsecToRad * cos_e;
-    const double d_el = (cal.value.angles.elevation_rad - t.elevation_deg * kDegToRad) / kArcsecToRad;
-    const double d_roll = WrapPi(cal.value.angles.roll_rad - t.roll_deg * kDegToRad) / kArcsecToRad;
+    const AngleTripleArcsec error =
+        InstallationDifferenceArcsec(cal.value.angles, InstallationAnglesFromDeg(sensor.true_installation));
+    const double d_az = error.azimuth, d_el = error.elevation, d_roll = error.roll;
     EXPECT_LE(std::abs(d_az), 1.0);
     EXPECT_LE(std::abs(d_el), 1.0);
     EXPECT_LE(std::abs(d_roll), 10.0);

@@ -44,6 +44,15 @@ TEST(CliUsage, UnknownOptionIsNamed) {
   EXPECT_THAT(r.err, HasSubstr("--colour"));
 }
 
+TEST(CliUsage, AWholeNumberOptionRefusesAFraction) {
+  const RunResult r = RunAstrodeck("calibrate some/dir --sensor config/sensors/a1.yaml --out x.yaml --min-frames 3.7");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("--min-frames '3.7' is not a whole number; allowed [1, 100000]"));
+  const RunResult frames = RunAstrodeck("simulate config/scenarios/paper-dock.yaml --out /tmp/never --frames 2.5");
+  EXPECT_EQ(frames.exit_code, 2);
+  EXPECT_THAT(frames.err, HasSubstr("--frames '2.5' is not a whole number"));
+}
+
 TEST(CliUsage, OutOfRangeNumberNamesTheOptionAndRange) {
   const RunResult r = RunAstrodeck("geometry --sensor config/sensors/a1.yaml --heading 400");
   EXPECT_EQ(r.exit_code, 2);

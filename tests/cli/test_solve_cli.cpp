@@ -239,8 +239,7 @@ TEST(SolveCli, ACalibrationAddsTheSingleSensorShipAttitude) {
     ASSERT_NE(frame, nullptr);
     const Mat3 R_est = DpFromDeck({Num(row, "ship_heading_deg") * kDegToRad, Num(row, "ship_pitch_deg") * kDegToRad,
                                    Num(row, "ship_roll_deg") * kDegToRad});
-    const Mat3 R_true = DpFromDeck({frame->ship_attitude.heading_deg * kDegToRad, frame->ship_attitude.pitch_deg * kDegToRad,
-                                    frame->ship_attitude.roll_deg * kDegToRad});
+    const Mat3 R_true = DpFromDeck(ShipAttitudeAnglesFromDeg(frame->ship_attitude));
     // One sensor: weak about its boresight (tens of arcsec), good across it.
     EXPECT_LT(RotationAngleBetween(R_est, R_true) / kArcsecToRad, 120.0) << row.at("file");
     ++checked;

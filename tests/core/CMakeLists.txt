@@ -1,4 +1,5 @@
-# Math tests: core and GoogleTest only.
+# Math tests: core and GoogleTest only (tests that need io to load the real catalog and
+# configs are in tests/pipeline).
 astrodeck_add_gtest(astrodeck_core_tests
   SOURCES test_frames.cpp test_camera.cpp test_config_validate.cpp test_time.cpp test_refraction.cpp
           test_apparent_place.cpp
@@ -8,12 +9,6 @@ astrodeck_add_gtest(astrodeck_core_tests
           test_simulator.cpp
           test_attitude.cpp
           test_calibration.cpp
+          test_dock_calibration.cpp
   LIBS astrodeck::core
-  LABELS core)
-
-# Identification against the real catalog: needs astrodeck::io to load data/, so it is kept
-# out of the core-only astrodeck_core_tests.
-astrodeck_add_gtest(astrodeck_identification_tests
-  SOURCES test_identification.cpp test_pipeline.cpp
-  LIBS astrodeck::core astrodeck::io
   LABELS core)

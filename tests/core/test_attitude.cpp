@@ -45,13 +45,13 @@ std::vector<Vec3> FieldDirections(std::mt19937_64& rng, int n, double field_deg)
   return out;
 }
 
-// Exact stars: v_dp = R_dp_from_sensor w_sensor.
-std::vector<AttitudeStar> ExactStars(const std::vector<Vec3>& w_sensor, const Mat3& R_dp_from_sensor,
+// Exact stars: v_ref = R_ref_from_sensor w_sensor.
+std::vector<AttitudeStar> ExactStars(const std::vector<Vec3>& w_sensor, const Mat3& R_ref_from_sensor,
                                      double sigma_rad) {
   std::vector<AttitudeStar> stars;
   for (std::size_t i = 0; i < w_sensor.size(); ++i) {
     stars.push_back({static_cast<std::uint32_t>(100 + i), w_sensor[i],
-                     (R_dp_from_sensor * w_sensor[i]).normalized(), sigma_rad});
+                     (R_ref_from_sensor * w_sensor[i]).normalized(), sigma_rad});
   }
   return stars;
 }
@@ -64,9 +64,9 @@ Vec3 Perturb(const Vec3& w, double sigma_rad, std::mt19937_64& rng) {
   return (w + normal(rng) * e1 + normal(rng) * e2).normalized();
 }
 
-// Small-angle error d in the sensor frame: R_dp_from_sensor_true = R_est (I + [d]x).
-Vec3 SensorFrameError(const Mat3& R_dp_from_sensor_est, const Mat3& R_dp_from_sensor_true) {
-  const Eigen::AngleAxisd delta(Mat3(R_dp_from_sensor_est.transpose() * R_dp_from_sensor_true));
+// Small-angle error d in the sensor frame: R_ref_from_sensor_true = R_est (I + [d]x).
+Vec3 SensorFrameError(const Mat3& R_ref_from_sensor_est, const Mat3& R_ref_from_sensor_true) {
+  const Eigen::AngleAxisd delta(Mat3(R_ref_from_sensor_est.transpose() * R_ref_from_sensor_true));
   return delta.angle() * delta.axis();
 }
 
@@ -74,16 +74,16 @@ Mat3 RotationAbout(const Vec3& axis, double angle_rad) {
   return Eigen::AngleAxisd(angle_rad, axis.normalized()).toRotationMatrix();
 }
 
-void ExpectAllMethodsRecover(const std::vector<AttitudeStar>& stars, const Mat3& R_dp_from_sensor,
+void ExpectAllMethodsRecover(const std::vector<AttitudeStar>& stars, const Mat3& R_ref_from_sensor,
                              double tolerance_arcsec) {
   for (WahbaMethod method : {WahbaMethod::kQuest, WahbaMethod::kQMethod, WahbaMethod::kSvd}) {
     SCOPED_TRACE(WahbaMethodName(method));
     const WahbaSolution solution = SolveWahba(stars, method);
     ASSERT_TRUE(solution.converged);
-    EXPECT_THAT(Mat3(solution.R_sensor_from_dp.transpose()), RotationNear(R_dp_from_sensor, tolerance_arcsec));
-    EXPECT_THAT(Mat3(solution.q_dp_from_sensor.toRotationMatrix()),
-                RotationNear(R_dp_from_sensor, tolerance_arcsec));
-    EXPECT_GE(solution.q_dp_from_sensor.w(), 0.0);
+    EXPECT_THAT(Mat3(solution.R_sensor_from_ref.transpose()), RotationNear(R_ref_from_sensor, tolerance_arcsec));
+    EXPECT_THAT(Mat3(solution.q_ref_from_sensor.toRotationMatrix()),
+                RotationNear(R_ref_from_sensor, tolerance_arcsec));
+    EXPECT_GE(solution.q_ref_from_sensor.w(), 0.0);
     EXPECT_NEAR(solution.lambda_max, 1.0, 1e-12);  // exact data: zero loss
   }
 }
@@ -92,13 +92,13 @@ TEST(Quest, RecoversExactRandomAttitudesLikeQMethodAndSvd) {
   std::mt19937_64 rng(11);
   for (int trial = 0; trial < 300; ++trial) {
     SCOPED_TRACE(trial);
-    const Mat3 R_dp_from_sensor = RandomQuaternion(rng).toRotationMatrix();
+    const Mat3 R_ref_from_sensor = RandomQuaternion(rng).toRotationMatrix();
     // Realistic 8 deg field, and a wide spread (well conditioned in every axis).
-    ExpectAllMethodsRecover(ExactStars(FieldDirections(rng, 10, 8.0), R_dp_from_sensor, 3 * kArcsec),
-                            R_dp_from_sensor, 1e-5);
+    ExpectAllMethodsRecover(ExactStars(FieldDirections(rng, 10, 8.0), R_ref_from_sensor, 3 * kArcsec),
+                            R_ref_from_sensor, 1e-5);
     std::vector<Vec3> wide;
     for (int i = 0; i < 6; ++i) wide.push_back(RandomUnitVector(rng));
-    ExpectAllMethodsRecover(ExactStars(wide, R_dp_from_sensor, 3 * kArcsec), R_dp_from_sensor, 1e-5);
+    ExpectAllMethodsRecover(ExactStars(wide, R_ref_from_sensor, 3 * kArcsec), R_ref_from_sensor, 1e-5);
   }
 }
 
@@ -109,10 +109,10 @@ TEST(Quest, RecoversRotationsNear180DegreesBySequentialRotation) {
   for (const Vec3& axis : axes) {
     for (double angle_deg : {179.0, 179.99, 179.9999, 180.0}) {
       SCOPED_TRACE(::testing::Message() << "axis " << axis.transpose() << " angle " << angle_deg);
-      const Mat3 R_dp_from_sensor = RotationAbout(axis, angle_deg * kDeg);
+      const Mat3 R_ref_from_sensor = RotationAbout(axis, angle_deg * kDeg);
       const std::vector<AttitudeStar> stars =
-          ExactStars(FieldDirections(rng, 10, 8.0), R_dp_from_sensor, 3 * kArcsec);
-      ExpectAllMethodsRecover(stars, R_dp_from_sensor, 1e-5);
+          ExactStars(FieldDirections(rng, 10, 8.0), R_ref_from_sensor, 3 * kArcsec);
+      ExpectAllMethodsRecover(stars, R_ref_from_sensor, 1e-5);
       // The unrotated QUEST denominator vanishes here: the method must have rotated.
       EXPECT_GE(SolveWahba(stars, WahbaMethod::kQuest).sequential_rotation_axis, 0);
     }
@@ -126,44 +126,44 @@ TEST(Quest, SmallRotationsNeedNoSequentialRotation) {
   const WahbaSolution small =
       SolveWahba(ExactStars(FieldDirections(rng, 10, 8.0), R_small, 3 * kArcsec), WahbaMethod::kQuest);
   EXPECT_EQ(small.sequential_rotation_axis, -1);
-  EXPECT_THAT(Mat3(small.R_sensor_from_dp.transpose()), RotationNear(R_small, 1e-5));
+  EXPECT_THAT(Mat3(small.R_sensor_from_ref.transpose()), RotationNear(R_small, 1e-5));
   // Sensor A1's design pointing relative to DP.
-  const Mat3 R_dp_from_sensor = DpFromSensor({185 * kDeg, 40 * kDeg, -0.2 * kDeg});
-  const WahbaSolution a1 = SolveWahba(ExactStars(FieldDirections(rng, 10, 8.0), R_dp_from_sensor, 3 * kArcsec),
+  const Mat3 R_ref_from_sensor = DpFromSensor({185 * kDeg, 40 * kDeg, -0.2 * kDeg});
+  const WahbaSolution a1 = SolveWahba(ExactStars(FieldDirections(rng, 10, 8.0), R_ref_from_sensor, 3 * kArcsec),
                                       WahbaMethod::kQuest);
-  EXPECT_THAT(Mat3(a1.R_sensor_from_dp.transpose()), RotationNear(R_dp_from_sensor, 1e-5));
+  EXPECT_THAT(Mat3(a1.R_sensor_from_ref.transpose()), RotationNear(R_ref_from_sensor, 1e-5));
 }
 
 TEST(Quest, AgreesWithQMethodAndSvdOnNoisyStars) {
   std::mt19937_64 rng(14);
   for (int trial = 0; trial < 100; ++trial) {
     SCOPED_TRACE(trial);
-    const Mat3 R_dp_from_sensor = RandomQuaternion(rng).toRotationMatrix();
-    std::vector<AttitudeStar> stars = ExactStars(FieldDirections(rng, 10, 8.0), R_dp_from_sensor, 3 * kArcsec);
+    const Mat3 R_ref_from_sensor = RandomQuaternion(rng).toRotationMatrix();
+    std::vector<AttitudeStar> stars = ExactStars(FieldDirections(rng, 10, 8.0), R_ref_from_sensor, 3 * kArcsec);
     for (AttitudeStar& star : stars) star.w_sensor = Perturb(star.w_sensor, 3 * kArcsec, rng);
     const WahbaSolution quest = SolveWahba(stars, WahbaMethod::kQuest);
     const WahbaSolution q_method = SolveWahba(stars, WahbaMethod::kQMethod);
     const WahbaSolution svd = SolveWahba(stars, WahbaMethod::kSvd);
     ASSERT_TRUE(quest.converged);
     EXPECT_LE(quest.newton_iterations, 3);  // quadratic convergence from lambda = 1
-    EXPECT_THAT(quest.q_dp_from_sensor, QuaternionNear(q_method.q_dp_from_sensor, 1e-5));
-    EXPECT_THAT(quest.q_dp_from_sensor, QuaternionNear(svd.q_dp_from_sensor, 1e-5));
+    EXPECT_THAT(quest.q_ref_from_sensor, QuaternionNear(q_method.q_ref_from_sensor, 1e-5));
+    EXPECT_THAT(quest.q_ref_from_sensor, QuaternionNear(svd.q_ref_from_sensor, 1e-5));
     EXPECT_NEAR(quest.lambda_max, q_method.lambda_max, 1e-13);
     EXPECT_NEAR(quest.lambda_max, svd.lambda_max, 1e-13);
     EXPECT_LT(quest.lambda_max, 1.0);  // noisy: positive loss
     // And the noise moved the attitude by about the noise level, not by nothing.
-    EXPECT_GT(RotationAngleBetween(Mat3(quest.R_sensor_from_dp.transpose()), R_dp_from_sensor), 0.01 * kArcsec);
+    EXPECT_GT(RotationAngleBetween(Mat3(quest.R_sensor_from_ref.transpose()), R_ref_from_sensor), 0.01 * kArcsec);
   }
 }
 
 TEST(Quest, TwoExactStarsDetermineTheAttitude) {
-  const Mat3 R_dp_from_sensor = DpFromSensor({275 * kDeg, 35 * kDeg, 0.08 * kDeg});
+  const Mat3 R_ref_from_sensor = DpFromSensor({275 * kDeg, 35 * kDeg, 0.08 * kDeg});
   const std::vector<Vec3> w = {Vec3(1, 0.03, -0.02).normalized(), Vec3(1, -0.04, 0.05).normalized()};
   AttitudeConfig config;
   config.min_stars = 2;
-  const AttitudeResult result = EstimateAttitude({ExactStars(w, R_dp_from_sensor, 3 * kArcsec)}, config);
+  const AttitudeResult result = EstimateAttitude({ExactStars(w, R_ref_from_sensor, 3 * kArcsec)}, config);
   ASSERT_EQ(result.status, AttitudeStatus::kOk) << AttitudeStatusReason(result.status);
-  EXPECT_THAT(result.estimate->R_dp_from_sensor, RotationNear(R_dp_from_sensor, 1e-5));
+  EXPECT_THAT(result.estimate->R_ref_from_sensor, RotationNear(R_ref_from_sensor, 1e-5));
 }
 
 TEST(Attitude, ReturnedMatrixMapsSensorDirectionsToDp) {
@@ -180,12 +180,12 @@ TEST(Attitude, ReturnedMatrixMapsSensorDirectionsToDp) {
   const AttitudeResult result = EstimateAttitude({stars});
   ASSERT_EQ(result.status, AttitudeStatus::kOk) << AttitudeStatusReason(result.status);
   const AttitudeEstimate& estimate = *result.estimate;
-  EXPECT_THAT(Vec3(estimate.R_dp_from_sensor * Vec3::UnitY()), DirectionNear(up_dp, 1e-6));
-  EXPECT_THAT(Vec3(estimate.R_dp_from_sensor * Vec3::UnitX()), DirectionNear(boresight_dp, 1e-6));
-  EXPECT_THAT(Vec3(estimate.R_sensor_from_dp * up_dp), DirectionNear(Vec3::UnitY(), 1e-6));
-  EXPECT_THAT(estimate.R_dp_from_sensor, RotationNear(DpFromSensor({A, E, 0.0}), 1e-6));
-  EXPECT_THAT(Mat3(estimate.q_dp_from_sensor.toRotationMatrix()), RotationNear(estimate.R_dp_from_sensor, 1e-9));
-  const SensorPointingAngles angles = SensorPointingFromMatrix(estimate.R_dp_from_sensor);
+  EXPECT_THAT(Vec3(estimate.R_ref_from_sensor * Vec3::UnitY()), DirectionNear(up_dp, 1e-6));
+  EXPECT_THAT(Vec3(estimate.R_ref_from_sensor * Vec3::UnitX()), DirectionNear(boresight_dp, 1e-6));
+  EXPECT_THAT(Vec3(estimate.R_sensor_from_ref * up_dp), DirectionNear(Vec3::UnitY(), 1e-6));
+  EXPECT_THAT(estimate.R_ref_from_sensor, RotationNear(DpFromSensor({A, E, 0.0}), 1e-6));
+  EXPECT_THAT(Mat3(estimate.q_ref_from_sensor.toRotationMatrix()), RotationNear(estimate.R_ref_from_sensor, 1e-9));
+  const SensorPointingAngles angles = SensorPointingFromMatrix(estimate.R_ref_from_sensor);
   EXPECT_NEAR(angles.azimuth_rad, A, 1e-12);
   EXPECT_NEAR(angles.elevation_rad, E, 1e-12);
   EXPECT_NEAR(angles.roll_rad, 0.0, 1e-12);
@@ -202,13 +202,13 @@ TEST(Attitude, MonteCarloErrorsMatchTheShusterCovariance) {
   double sum_sq_cross = 0.0, sum_sq_roll = 0.0, sum_var_cross = 0.0, sum_var_roll = 0.0;
   double sum_mahalanobis = 0.0, sum_two_loss = 0.0, sum_residual_rms = 0.0;
   for (int trial = 0; trial < kTrials; ++trial) {
-    const Mat3 R_dp_from_sensor = RandomQuaternion(rng).toRotationMatrix();
-    std::vector<AttitudeStar> stars = ExactStars(field, R_dp_from_sensor, kSigma);
+    const Mat3 R_ref_from_sensor = RandomQuaternion(rng).toRotationMatrix();
+    std::vector<AttitudeStar> stars = ExactStars(field, R_ref_from_sensor, kSigma);
     for (AttitudeStar& star : stars) star.w_sensor = Perturb(star.w_sensor, kSigma, rng);
     const AttitudeResult result = EstimateAttitude({stars});
     ASSERT_EQ(result.status, AttitudeStatus::kOk) << AttitudeStatusReason(result.status);
     const AttitudeEstimate& estimate = *result.estimate;
-    const Vec3 d = SensorFrameError(estimate.R_dp_from_sensor, R_dp_from_sensor);
+    const Vec3 d = SensorFrameError(estimate.R_ref_from_sensor, R_ref_from_sensor);
     sum_sq_roll += d.x() * d.x();
     sum_sq_cross += 0.5 * (d.y() * d.y() + d.z() * d.z());
     sum_var_roll += std::pow(estimate.sigma_roll_arcsec * kArcsec, 2);
@@ -289,16 +289,16 @@ TEST(Attitude, CovarianceIsInTheSensorFrameIndependentOfAttitude) {
 
 // Ten noisy stars with star `bad` (if >= 0) matched to a catalogue star 0.5 deg away.
 struct OutlierCase {
-  Mat3 R_dp_from_sensor;
+  Mat3 R_ref_from_sensor;
   std::vector<AttitudeStar> stars;
 };
 OutlierCase MakeOutlierCase(std::mt19937_64& rng, int n, const std::vector<int>& bad) {
   OutlierCase out{RandomQuaternion(rng).toRotationMatrix(), {}};
-  out.stars = ExactStars(FieldDirections(rng, n, 8.0), out.R_dp_from_sensor, 3 * kArcsec);
+  out.stars = ExactStars(FieldDirections(rng, n, 8.0), out.R_ref_from_sensor, 3 * kArcsec);
   for (AttitudeStar& star : out.stars) star.w_sensor = Perturb(star.w_sensor, 3 * kArcsec, rng);
   for (int i : bad) {
-    const Vec3 perpendicular = out.stars[i].v_dp.cross(RandomUnitVector(rng)).normalized();
-    out.stars[i].v_dp = RotationAbout(perpendicular, 0.5 * kDeg) * out.stars[i].v_dp;
+    const Vec3 perpendicular = out.stars[i].v_ref.cross(RandomUnitVector(rng)).normalized();
+    out.stars[i].v_ref = RotationAbout(perpendicular, 0.5 * kDeg) * out.stars[i].v_ref;
   }
   return out;
 }
@@ -320,7 +320,7 @@ TEST(Attitude, RejectsAFalseMatchHalfADegreeAway) {
     EXPECT_EQ(result.diagnostics.solves, 2);
     // Recovered to noise level: Mahalanobis distance within the 99.9% chi-square(3) bound.
     const AttitudeEstimate& estimate = *result.estimate;
-    const Vec3 d = SensorFrameError(estimate.R_dp_from_sensor, c.R_dp_from_sensor);
+    const Vec3 d = SensorFrameError(estimate.R_ref_from_sensor, c.R_ref_from_sensor);
     EXPECT_LT(d.dot(estimate.covariance_sensor.inverse() * d), 16.27);
     EXPECT_LT(result.diagnostics.residual_rms_arcsec, 3 * 3.0);
   }
@@ -335,7 +335,7 @@ TEST(Attitude, FalseMatchWithoutRejectionIsFlaggedAndCorruptsTheAttitude) {
   ASSERT_EQ(result.status, AttitudeStatus::kHighResidual);
   ASSERT_TRUE(result.estimate.has_value());
   EXPECT_EQ(result.diagnostics.stars_rejected, 0);
-  EXPECT_GT(RotationAngleBetween(result.estimate->R_dp_from_sensor, c.R_dp_from_sensor), 60 * kArcsec);
+  EXPECT_GT(RotationAngleBetween(result.estimate->R_ref_from_sensor, c.R_ref_from_sensor), 60 * kArcsec);
 }
 
 TEST(Attitude, TooManyFalseMatchesStopAtMinStarsAndAreFlagged) {
@@ -410,8 +410,8 @@ TEST(Attitude, AllMethodsGiveTheSameEstimate) {
   config.method = WahbaMethod::kSvd;
   const AttitudeResult svd = EstimateAttitude({c.stars}, config);
   ASSERT_TRUE(quest.ok() && q_method.ok() && svd.ok());
-  EXPECT_THAT(q_method.estimate->R_dp_from_sensor, RotationNear(quest.estimate->R_dp_from_sensor, 1e-5));
-  EXPECT_THAT(svd.estimate->R_dp_from_sensor, RotationNear(quest.estimate->R_dp_from_sensor, 1e-5));
+  EXPECT_THAT(q_method.estimate->R_ref_from_sensor, RotationNear(quest.estimate->R_ref_from_sensor, 1e-5));
+  EXPECT_THAT(svd.estimate->R_ref_from_sensor, RotationNear(quest.estimate->R_ref_from_sensor, 1e-5));
   EXPECT_EQ(q_method.diagnostics.rejected_ids, quest.diagnostics.rejected_ids);
   EXPECT_EQ(svd.diagnostics.rejected_ids, quest.diagnostics.rejected_ids);
 }

@@ -40,7 +40,7 @@ CalibrationFrame MakeFrame(const DockTruth& s, int stars, std::mt19937_64& rng, 
   }
   const AttitudeResult attitude = EstimateAttitude(input);
   frame.solved = attitude.ok();
-  frame.R_dp_from_sensor = attitude.estimate->R_dp_from_sensor;
+  frame.R_dp_from_sensor = attitude.estimate->R_ref_from_sensor;
   frame.residual_rms_arcsec = attitude.diagnostics.residual_rms_arcsec;
   frame.stars = input.stars;
   return frame;

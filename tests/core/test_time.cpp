@@ -44,5 +44,19 @@ TEST(UnixNs, RoundTripsAndKnowsTheEpoch) {
   EXPECT_EQ(FormatIso8601Utc(UtcFromUnixNs(-1), 9), "1969-12-31T23:59:59.999999999Z");
 }
 
+TEST(UnixTime, SecondsBetweenResolvesOneNanosecondAtPresentDayTimes) {
+  // Converting each ~1.7e18 ns timestamp to double first would give 0 or 256 ns here.
+  const std::int64_t earlier = 1'700'000'000'000'000'000LL;
+  EXPECT_DOUBLE_EQ(SecondsBetween(earlier, earlier + 1), 1e-9);
+  EXPECT_DOUBLE_EQ(SecondsBetween(earlier, earlier - 2'500'000'000LL), -2.5);
+}
+
+TEST(UnixTime, SecondsBetweenUtcTimesCountsAcrossMidnight) {
+  const UtcTime before{2013, 3, 15, 23, 59, 59.75};
+  const UtcTime after{2013, 3, 16, 0, 0, 0.25};
+  EXPECT_NEAR(SecondsBetween(before, after), 0.5, 1e-9);
+  EXPECT_NEAR(SecondsBetween(after, before), -0.5, 1e-9);
+}
+
 }  // namespace
 }  // namespace astrodeck

@@ -194,19 +194,47 @@ TEST(TimeConversion, CountsFromTheUnixEpochInUtc) {
   EXPECT_EQ(utc.tm_sec, 0);
 }
 
+TEST(LiveInputConversion, PositionWeatherAndReferenceRoundTrip) {
+  const SiteConfig site{31.9012345678, 120.2612345678, 5.25};
+  const msg::ShipPosition position = ShipPositionMsg(3, 1363352400123456789LL, site, Vec3(1.5, -2.5, 0.25));
+  EXPECT_EQ(position.source_id(), 3u);
+  EXPECT_EQ(position.utc_unix_ns(), 1363352400123456789LL);
+  EXPECT_EQ(position.velocity_north_mps(), 1.5);
+  EXPECT_EQ(position.velocity_east_mps(), -2.5);
+  EXPECT_EQ(position.velocity_up_mps(), 0.25);
+  const SiteConfig site_back = SiteFromMsg(position);
+  EXPECT_EQ(site_back.latitude_deg, site.latitude_deg);
+  EXPECT_EQ(site_back.longitude_deg, site.longitude_deg);
+  EXPECT_EQ(site_back.height_m, site.height_m);
+
+  WeatherConfig weather;
+  weather.temperature_c = -3.25;
+  weather.pressure_hpa = 1002.5;
+  weather.relative_humidity = 0.875;
+  const msg::Weather w = WeatherMsg(7, 1363352400000000000LL, weather);
+  EXPECT_EQ(w.station_id(), 7u);
+  WeatherConfig defaults;
+  defaults.max_age_s = 42.0;  // not on the wire: kept from the defaults
+  const WeatherConfig weather_back = WeatherFromMsg(w, defaults);
+  EXPECT_EQ(weather_back.temperature_c, -3.25);
+  EXPECT_EQ(weather_back.pressure_hpa, 1002.5);
+  EXPECT_EQ(weather_back.relative_humidity, 0.875);
+  EXPECT_EQ(weather_back.max_age_s, 42.0);
+
+  const ShipAttitudeAngles reference{46.474586111 * kDegToRad, -0.01 * kDegToRad, 0.02 * kDegToRad};
+  const msg::ReferenceAttitude r = ReferenceAttitudeMsg(1, 1363352400000000000LL, reference);
+  EXPECT_NEAR(r.heading_deg(), 46.474586111, 1e-12);
+  const ShipAttitudeAngles reference_back = ShipAttitudeAnglesFromMsg(r);
+  EXPECT_NEAR(reference_back.pitch_rad, reference.pitch_rad, 1e-17);
+  EXPECT_NEAR(reference_back.roll_rad, reference.roll_rad, 1e-17);
+}
+
 TEST(TimeConversion, NowMatchesSystemClock) {
   const std::int64_t before = UtcUnixNsFromSystemClock(std::chrono::system_clock::now());
   const std::int64_t now = NowUtcUnixNs();
   const std::int64_t after = UtcUnixNsFromSystemClock(std::chrono::system_clock::now());
   EXPECT_LE(before, now);
   EXPECT_LE(now, after);
-}
-
-TEST(TimeConversion, SecondsBetweenResolvesOneNanosecondAtPresentDayTimes) {
-  // Converting each ~1.7e18 ns timestamp to double first would give 0 or 256 ns here.
-  const std::int64_t earlier = 1'700'000'000'000'000'000LL;
-  EXPECT_DOUBLE_EQ(SecondsBetween(earlier, earlier + 1), 1e-9);
-  EXPECT_DOUBLE_EQ(SecondsBetween(earlier, earlier - 2'500'000'000LL), -2.5);
 }
 
 }  // namespace

@@ -68,21 +68,48 @@ TEST(SensorService, TwoServicesCalibrateFromALiveSimulatorAndSurviveBadFrames) {
   test::ChildProcess a2(SensorArgs(2, domain, cal[2], "calibrate", kCalibrationFrames));
   ASSERT_TRUE(status.WaitForMatched(std::chrono::seconds(30), 2)) << "sensor services did not come up";
   ASSERT_TRUE(bad_images.WaitForMatched(std::chrono::seconds(30), 2));
+  // Volatile replies written before this reader matched would be lost: wait for both writers.
+  ASSERT_TRUE(attitudes.WaitForMatched(std::chrono::seconds(30), 2));
 
+  Collected got;
+  auto drain = [&] {
+    for (auto& m : calibrations.TakeAll()) got.calibrations[m.sensor_id()] = m;
+    for (auto& m : attitudes.TakeAll()) got.attitudes[m.sensor_id()].push_back(m);
+    for (auto& m : ships.TakeAll()) got.ships[m.source_id()].push_back(m);
+    std::vector<msg::ServiceStatus> heartbeats = status.TakeAll();
+    for (const auto& m : heartbeats) got.status[m.sensor_id()] = m;
+    got.observation_samples += static_cast<int>(observations.TakeAll().size());
+    return heartbeats;
+  };
+  auto replied = [&](std::uint32_t sensor, std::uint64_t seq) {
+    for (const auto& m : got.attitudes[sensor]) {
+      if (m.frame_seq() == seq) return true;
+    }
+    return false;
+  };
   // Bad frames before and during the run: wrong size, and a payload that does not match its
-  // header. Each must come back as ATTITUDE_BAD_IMAGE, never a crash.
+  // header. Each must come back as ATTITUDE_BAD_IMAGE, never a crash. They go one at a time,
+  // each after both services answered the previous one: raw images are KEEP_LAST 2, so a
+  // burst behind a simulated frame could be dropped by a busy service (a lost frame is
+  // allowed for live images, but then this test could not count them).
   auto send_bad = [&](std::uint64_t seq) {
-    for (std::uint32_t sensor : {msg::SENSOR_ID_A1, msg::SENSOR_ID_A2}) {
-      msg::RawImage small;
-      small.sensor_id(sensor);
-      small.frame_seq(seq);
-      small.utc_unix_ns(1363352400000000000LL);
-      SetImage(cv::Mat(480, 640, CV_16UC1, cv::Scalar(300)), &small);
-      EXPECT_TRUE(bad_images.Write(small));
-      msg::RawImage torn = small;
-      torn.frame_seq(seq + 1);
-      torn.data().resize(1000);
-      EXPECT_TRUE(bad_images.Write(torn));
+    for (const bool torn : {false, true}) {
+      const std::uint64_t this_seq = seq + (torn ? 1 : 0);
+      for (std::uint32_t sensor : {msg::SENSOR_ID_A1, msg::SENSOR_ID_A2}) {
+        msg::RawImage image;
+        image.sensor_id(sensor);
+        image.frame_seq(this_seq);
+        image.utc_unix_ns(1363352400000000000LL);
+        SetImage(cv::Mat(480, 640, CV_16UC1, cv::Scalar(300)), &image);
+        if (torn) image.data().resize(1000);
+        EXPECT_TRUE(bad_images.Write(image));
+      }
+      const auto wait_until = Clock::now() + std::chrono::seconds(30);
+      while (Clock::now() < wait_until && !(replied(1, this_seq) && replied(2, this_seq))) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+        drain();
+      }
+      EXPECT_TRUE(replied(1, this_seq) && replied(2, this_seq)) << "no answer to bad frame " << this_seq;
     }
   };
   send_bad(90000);
@@ -90,16 +117,8 @@ TEST(SensorService, TwoServicesCalibrateFromALiveSimulatorAndSurviveBadFrames) {
   test::ChildProcess simulate({ASTRODECK_EXE, "simulate", "config/scenarios/paper-dock.yaml", "--publish", "--domain",
                                std::to_string(domain), "--dds-profile", kParticipantProfileLocal, "--rate", "1",
                                "--frames", std::to_string(kFrames), "--wait-for-readers", "2"});
-  Collected got;
   bool sent_mid_run = false;
   const auto deadline = Clock::now() + std::chrono::seconds(90);
-  auto drain = [&] {
-    for (auto& m : calibrations.TakeAll()) got.calibrations[m.sensor_id()] = m;
-    for (auto& m : attitudes.TakeAll()) got.attitudes[m.sensor_id()].push_back(m);
-    for (auto& m : ships.TakeAll()) got.ships[m.source_id()].push_back(m);
-    for (auto& m : status.TakeAll()) got.status[m.sensor_id()] = m;
-    got.observation_samples += static_cast<int>(observations.TakeAll().size());
-  };
   while (Clock::now() < deadline && simulate.Running()) {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
     drain();
@@ -108,9 +127,23 @@ TEST(SensorService, TwoServicesCalibrateFromALiveSimulatorAndSurviveBadFrames) {
       sent_mid_run = true;
     }
   }
-  std::this_thread::sleep_for(std::chrono::seconds(2));  // last frames and a heartbeat
-  drain();
   ASSERT_FALSE(simulate.Running()) << "simulator did not finish";
+  // The simulator waited for every image to be acknowledged before it exited. The services
+  // are done when two heartbeats sent after that agree with what arrived here.
+  {
+    const std::int64_t exit_ns = NowUtcUnixNs();
+    std::map<std::uint32_t, int> settled;
+    const auto settle_deadline = Clock::now() + std::chrono::seconds(30);
+    while (Clock::now() < settle_deadline && !(settled[1] >= 2 && settled[2] >= 2)) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      for (const auto& m : drain()) {
+        if (m.utc_unix_ns() <= exit_ns) continue;
+        const bool agrees = m.frames_processed() == got.attitudes[m.sensor_id()].size();
+        settled[m.sensor_id()] = agrees ? settled[m.sensor_id()] + 1 : 0;
+      }
+    }
+    ASSERT_TRUE(settled[1] >= 2 && settled[2] >= 2) << "services did not settle after the simulator finished";
+  }
   {
     int ok_frames = 0;
     for (std::uint32_t sensor : {1u, 2u}) {
@@ -126,11 +159,9 @@ TEST(SensorService, TwoServicesCalibrateFromALiveSimulatorAndSurviveBadFrames) {
     // Calibration, published durable and saved atomically, against truth.
     ASSERT_EQ(got.calibrations.count(sensor), 1u) << "no calibration published";
     const InstallationCalibration published = CalibrationFromMsg(got.calibrations[sensor]);
-    const InstallationAnglesDeg& truth = scenario.value.sensors[sensor - 1].true_installation;
-    const double cos_e = std::cos(published.angles.elevation_rad);
-    const double d_az = WrapPi(published.angles.azimuth_rad - truth.azimuth_deg * kDegToRad) / kArcsecToRad * cos_e;
-    const double d_el = (published.angles.elevation_rad - truth.elevation_deg * kDegToRad) / kArcsecToRad;
-    const double d_roll = WrapPi(published.angles.roll_rad - truth.roll_deg * kDegToRad) / kArcsecToRad;
+    const AngleTripleArcsec error = InstallationDifferenceArcsec(
+        published.angles, InstallationAnglesFromDeg(scenario.value.sensors[sensor - 1].true_installation));
+    const double d_az = error.azimuth, d_el = error.elevation, d_roll = error.roll;
     EXPECT_LE(std::abs(d_az), 1.0);
     EXPECT_LE(std::abs(d_el), 1.0);
     EXPECT_LE(std::abs(d_roll), 10.0);
@@ -379,6 +410,39 @@ TEST(SensorService, BadConfigurationFailsAtStartNamingTheKey) {
   EXPECT_THAT(text.str(), HasSubstr("service.max_position_age_s"));
   EXPECT_THAT(text.str(), HasSubstr("a1.yaml"));
   EXPECT_EQ(WEXITSTATUS(std::system((std::string(ASTRODECK_SENSOR_EXE) + " --mode dance 2>/dev/null").c_str())), 2);
+}
+
+// The service's command line uses the same parser as astrodeck: every refusal names the
+// option, the bad value and the allowed range, and exits 2 before any DDS set-up.
+TEST(SensorServiceUsage, BadArgumentsAreNamedWithTheAllowedRange) {
+  const std::string dir = ::testing::TempDir() + "astrodeck_service_usage_" + std::to_string(::getpid());
+  fs::create_directories(dir);
+  auto run = [&](const std::string& args, std::string* out, std::string* err) {
+    const int status = std::system((std::string(ASTRODECK_SENSOR_EXE) + " " + args + " >" + dir + "/out.txt 2>" + dir +
+                                    "/err.txt")
+                                       .c_str());
+    std::ifstream out_file(dir + "/out.txt"), err_file(dir + "/err.txt");
+    std::stringstream out_text, err_text;
+    out_text << out_file.rdbuf();
+    err_text << err_file.rdbuf();
+    *out = out_text.str();
+    *err = err_text.str();
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  };
+  std::string out, err;
+  EXPECT_EQ(run("--config config/sensors/a1.yaml --domain 2.5", &out, &err), 2);
+  EXPECT_THAT(err, HasSubstr("--domain '2.5' is not a whole number; allowed [0, 232]"));
+  EXPECT_EQ(run("--config config/sensors/a1.yaml --calibration-frames 2000000", &out, &err), 2);
+  EXPECT_THAT(err, HasSubstr("--calibration-frames 2000000 is out of range; allowed [0, 1000000]"));
+  EXPECT_EQ(run("--config config/sensors/a1.yaml --colour red", &out, &err), 2);
+  EXPECT_THAT(err, HasSubstr("unknown option --colour (see astrodeck-sensor --help)"));
+  EXPECT_EQ(run("--config config/sensors/a1.yaml --mode dance", &out, &err), 2);
+  EXPECT_THAT(err, HasSubstr("--mode dance: one of measure, calibrate"));
+  EXPECT_EQ(run("--mode measure", &out, &err), 2);
+  EXPECT_THAT(err, HasSubstr("missing required option --config"));
+  EXPECT_EQ(run("--help", &out, &err), 0);
+  EXPECT_THAT(out, HasSubstr("usage: astrodeck-sensor --config SENSOR.yaml"));
+  EXPECT_THAT(out, HasSubstr("--calibration-frames N"));
 }
 
 }  // namespace

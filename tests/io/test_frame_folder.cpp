@@ -7,6 +7,7 @@
 #include <fstream>
 #include <opencv2/core.hpp>
 
+#include "astrodeck/io/atomic_file.hpp"
 #include "astrodeck/io/frame_folder.hpp"
 
 namespace astrodeck::io {

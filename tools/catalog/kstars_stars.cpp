@@ -8,6 +8,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "astrodeck/core/hash.hpp"
+
 namespace astrodeck::tools {
 namespace {
 
@@ -83,15 +85,6 @@ constexpr std::size_t kRecordBytes = 32;
 
 }  // namespace
 
-std::uint64_t Fnv1a64(const std::string& bytes) {
-  std::uint64_t hash = 0xcbf29ce484222325ull;
-  for (const char c : bytes) {
-    hash ^= static_cast<unsigned char>(c);
-    hash *= 0x100000001b3ull;
-  }
-  return hash;
-}
-
 bool ParseKStarsTextLine(const std::string& line, KStarsTextStar* star, std::string* error) {
   if (line.size() < 56) {
     *error = "line too short (" + std::to_string(line.size()) + " characters, need 56)";
@@ -155,7 +148,7 @@ bool ReadKStarsTextFile(const std::string& path, KStarsTextFile* out, std::strin
   }
   out->path = path;
   out->size_bytes = text.size();
-  out->fnv1a64 = Fnv1a64(text);
+  out->fnv1a64 = astrodeck::Fnv1a64::Of(text);
   out->stars.clear();
   out->rolled_declinations = 0;
   std::istringstream in(text);
@@ -192,7 +185,7 @@ bool ReadKStarsBinaryFile(const std::string& path, KStarsBinaryFile* out, std::s
   if (!ok) return fail(data);
   out->path = path;
   out->size_bytes = data.size();
-  out->fnv1a64 = Fnv1a64(data);
+  out->fnv1a64 = astrodeck::Fnv1a64::Of(data);
   out->stars.clear();
   const auto* p = reinterpret_cast<const unsigned char*>(data.data());
   const std::size_t size = data.size();

@@ -83,7 +83,6 @@ struct KStarsBinaryFile {
 // N = 8 * 4^level, records contiguous) and that the records end exactly at the end of the file.
 bool ReadKStarsBinaryFile(const std::string& path, KStarsBinaryFile* out, std::string* error);
 
-// FNV-1a, 64 bit, of a byte string (exposed for the tests).
-std::uint64_t Fnv1a64(const std::string& bytes);
+// File fingerprints use FNV-1a 64 (astrodeck/core/hash.hpp).
 
 }  // namespace astrodeck::tools

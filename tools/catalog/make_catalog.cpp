@@ -28,6 +28,7 @@
 #include <vector>
 
 #include "astrodeck/core/catalog.hpp"
+#include "astrodeck/core/format.hpp"
 #include "astrodeck/io/catalog_file.hpp"
 #include "epoch_check.hpp"
 #include "kstars_stars.hpp"
@@ -125,12 +126,6 @@ struct MergeStats {
   std::size_t motion_differs = 0;
 };
 
-std::string Fixed(double value, int decimals) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof(buffer), "%.*f", decimals, value);
-  return buffer;
-}
-
 std::string Hex64(std::uint64_t value) {
   char buffer[32];
   std::snprintf(buffer, sizeof(buffer), "%016llx", static_cast<unsigned long long>(value));
@@ -221,9 +216,18 @@ bool ParseOptions(int argc, char** argv, Options* options) {
   return true;
 }
 
-int Run(const Options& options) {
-  const int limit_millimag = static_cast<int>(std::lround(options.mag_limit * 1000.0));
+// Everything read from the source packages.
+struct Sources {
   std::vector<StellariumFile> files;
+  std::unordered_map<std::uint32_t, ProperMotion> proper_motions;
+  astrodeck::tools::KStarsTextFile kstars_text;
+  std::vector<astrodeck::tools::KStarsBinaryFile> kstars_binary = std::vector<astrodeck::tools::KStarsBinaryFile>(2);
+  std::vector<astrodeck::tools::KStarsBinaryStar> binary_stars;  // of both binary files
+};
+
+// 1. Reads Stellarium's star files (down to the limit), its proper motions and KStars'
+// files. False with the message printed.
+bool ReadSources(const Options& options, int limit_millimag, Sources* sources) {
   for (int level = 0; level <= 7; ++level) {
     const std::string path =
         options.stellarium_dir + "/stars_" + std::to_string(level) + "_0v0_8.cat";
@@ -231,7 +235,7 @@ int Run(const Options& options) {
       if (level <= 1) {
         std::fprintf(stderr, "astrodeck-make-catalog: %s: missing (install stellarium-data)\n",
                      path.c_str());
-        return 1;
+        return false;
       }
       break;
     }
@@ -239,173 +243,156 @@ int Run(const Options& options) {
     std::string error;
     if (!astrodeck::tools::ReadStellariumFile(path, level, &file, &error)) {
       std::fprintf(stderr, "astrodeck-make-catalog: %s\n", error.c_str());
-      return 1;
+      return false;
     }
     const bool needed = file.header.mag_min_millimag <= limit_millimag;
     std::printf("read %s: level %d, V from %.2f, %zu stars%s\n", path.c_str(), level,
                 file.header.mag_min_millimag / 1000.0, file.stars.size(),
                 needed ? "" : " (all fainter than the limit: not used)");
     if (!needed) break;
-    files.push_back(std::move(file));
+    sources->files.push_back(std::move(file));
   }
 
   const std::string pm_path = options.stellarium_dir + "/hip_pm.dat";
-  std::unordered_map<std::uint32_t, ProperMotion> proper_motions;
   {
     std::string error;
-    if (!astrodeck::tools::ReadProperMotionTable(pm_path, &proper_motions, &error)) {
+    if (!astrodeck::tools::ReadProperMotionTable(pm_path, &sources->proper_motions, &error)) {
       std::fprintf(stderr, "astrodeck-make-catalog: %s\n", error.c_str());
-      return 1;
+      return false;
     }
   }
-  std::printf("read %s: %zu proper motions\n", pm_path.c_str(), proper_motions.size());
+  std::printf("read %s: %zu proper motions\n", pm_path.c_str(), sources->proper_motions.size());
 
   // KStars' files: the J2000.0 reference for the epoch check and the finer binary positions.
-  astrodeck::tools::KStarsTextFile kstars_text;
-  std::vector<astrodeck::tools::KStarsBinaryFile> kstars_binary(2);
   {
     std::string error;
     const std::string base = options.kstars_dir + "/";
-    if (!astrodeck::tools::ReadKStarsTextFile(base + "stars.dat", &kstars_text, &error) ||
-        !astrodeck::tools::ReadKStarsBinaryFile(base + "namedstars.dat", &kstars_binary[0],
+    if (!astrodeck::tools::ReadKStarsTextFile(base + "stars.dat", &sources->kstars_text, &error) ||
+        !astrodeck::tools::ReadKStarsBinaryFile(base + "namedstars.dat", &sources->kstars_binary[0],
                                                 &error) ||
-        !astrodeck::tools::ReadKStarsBinaryFile(base + "unnamedstars.dat", &kstars_binary[1],
+        !astrodeck::tools::ReadKStarsBinaryFile(base + "unnamedstars.dat", &sources->kstars_binary[1],
                                                 &error)) {
       std::fprintf(stderr,
                    "astrodeck-make-catalog: %s (unpack Debian's kstars-data, see "
                    "docs/catalog.md)\n",
                    error.c_str());
-      return 1;
+      return false;
     }
   }
   std::printf("read %s: %zu stars (%zu declinations printed with seconds \"00.0\")\n",
-              kstars_text.path.c_str(), kstars_text.stars.size(), kstars_text.rolled_declinations);
-  std::vector<astrodeck::tools::KStarsBinaryStar> binary_stars;
-  for (const auto& file : kstars_binary) {
+              sources->kstars_text.path.c_str(), sources->kstars_text.stars.size(),
+              sources->kstars_text.rolled_declinations);
+  for (const auto& file : sources->kstars_binary) {
     std::printf("read %s: %zu stars, HTM level %d, V to %.2f\n", file.path.c_str(),
                 file.stars.size(), file.htm_level, file.faint_v_mag);
-    binary_stars.insert(binary_stars.end(), file.stars.begin(), file.stars.end());
+    sources->binary_stars.insert(sources->binary_stars.end(), file.stars.begin(), file.stars.end());
   }
-  const astrodeck::tools::KStarsReference reference(kstars_text.stars, binary_stars);
+  return true;
+}
 
-  // How many records carry each HIP number, over every file read.
-  std::unordered_map<std::uint32_t, int> records_per_hip;
-  for (const StellariumFile& file : files) {
-    for (const StellariumStar& s : file.stars) {
-      if (s.hip != 0) ++records_per_hip[s.hip];
-    }
-  }
-
+// The HIP records within the limit, epoch-checked (and corrected), before merging.
+struct Records {
   std::vector<astrodeck::tools::ComponentRecord> records;
+  std::unordered_map<std::uint32_t, int> records_per_hip;  // over every file read, any V
   EpochStats epoch;
   std::size_t corrected_records = 0;
   std::size_t non_hip = 0;
   std::size_t too_faint = 0;
-  for (const StellariumFile& file : files) {
+};
+
+// A Stellarium record as a catalog star: position, V, B-V, parallax and the proper motion
+// (hip_pm.dat's, else the file's approximate one, flagged).
+CatalogStar StarOf(const StellariumStar& s, const std::unordered_map<std::uint32_t, ProperMotion>& proper_motions) {
+  CatalogStar star;
+  star.hip = s.hip;
+  star.component = s.component;
+  star.ra_rad = astrodeck::WrapTwoPi(std::atan2(s.unit_icrs.y(), s.unit_icrs.x()));
+  star.dec_rad = std::atan2(s.unit_icrs.z(), std::hypot(s.unit_icrs.x(), s.unit_icrs.y()));
+  star.v_mag = s.v_millimag / 1000.0;
+  star.b_v = s.b_v;
+  star.parallax_mas = s.parallax_mas > 0.0 ? s.parallax_mas : 0.0;
+  if (s.parallax_mas <= 0.0) star.flags |= astrodeck::kStarFlagNoParallax;
+  const auto pm = proper_motions.find(s.hip);
+  if (pm != proper_motions.end()) {
+    star.pm_ra_cosdec_mas_per_yr = pm->second.pm_ra_cosdec_mas_per_yr;
+    star.pm_dec_mas_per_yr = pm->second.pm_dec_mas_per_yr;
+  } else {
+    star.pm_ra_cosdec_mas_per_yr = s.approx_pm_ra_cosdec_mas_per_yr;
+    star.pm_dec_mas_per_yr = s.approx_pm_dec_mas_per_yr;
+    star.flags |= astrodeck::kStarFlagNoProperMotion;
+  }
+  // The multiplicity flags are set after merging (MergeComponents).
+  return star;
+}
+
+// Epoch check (docs/catalog.md): needs the motion, so not for stars without one. A stale
+// position is replaced by the corrected one.
+void CheckEpoch(const astrodeck::tools::KStarsReference& reference, const StellariumStar& s, const Options& options,
+                CatalogStar* star, Records* out) {
+  const std::size_t bin = BinOf(star->v_mag);
+  if (star->Has(astrodeck::kStarFlagNoProperMotion)) {
+    ++out->epoch.verdicts[5][bin];
+    return;
+  }
+  astrodeck::tools::EpochInput input;
+  input.unit_icrs = s.unit_icrs;
+  input.v_mag = star->v_mag;
+  input.pm_ra_cosdec_mas_per_yr = star->pm_ra_cosdec_mas_per_yr;
+  input.pm_dec_mas_per_yr = star->pm_dec_mas_per_yr;
+  input.parallax_mas = star->parallax_mas;
+  const astrodeck::tools::EpochResult r = reference.Check(input);
+  ++out->epoch.verdicts[static_cast<int>(r.verdict)][bin];
+  if (r.verdict != EpochVerdict::kStale) return;
+  ++out->epoch.sources[static_cast<int>(r.source)][bin];
+  const astrodeck::Vec3& u = r.corrected_icrs;
+  const astrodeck::Vec3 before = star->UnitVectorIcrs();
+  star->ra_rad = astrodeck::WrapTwoPi(std::atan2(u.y(), u.x()));
+  star->dec_rad = std::atan2(u.z(), std::hypot(u.x(), u.y()));
+  star->flags |= astrodeck::kStarFlagEpochCorrected;
+  ++out->corrected_records;
+  if (options.list_corrections) {
+    const char* source_names[] = {"none", "kstars-j1991", "kstars-j2000", "stellarium"};
+    std::printf(
+        "corrected HIP %u component %u V %.2f: moved %.0f mas (%s; stars.dat "
+        "line %d, fit J2000 %.2f, fit stale %.2f)\n",
+        star->hip, star->component, star->v_mag,
+        std::atan2(before.cross(u).norm(), before.dot(u)) * astrodeck::kRadToArcsec * 1e3,
+        source_names[static_cast<int>(r.source)], r.text_line, r.fit_j2000, r.fit_stale);
+  }
+}
+
+// 2. Every HIP record within the limit as a catalog star, epoch-checked.
+Records BuildRecords(const Sources& sources, const Options& options, int limit_millimag) {
+  Records out;
+  for (const StellariumFile& file : sources.files) {
+    for (const StellariumStar& s : file.stars) {
+      if (s.hip != 0) ++out.records_per_hip[s.hip];
+    }
+  }
+  const astrodeck::tools::KStarsReference reference(sources.kstars_text.stars, sources.binary_stars);
+  for (const StellariumFile& file : sources.files) {
     for (const StellariumStar& s : file.stars) {
       if (s.hip == 0) {
-        ++non_hip;
+        ++out.non_hip;
         continue;
       }
       if (s.v_millimag > limit_millimag) {
-        ++too_faint;
+        ++out.too_faint;
         continue;
       }
-      CatalogStar star;
-      star.hip = s.hip;
-      star.component = s.component;
-      star.ra_rad = astrodeck::WrapTwoPi(std::atan2(s.unit_icrs.y(), s.unit_icrs.x()));
-      star.dec_rad = std::atan2(s.unit_icrs.z(), std::hypot(s.unit_icrs.x(), s.unit_icrs.y()));
-      star.v_mag = s.v_millimag / 1000.0;
-      star.b_v = s.b_v;
-      star.parallax_mas = s.parallax_mas > 0.0 ? s.parallax_mas : 0.0;
-      if (s.parallax_mas <= 0.0) star.flags |= astrodeck::kStarFlagNoParallax;
-      const auto pm = proper_motions.find(s.hip);
-      if (pm != proper_motions.end()) {
-        star.pm_ra_cosdec_mas_per_yr = pm->second.pm_ra_cosdec_mas_per_yr;
-        star.pm_dec_mas_per_yr = pm->second.pm_dec_mas_per_yr;
-      } else {
-        star.pm_ra_cosdec_mas_per_yr = s.approx_pm_ra_cosdec_mas_per_yr;
-        star.pm_dec_mas_per_yr = s.approx_pm_dec_mas_per_yr;
-        star.flags |= astrodeck::kStarFlagNoProperMotion;
-      }
-      // The multiplicity flags are set after merging (MergeComponents).
+      CatalogStar star = StarOf(s, sources.proper_motions);
       astrodeck::tools::ComponentRecord record;
       record.source_icrs = s.unit_icrs;
-
-      // Epoch check (docs/catalog.md): needs the motion, so not for stars without one.
-      const std::size_t bin = BinOf(star.v_mag);
-      if (star.Has(astrodeck::kStarFlagNoProperMotion)) {
-        ++epoch.verdicts[5][bin];
-      } else {
-        astrodeck::tools::EpochInput input;
-        input.unit_icrs = s.unit_icrs;
-        input.v_mag = star.v_mag;
-        input.pm_ra_cosdec_mas_per_yr = star.pm_ra_cosdec_mas_per_yr;
-        input.pm_dec_mas_per_yr = star.pm_dec_mas_per_yr;
-        input.parallax_mas = star.parallax_mas;
-        const astrodeck::tools::EpochResult r = reference.Check(input);
-        ++epoch.verdicts[static_cast<int>(r.verdict)][bin];
-        if (r.verdict == EpochVerdict::kStale) {
-          ++epoch.sources[static_cast<int>(r.source)][bin];
-          const astrodeck::Vec3& u = r.corrected_icrs;
-          const astrodeck::Vec3 before = star.UnitVectorIcrs();
-          star.ra_rad = astrodeck::WrapTwoPi(std::atan2(u.y(), u.x()));
-          star.dec_rad = std::atan2(u.z(), std::hypot(u.x(), u.y()));
-          star.flags |= astrodeck::kStarFlagEpochCorrected;
-          ++corrected_records;
-          if (options.list_corrections) {
-            const char* source_names[] = {"none", "kstars-j1991", "kstars-j2000", "stellarium"};
-            std::printf(
-                "corrected HIP %u component %u V %.2f: moved %.0f mas (%s; stars.dat "
-                "line %d, fit J2000 %.2f, fit stale %.2f)\n",
-                star.hip, star.component, star.v_mag,
-                std::atan2(before.cross(u).norm(), before.dot(u)) * astrodeck::kRadToArcsec * 1e3,
-                source_names[static_cast<int>(r.source)], r.text_line, r.fit_j2000, r.fit_stale);
-          }
-        }
-      }
+      CheckEpoch(reference, s, options, &star, &out);
       record.star = star;
-      records.push_back(record);
+      out.records.push_back(record);
     }
   }
-  const std::size_t input_records = records.size();
+  return out;
+}
 
-  // Merge close components (docs/catalog.md, "Merged components"); this also sets the
-  // multiplicity flags of every record and sorts by HIP and component.
-  astrodeck::tools::MergeParams merge_params;
-  merge_params.radius_arcsec = options.merge_arcsec;
-  astrodeck::tools::MergeResult merged =
-      astrodeck::tools::MergeComponents(std::move(records), records_per_hip, merge_params);
-  const StarCatalog catalog(std::move(merged.stars));
-  const std::vector<GroupReport>& groups = merged.groups;
-
-  // The records whose position is epoch-corrected, as written (hip, component).
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> corrected;
-  for (const CatalogStar& s : catalog) {
-    if (s.Has(astrodeck::kStarFlagEpochCorrected)) corrected.push_back({s.hip, s.component});
-  }
-
-  if (options.list_merges) {
-    const char* outcome_names[] = {"merged", "too wide: kept apart"};
-    for (const GroupReport& g : groups) {
-      std::printf(
-          "group HIP %u: %zu records, V %.2f -> %.3f, spread %.3f\" (uncarried %.3f\"), brightest "
-          "to photocentre %.1f mas, %zu corrected, %zu carried%s: %s\n",
-          g.hip, g.records, g.v_brightest, g.v_combined, g.spread_arcsec, g.uncarried_spread_arcsec,
-          g.shift_mas, g.corrected, g.carried, g.motion_differs ? ", motions differ" : "",
-          outcome_names[static_cast<int>(g.outcome)]);
-    }
-  }
-
-  std::map<std::uint32_t, std::size_t> flag_counts;
-  for (const CatalogStar& s : catalog) {
-    for (std::uint32_t bit = 1; bit <= astrodeck::kStarFlagsKnown; bit <<= 1) {
-      if (s.flags & bit) ++flag_counts[bit];
-    }
-  }
-
-  // Merge statistics: per V bin of the merged record, and by the spread of every group.
+// 3. Merge statistics: per V bin of the merged record, and by the spread of every group.
+MergeStats MergeStatistics(const std::vector<GroupReport>& groups, const Options& options) {
   MergeStats merge;
   for (const GroupReport& g : groups) {
     const bool partly_corrected = g.corrected > 0 && g.corrected < g.records;
@@ -432,37 +419,57 @@ int Run(const Options& options) {
       if (g.uncarried_spread_arcsec > options.merge_arcsec) ++merge.merged_only_when_carried;
     }
   }
-  const std::size_t kept_apart = groups.size() - merge.merged_groups;
+  return merge;
+}
 
+void ListMerges(const std::vector<GroupReport>& groups) {
+  const char* outcome_names[] = {"merged", "too wide: kept apart"};
+  for (const GroupReport& g : groups) {
+    std::printf(
+        "group HIP %u: %zu records, V %.2f -> %.3f, spread %.3f\" (uncarried %.3f\"), brightest "
+        "to photocentre %.1f mas, %zu corrected, %zu carried%s: %s\n",
+        g.hip, g.records, g.v_brightest, g.v_combined, g.spread_arcsec, g.uncarried_spread_arcsec,
+        g.shift_mas, g.corrected, g.carried, g.motion_differs ? ", motions differ" : "",
+        outcome_names[static_cast<int>(g.outcome)]);
+  }
+}
+
+// What the header needs besides the sources and options.
+struct HeaderFacts {
+  std::size_t catalog_size = 0;
+  std::size_t hip_numbers = 0;
+  std::size_t input_records = 0;
+  std::size_t kept_apart = 0;
+  std::size_t corrected_by_source[4] = {};
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> corrected;  // (hip, component), sorted
+};
+
+// 4. The catalog file's header: provenance, regeneration, columns, and what was changed.
+std::string CatalogHeader(const Sources& sources, const Options& options, const MergeStats& merge,
+                          const HeaderFacts& facts) {
   const std::string stellarium_version = PackageVersion("stellarium-data");
   const std::string kstars_version = PackageVersion("kstars-data");
-  std::size_t corrected_by_source[4] = {};
-  for (int src = 0; src < 4; ++src) {
-    for (std::size_t b = 0; b < kBins; ++b) corrected_by_source[src] += epoch.sources[src][b];
-  }
-  std::sort(corrected.begin(), corrected.end());
-
   std::ostringstream header;
-  header << "astrodeck star catalog: Hipparcos stars with V <= " << Fixed(options.mag_limit, 2)
+  header << "astrodeck star catalog: Hipparcos stars with V <= " << astrodeck::FormatFixed(options.mag_limit, 2)
          << " for star identification and attitude\n"
          << "source: Debian package stellarium-data "
          << (stellarium_version.empty() ? "(version unknown: not installed)" : stellarium_version)
          << " (Stellarium's Hipparcos-based star files):\n";
-  for (const StellariumFile& file : files) {
+  for (const StellariumFile& file : sources.files) {
     header << "  " << Basename(file.path) << " (" << file.size_bytes << " bytes, "
-           << file.stars.size() << " stars from V " << Fixed(file.header.mag_min_millimag / 1e3, 2)
+           << file.stars.size() << " stars from V " << astrodeck::FormatFixed(file.header.mag_min_millimag / 1e3, 2)
            << "): positions, V, B-V, parallax, component index\n";
   }
-  header << "  hip_pm.dat (" << proper_motions.size()
+  header << "  hip_pm.dat (" << sources.proper_motions.size()
          << " stars): proper motions (van Leeuwen 2007 for the bright stars, see docs/catalog.md)\n"
          << "epoch check: Debian package kstars-data "
          << (kstars_version.empty() ? "(files unpacked from the .deb, named by size and FNV-1a 64)"
                                     : kstars_version)
          << ":\n"
-         << "  " << Basename(kstars_text.path) << " (" << kstars_text.size_bytes
-         << " bytes, fnv1a64 " << Hex64(kstars_text.fnv1a64) << ", " << kstars_text.stars.size()
+         << "  " << Basename(sources.kstars_text.path) << " (" << sources.kstars_text.size_bytes
+         << " bytes, fnv1a64 " << Hex64(sources.kstars_text.fnv1a64) << ", " << sources.kstars_text.stars.size()
          << " stars): J2000.0 reference positions (0.01 s, 0.1\")\n";
-  for (const auto& file : kstars_binary) {
+  for (const auto& file : sources.kstars_binary) {
     header << "  " << Basename(file.path) << " (" << file.size_bytes << " bytes, fnv1a64 "
            << Hex64(file.fnv1a64) << ", " << file.stars.size()
            << " stars): positions of the corrected stars (1e-6 h, 1e-5 deg)\n";
@@ -472,10 +479,10 @@ int Run(const Options& options) {
          "stellarium-data && apt-get download kstars-data && dpkg -x kstars-data_*.deb "
          "/tmp/kstars-data && build/tools/catalog/"
       << options.command_line << "\n"
-      << "stars: " << catalog.size() << " records (" << records_per_hip.size()
+      << "stars: " << facts.catalog_size << " records (" << facts.hip_numbers
       << " HIP numbers in the files read; records of other HIP numbers are fainter than the "
          "limit)\n"
-      << "  = " << input_records << " source records with V <= " << Fixed(options.mag_limit, 2)
+      << "  = " << facts.input_records << " source records with V <= " << astrodeck::FormatFixed(options.mag_limit, 2)
       << " minus " << merge.merged_records - merge.merged_groups << " merged into others (below)\n"
       << "columns:\n"
       << "  hip: Hipparcos number\n"
@@ -496,25 +503,25 @@ int Run(const Options& options) {
       << "caveat: positions are Stellarium's (the epoch-corrected ones KStars'), not re-derived\n"
       << "        from Hipparcos; see docs/catalog.md (\"Accuracy\") for the measured differences\n"
       << "merged components (flag 64): " << merge.merged_groups << " HIP numbers whose "
-      << merge.merged_records << " records all lie within " << Fixed(options.merge_arcsec, 2)
+      << merge.merged_records << " records all lie within " << astrodeck::FormatFixed(options.merge_arcsec, 2)
       << "\" of their\n"
       << "  flux-weighted photocentre are one record each: position = the photocentre (unit\n"
       << "  vectors weighted 10^(-0.4 V), J2000.0), V = -2.5 log10(sum 10^(-0.4 V_i)),\n"
       << "  B-V, motion and parallax of the brightest (a HIP number's motions and parallaxes\n"
       << "  agree),"
-      << " component = the lowest index; " << kept_apart
+      << " component = the lowest index; " << facts.kept_apart
       << " HIP numbers keep several records (farther apart)\n"
-      << "epoch-corrected: " << corrected.size()
+      << "epoch-corrected: " << facts.corrected.size()
       << " records whose Stellarium position was of epoch ~J1991.25 (detected with stars.dat)\n"
-      << "  now hold a J2000.0 position: " << corrected_by_source[1]
+      << "  now hold a J2000.0 position: " << facts.corrected_by_source[1]
       << " KStars binary J1991.25 positions carried to J2000.0 with hip_pm.dat (eraPmsafe), "
-      << corrected_by_source[2] << " KStars binary J2000.0 positions, " << corrected_by_source[3]
+      << facts.corrected_by_source[2] << " KStars binary J2000.0 positions, " << facts.corrected_by_source[3]
       << " Stellarium positions carried 8.75 yr;\n"
       << "  " << merge.partly_corrected_merged
       << " are merged records: their other components were carried with the corrected one\n"
       << "  (flag 32; the records, as hip:component, follow)";
   std::string line = "\n ";
-  for (const auto& [hip, component] : corrected) {
+  for (const auto& [hip, component] : facts.corrected) {
     const std::string item = " " + std::to_string(hip) + ":" + std::to_string(component);
     if (line.size() + item.size() > 92) {
       header << line;
@@ -524,10 +531,20 @@ int Run(const Options& options) {
   }
   if (line.size() > 2) header << line;
 
-  std::string error;
-  if (!astrodeck::io::WriteCatalog(options.out, catalog, header.str(), &error)) {
-    std::fprintf(stderr, "astrodeck-make-catalog: %s\n", error.c_str());
-    return 1;
+  return header.str();
+}
+
+// 5. What was done, on stdout.
+void PrintSummary(const Options& options, const Records& records, const MergeStats& merge, const HeaderFacts& facts,
+                  const std::vector<GroupReport>& groups, const StarCatalog& catalog) {
+  const EpochStats& epoch = records.epoch;
+  const std::size_t* corrected_by_source = facts.corrected_by_source;
+  const std::size_t kept_apart = facts.kept_apart;
+  std::map<std::uint32_t, std::size_t> flag_counts;
+  for (const CatalogStar& s : catalog) {
+    for (std::uint32_t bit = 1; bit <= astrodeck::kStarFlagsKnown; bit <<= 1) {
+      if (s.flags & bit) ++flag_counts[bit];
+    }
   }
   std::printf(
       "epoch check per V bin (checked stars; stale ones corrected):\n"
@@ -548,7 +565,7 @@ int Run(const Options& options) {
   std::printf(
       "corrected %zu records: %zu from KStars J1991.25 positions, %zu from KStars "
       "J2000.0 positions, %zu from Stellarium's own\n",
-      corrected_records, corrected_by_source[1], corrected_by_source[2], corrected_by_source[3]);
+      records.corrected_records, corrected_by_source[1], corrected_by_source[2], corrected_by_source[3]);
   std::printf(
       "HIP numbers with several records: %zu; largest distance of a record from the "
       "group's photocentre:\n ",
@@ -578,8 +595,8 @@ int Run(const Options& options) {
         "brightest's are used)\n",
         merge.motion_differs);
   }
-  std::printf("skipped %zu non-HIP records and %zu HIP records fainter than V %.2f\n", non_hip,
-              too_faint, options.mag_limit);
+  std::printf("skipped %zu non-HIP records and %zu HIP records fainter than V %.2f\n", records.non_hip,
+              records.too_faint, options.mag_limit);
   std::printf(
       "wrote %s: %zu stars; flags: component %zu, shared HIP %zu, secondary %zu, "
       "not in hip_pm %zu, no parallax %zu, epoch-corrected %zu, merged %zu\n",
@@ -588,6 +605,45 @@ int Run(const Options& options) {
       flag_counts[astrodeck::kStarFlagNoProperMotion], flag_counts[astrodeck::kStarFlagNoParallax],
       flag_counts[astrodeck::kStarFlagEpochCorrected],
       flag_counts[astrodeck::kStarFlagMergedComponents]);
+}
+
+int Run(const Options& options) {
+  const int limit_millimag = static_cast<int>(std::lround(options.mag_limit * 1000.0));
+  Sources sources;
+  if (!ReadSources(options, limit_millimag, &sources)) return 1;
+  Records records = BuildRecords(sources, options, limit_millimag);
+  HeaderFacts facts;
+  facts.input_records = records.records.size();
+  facts.hip_numbers = records.records_per_hip.size();
+
+  // Merge close components (docs/catalog.md, "Merged components"); this also sets the
+  // multiplicity flags of every record and sorts by HIP and component.
+  astrodeck::tools::MergeParams merge_params;
+  merge_params.radius_arcsec = options.merge_arcsec;
+  astrodeck::tools::MergeResult merged =
+      astrodeck::tools::MergeComponents(std::move(records.records), records.records_per_hip, merge_params);
+  const StarCatalog catalog(std::move(merged.stars));
+  const std::vector<GroupReport>& groups = merged.groups;
+  if (options.list_merges) ListMerges(groups);
+
+  // The records whose position is epoch-corrected, as written (hip, component).
+  for (const CatalogStar& s : catalog) {
+    if (s.Has(astrodeck::kStarFlagEpochCorrected)) facts.corrected.push_back({s.hip, s.component});
+  }
+  std::sort(facts.corrected.begin(), facts.corrected.end());
+  const MergeStats merge = MergeStatistics(groups, options);
+  facts.catalog_size = catalog.size();
+  facts.kept_apart = groups.size() - merge.merged_groups;
+  for (int src = 0; src < 4; ++src) {
+    for (std::size_t b = 0; b < kBins; ++b) facts.corrected_by_source[src] += records.epoch.sources[src][b];
+  }
+
+  std::string error;
+  if (!astrodeck::io::WriteCatalog(options.out, catalog, CatalogHeader(sources, options, merge, facts), &error)) {
+    std::fprintf(stderr, "astrodeck-make-catalog: %s\n", error.c_str());
+    return 1;
+  }
+  PrintSummary(options, records, merge, facts, groups, catalog);
   return 0;
 }
 

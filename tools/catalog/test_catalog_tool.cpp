@@ -14,6 +14,7 @@
 
 #include "epoch_check.hpp"
 #include "kstars_stars.hpp"
+#include "astrodeck/core/hash.hpp"
 #include "merge_components.hpp"
 
 namespace astrodeck::tools {
@@ -112,9 +113,9 @@ TEST(KStarsText, FileErrorsNameFileAndLine) {
 }
 
 TEST(KStarsText, Fnv1a64MatchesTheReferenceValues) {
-  EXPECT_EQ(Fnv1a64(""), 0xcbf29ce484222325ull);
-  EXPECT_EQ(Fnv1a64("a"), 0xaf63dc4c8601ec8cull);
-  EXPECT_EQ(Fnv1a64("foobar"), 0x85944171f73967e8ull);
+  EXPECT_EQ(astrodeck::Fnv1a64::Of(""), 0xcbf29ce484222325ull);
+  EXPECT_EQ(astrodeck::Fnv1a64::Of("a"), 0xaf63dc4c8601ec8cull);
+  EXPECT_EQ(astrodeck::Fnv1a64::Of("foobar"), 0x85944171f73967e8ull);
 }
 
 // --- namedstars.dat / unnamedstars.dat ---------------------------------------------------------

@@ -108,6 +108,55 @@ void SetAngles(const InstallationAngles& angles, msg::InstallationCalibration* m
   m->roll_deg(angles.roll_rad * kRadToDeg);
 }
 
+SiteConfig SiteFromMsg(const msg::ShipPosition& m) {
+  SiteConfig site;
+  site.latitude_deg = m.latitude_deg();
+  site.longitude_deg = m.longitude_deg();
+  site.height_m = m.height_m();
+  return site;
+}
+
+msg::ShipPosition ShipPositionMsg(std::uint32_t source_id, std::int64_t utc_unix_ns, const SiteConfig& site,
+                                  const Vec3& velocity_neu_mps) {
+  msg::ShipPosition m;
+  m.source_id(source_id);
+  m.utc_unix_ns(utc_unix_ns);
+  m.latitude_deg(site.latitude_deg);
+  m.longitude_deg(site.longitude_deg);
+  m.height_m(site.height_m);
+  m.velocity_north_mps(velocity_neu_mps.x());
+  m.velocity_east_mps(velocity_neu_mps.y());
+  m.velocity_up_mps(velocity_neu_mps.z());
+  return m;
+}
+
+WeatherConfig WeatherFromMsg(const msg::Weather& m, const WeatherConfig& defaults) {
+  WeatherConfig weather = defaults;
+  weather.temperature_c = m.temperature_c();
+  weather.pressure_hpa = m.pressure_hpa();
+  weather.relative_humidity = m.relative_humidity();
+  return weather;
+}
+
+msg::Weather WeatherMsg(std::uint32_t station_id, std::int64_t utc_unix_ns, const WeatherConfig& weather) {
+  msg::Weather m;
+  m.station_id(station_id);
+  m.utc_unix_ns(utc_unix_ns);
+  m.temperature_c(weather.temperature_c);
+  m.pressure_hpa(weather.pressure_hpa);
+  m.relative_humidity(weather.relative_humidity);
+  return m;
+}
+
+msg::ReferenceAttitude ReferenceAttitudeMsg(std::uint32_t reference_id, std::int64_t utc_unix_ns,
+                                            const ShipAttitudeAngles& angles) {
+  msg::ReferenceAttitude m;
+  m.reference_id(reference_id);
+  m.utc_unix_ns(utc_unix_ns);
+  SetAngles(angles, &m);
+  return m;
+}
+
 std::int64_t UtcUnixNsFromSystemClock(std::chrono::system_clock::time_point t) {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(t.time_since_epoch()).count();
 }
@@ -119,12 +168,6 @@ std::chrono::system_clock::time_point SystemClockFromUtcUnixNs(std::int64_t utc_
 }
 
 std::int64_t NowUtcUnixNs() { return UtcUnixNsFromSystemClock(std::chrono::system_clock::now()); }
-
-double SecondsBetween(std::int64_t earlier_utc_unix_ns, std::int64_t later_utc_unix_ns) {
-  // Difference in integers first: converting each ~1.7e18 ns value to double would lose
-  // ~256 ns each.
-  return static_cast<double>(later_utc_unix_ns - earlier_utc_unix_ns) * 1e-9;
-}
 
 void SetImage(const cv::Mat& image, msg::RawImage* m) {
   assert(image.type() == CV_16UC1 || image.type() == CV_8UC1);
@@ -214,7 +257,7 @@ msg::SensorAttitude SensorAttitudeMsg(SensorId sensor, std::uint64_t frame_seq, 
   m.q_dp_from_sensor(MsgFromQuat(Quat::Identity()));
   if (solution.ok()) {
     const AttitudeEstimate& estimate = *solution.attitude.estimate;
-    m.q_dp_from_sensor(MsgFromQuat(estimate.q_dp_from_sensor));
+    m.q_dp_from_sensor(MsgFromQuat(estimate.q_ref_from_sensor));  // the pipeline's reference is DP
     m.covariance_sensor(RowMajorFromMat3(estimate.covariance_sensor));
     m.residual_rms_arcsec(solution.attitude.diagnostics.residual_rms_arcsec);
     m.sigma_cross_arcsec(estimate.sigma_cross_arcsec);

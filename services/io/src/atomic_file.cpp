@@ -6,6 +6,8 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <sstream>
+#include <sys/stat.h>
 
 namespace astrodeck::io {
 namespace {
@@ -43,6 +45,21 @@ bool WriteFileAtomic(const std::string& path, const std::string& contents, std::
   if (dir >= 0) {
     ::fsync(dir);
     ::close(dir);
+  }
+  return true;
+}
+
+bool MakeDirectories(const std::string& dir, std::string* error) {
+  std::string partial;
+  std::stringstream parts(dir);
+  if (!dir.empty() && dir[0] == '/') partial = "/";
+  for (std::string part; std::getline(parts, part, '/');) {
+    if (part.empty()) continue;
+    partial += part + "/";
+    if (::mkdir(partial.c_str(), 0755) != 0 && errno != EEXIST) {
+      if (error != nullptr) *error = partial + ": cannot create directory: " + std::strerror(errno);
+      return false;
+    }
   }
   return true;
 }

@@ -1,5 +1,6 @@
 #include "astrodeck/io/calibration_file.hpp"
 
+#include "astrodeck/core/format.hpp"
 #include <cstdio>
 #include <sstream>
 
@@ -11,13 +12,6 @@ namespace {
 
 using detail::MapReader;
 using detail::YamlContext;
-
-std::string Number(double value, int precision = 12) {
-  std::ostringstream out;
-  out.precision(precision);
-  out << value;
-  return out.str();
-}
 
 void ReadTriple(MapReader map, AngleTripleArcsec* out) {
   map.Read("azimuth", &out->azimuth, true);
@@ -110,16 +104,16 @@ Loaded<InstallationCalibration> Load(const std::string& name, const std::string*
 std::string FormatCalibrationYaml(const InstallationCalibration& c) {
   std::ostringstream out;
   auto triple = [](const AngleTripleArcsec& t) {
-    return "{azimuth: " + Number(t.azimuth, 6) + ", elevation: " + Number(t.elevation, 6) + ", roll: " +
-           Number(t.roll, 6) + "}";
+    return "{azimuth: " + FormatSignificant(t.azimuth, 6) + ", elevation: " + FormatSignificant(t.elevation, 6) + ", roll: " +
+           FormatSignificant(t.roll, 6) + "}";
   };
   out << "# astrodeck installation calibration (docs/calibration.md). matrix is R_deck_from_sensor,\n"
       << "# v_deck = matrix * w_sensor; the angles restate it: R = Ry(azimuth) Rz(-elevation) Rx(-roll).\n";
   out << "format: astrodeck-calibration-1\n";
   out << "sensor: " << SensorIdName(c.sensor) << "\n";
-  out << "azimuth_deg: " << Number(c.angles.azimuth_rad * kRadToDeg, 14) << "\n";
-  out << "elevation_deg: " << Number(c.angles.elevation_rad * kRadToDeg, 14) << "\n";
-  out << "roll_deg: " << Number(c.angles.roll_rad * kRadToDeg, 14) << "\n";
+  out << "azimuth_deg: " << FormatSignificant(c.angles.azimuth_rad * kRadToDeg, 14) << "\n";
+  out << "elevation_deg: " << FormatSignificant(c.angles.elevation_rad * kRadToDeg, 14) << "\n";
+  out << "roll_deg: " << FormatSignificant(c.angles.roll_rad * kRadToDeg, 14) << "\n";
   out << "std_arcsec: " << triple(c.std_arcsec) << "   # per-frame scatter\n";
   out << "sigma_arcsec: " << triple(c.sigma_arcsec) << "   # 1-sigma uncertainty of the estimate\n";
   out << "frames_used: " << c.frames_used << "\n";
@@ -127,17 +121,17 @@ std::string FormatCalibrationYaml(const InstallationCalibration& c) {
   out << "stars_used: " << c.stars_used << "\n";
   out << "matrix:\n";
   for (int r = 0; r < 3; ++r) {
-    out << "  - [" << Number(c.R_deck_from_sensor(r, 0), 17) << ", " << Number(c.R_deck_from_sensor(r, 1), 17) << ", "
-        << Number(c.R_deck_from_sensor(r, 2), 17) << "]\n";
+    out << "  - [" << FormatSignificant(c.R_deck_from_sensor(r, 0), 17) << ", " << FormatSignificant(c.R_deck_from_sensor(r, 1), 17) << ", "
+        << FormatSignificant(c.R_deck_from_sensor(r, 2), 17) << "]\n";
   }
   out << "covariance_sensor_rad2:   # of the small rotation d, R_true = R_est (I + [d]x), sensor axes\n";
   for (int r = 0; r < 3; ++r) {
-    out << "  - [" << Number(c.covariance_sensor(r, 0), 10) << ", " << Number(c.covariance_sensor(r, 1), 10) << ", "
-        << Number(c.covariance_sensor(r, 2), 10) << "]\n";
+    out << "  - [" << FormatSignificant(c.covariance_sensor(r, 0), 10) << ", " << FormatSignificant(c.covariance_sensor(r, 1), 10) << ", "
+        << FormatSignificant(c.covariance_sensor(r, 2), 10) << "]\n";
   }
-  out << "reference_attitude: {heading_deg: " << Number(c.reference_attitude.heading_rad * kRadToDeg, 14)
-      << ", pitch_deg: " << Number(c.reference_attitude.pitch_rad * kRadToDeg, 14)
-      << ", roll_deg: " << Number(c.reference_attitude.roll_rad * kRadToDeg, 14) << "}\n";
+  out << "reference_attitude: {heading_deg: " << FormatSignificant(c.reference_attitude.heading_rad * kRadToDeg, 14)
+      << ", pitch_deg: " << FormatSignificant(c.reference_attitude.pitch_rad * kRadToDeg, 14)
+      << ", roll_deg: " << FormatSignificant(c.reference_attitude.roll_rad * kRadToDeg, 14) << "}\n";
   out << "refraction_model: " << RefractionModelName(c.refraction_model) << "\n";
   out << "time_span: {first_utc: " << FormatIso8601Utc(c.first_utc, 3) << ", last_utc: " << FormatIso8601Utc(c.last_utc, 3)
       << "}\n";

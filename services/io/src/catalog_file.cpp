@@ -1,5 +1,7 @@
 #include "astrodeck/io/catalog_file.hpp"
 
+#include "astrodeck/core/format.hpp"
+
 #include "astrodeck/io/atomic_file.hpp"
 
 #include <unistd.h>
@@ -225,11 +227,9 @@ class Parser {
 };
 
 void AppendFixed(std::string* out, double value, int decimals) {
-  char buffer[64];
   // Avoid "-0.00" for values that round to zero.
   if (std::fabs(value) < 0.5 * std::pow(10.0, -decimals)) value = 0.0;
-  const int n = std::snprintf(buffer, sizeof(buffer), "%.*f", decimals, value);
-  out->append(buffer, static_cast<std::size_t>(n));
+  out->append(FormatFixed(value, decimals));
 }
 
 }  // namespace

@@ -209,7 +209,7 @@ void ReadFusion(MapReader root, FusionConfig* out) {
       RadarMountConfig config;
       mount.Read("id", &config.id, true);
       mount.Read("name", &config.name, true);
-      ReadInstallation(mount.Map("installation", true), &config.R_deck_from_mount_angles);
+      ReadInstallation(mount.Map("installation", true), &config.installation);
       mount.Finish();
       out->radar_mounts.push_back(config);
     }

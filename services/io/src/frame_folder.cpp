@@ -1,5 +1,6 @@
 #include "astrodeck/io/frame_folder.hpp"
 
+#include "astrodeck/core/format.hpp"
 #include <sys/stat.h>
 
 #include <cerrno>
@@ -21,21 +22,7 @@ using detail::YamlContext;
 constexpr const char* kCsvHeaderDock = "file,utc,exposure_s";
 constexpr const char* kCsvHeaderSea = "file,utc,exposure_s,latitude_deg,longitude_deg,height_m";
 
-std::string Number(double value, int precision = 10) {
-  std::ostringstream out;
-  out.precision(precision);
-  out << value;
-  return out.str();
-}
 
-// Fixed decimals: 1e-10 deg of latitude is 0.01 mm.
-std::string Fixed(double value, int decimals) {
-  std::ostringstream out;
-  out.setf(std::ios::fixed);
-  out.precision(decimals);
-  out << value;
-  return out.str();
-}
 
 void ReadSession(YamlContext* context, const YAML::Node& root, SessionInfo* out) {
   MapReader map(context, root, "");
@@ -66,9 +53,9 @@ void ReadSession(YamlContext* context, const YAML::Node& root, SessionInfo* out)
   if (out->reference_attitude) {
     const ReferenceAttitudeDeg& r = *out->reference_attitude;
     ConfigIssues issues;
-    if (!(r.heading_deg >= 0.0 && r.heading_deg < 360.0)) issues.push_back({"heading_deg", Number(r.heading_deg), "[0, 360) deg"});
-    if (!(r.pitch_deg >= -90.0 && r.pitch_deg <= 90.0)) issues.push_back({"pitch_deg", Number(r.pitch_deg), "[-90, 90] deg"});
-    if (!(r.roll_deg > -180.0 && r.roll_deg <= 180.0)) issues.push_back({"roll_deg", Number(r.roll_deg), "(-180, 180] deg"});
+    if (!(r.heading_deg >= 0.0 && r.heading_deg < 360.0)) issues.push_back({"heading_deg", FormatSignificant(r.heading_deg, 10), "[0, 360) deg"});
+    if (!(r.pitch_deg >= -90.0 && r.pitch_deg <= 90.0)) issues.push_back({"pitch_deg", FormatSignificant(r.pitch_deg, 10), "[-90, 90] deg"});
+    if (!(r.roll_deg > -180.0 && r.roll_deg <= 180.0)) issues.push_back({"roll_deg", FormatSignificant(r.roll_deg, 10), "(-180, 180] deg"});
     context->AddValidationIssues(issues, "reference_attitude");
   }
 }
@@ -160,21 +147,6 @@ void ReadFramesCsv(const std::string& path, FrameFolder* folder, std::vector<Con
 
 }  // namespace
 
-bool MakeDirectories(const std::string& dir, std::string* error) {
-  std::string partial;
-  std::stringstream parts(dir);
-  if (!dir.empty() && dir[0] == '/') partial = "/";
-  for (std::string part; std::getline(parts, part, '/');) {
-    if (part.empty()) continue;
-    partial += part + "/";
-    if (::mkdir(partial.c_str(), 0755) != 0 && errno != EEXIST) {
-      if (error != nullptr) *error = partial + ": cannot create directory: " + std::strerror(errno);
-      return false;
-    }
-  }
-  return true;
-}
-
 Loaded<FrameFolder> ReadFrameFolder(const std::string& dir) {
   Loaded<FrameFolder> result;
   result.value.dir = dir;
@@ -256,10 +228,10 @@ bool FrameFolderWriter::WriteFrame(const std::string& file, const UtcTime& utc, 
     return false;
   }
   std::ostringstream line;
-  line << file << "," << FormatIso8601Utc(utc, 3) << "," << Number(exposure_s);
+  line << file << "," << FormatIso8601Utc(utc, 3) << "," << FormatSignificant(exposure_s, 10);
   if (at_sea_ && position != nullptr) {
-    line << "," << Fixed(position->latitude_deg, 10) << "," << Fixed(position->longitude_deg, 10) << ","
-         << Fixed(position->height_m, 4);
+    line << "," << FormatFixed(position->latitude_deg, 10) << "," << FormatFixed(position->longitude_deg, 10) << ","
+         << FormatFixed(position->height_m, 4);
   }
   csv_ += line.str() + "\n";
   return true;

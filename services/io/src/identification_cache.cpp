@@ -7,6 +7,7 @@
 #include <sstream>
 #include <type_traits>
 
+#include "astrodeck/core/hash.hpp"
 #include "astrodeck/io/atomic_file.hpp"
 #include "astrodeck/io/frame_folder.hpp"
 
@@ -16,25 +17,7 @@ namespace {
 constexpr char kMagic[8] = {'A', 'D', 'I', 'D', 'D', 'B', '\0', '\1'};
 constexpr std::uint32_t kFormatVersion = 1;
 
-class Fnv1a {
- public:
-  void Add(const void* data, std::size_t size) {
-    const auto* bytes = static_cast<const unsigned char*>(data);
-    for (std::size_t i = 0; i < size; ++i) {
-      hash_ ^= bytes[i];
-      hash_ *= 0x100000001b3ULL;
-    }
-  }
-  template <typename T>
-  void AddValue(const T& value) {
-    static_assert(std::is_trivially_copyable_v<T>);
-    Add(&value, sizeof value);
-  }
-  std::uint64_t value() const { return hash_; }
-
- private:
-  std::uint64_t hash_ = 0xcbf29ce484222325ULL;
-};
+using Fnv1a = Fnv1a64;
 
 class Writer {
  public:

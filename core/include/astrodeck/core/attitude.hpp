@@ -2,12 +2,19 @@
 // 1981) with the q-method (Davenport) and the SVD method (Markley 1988) as cross-checks;
 // per-star residuals, iterative outlier rejection and the Shuster attitude covariance.
 //
+// THE REFERENCE FRAME ("ref"). The solver is frame-agnostic: it returns the rotation from
+// the sensor frame to whatever frame the reference vectors are given in. Its callers:
+//   - the per-frame pipeline feeds DP vectors (refraction-corrected apparent places), so
+//     R_ref_from_sensor is R_dp_from_sensor (pipeline.hpp);
+//   - identification feeds ICRS catalog directions, so it is R_icrs_from_sensor;
+//   - dock calibration feeds deck vectors, so it is R_deck_from_sensor (calibration.hpp).
+//
 // MEASUREMENT MODEL (source paper eq. 16)
 //
-//   w_i = R_sensor_from_dp * v_i + noise,   i = 1..N
+//   w_i = R_sensor_from_ref * v_i + noise,   i = 1..N
 //
 //   w_i  unit observation vector of star i in the SENSOR frame (camera model)
-//   v_i  unit reference vector of the same star in DP, refraction corrected (sky model)
+//   v_i  unit reference vector of the same star in the reference frame
 //   the noise is perpendicular to w_i with standard deviation sigma_i per axis (radians),
 //   i.e. covariance sigma_i^2 (I - w_i w_i^T): the QUEST measurement model.
 //
@@ -18,20 +25,21 @@
 //
 // RETURNED ATTITUDE (frame names are the convention)
 //
-//   R_sensor_from_dp  maps DP components to sensor components: w = R_sensor_from_dp * v.
-//   R_dp_from_sensor  its transpose: v = R_dp_from_sensor * w. The first column is the
-//                     boresight in DP; SensorPointingFromMatrix() gives azimuth/elevation/roll.
-//   q_dp_from_sensor  Hamilton quaternion (Eigen), q_dp_from_sensor.toRotationMatrix() ==
-//                     R_dp_from_sensor; sign chosen with w >= 0. Its (w, x, y, z) components
-//                     equal Shuster's (q4, q1, q2, q3) for his attitude matrix A =
-//                     R_sensor_from_dp (Shuster's quaternions follow the JPL convention).
+//   R_sensor_from_ref  maps reference components to sensor components: w = R_sensor_from_ref v.
+//   R_ref_from_sensor  its transpose: v = R_ref_from_sensor * w. The first column is the
+//                      boresight in the reference frame (with DP: SensorPointingFromMatrix()
+//                      gives azimuth/elevation/roll).
+//   q_ref_from_sensor  Hamilton quaternion (Eigen), q_ref_from_sensor.toRotationMatrix() ==
+//                      R_ref_from_sensor; sign chosen with w >= 0. Its (w, x, y, z) components
+//                      equal Shuster's (q4, q1, q2, q3) for his attitude matrix A =
+//                      R_sensor_from_ref (Shuster's quaternions follow the JPL convention).
 //
 // COVARIANCE (Shuster)
 //
 //   P = [ sum_i sigma_i^-2 (I - w_i w_i^T) ]^-1 over the used stars, rad^2, with the
 //   observation vectors w_i in the SENSOR frame. P is the covariance of the small-angle
 //   error d in the sensor frame, defined by
-//       R_dp_from_sensor_true = R_dp_from_sensor_est * (I + [d]x)
+//       R_ref_from_sensor_true = R_ref_from_sensor_est * (I + [d]x)
 //   (the convention of idl/sensor.idl SensorAttitude.covariance_sensor). d.x() is roll
 //   about the boresight (sensor X); d.y(), d.z() are the cross-boresight errors.
 //
@@ -55,7 +63,7 @@ namespace astrodeck {
 struct AttitudeStar {
   std::uint32_t id = 0;   // e.g. the Hipparcos number; reported back in the diagnostics
   Vec3 w_sensor = Vec3::UnitX();  // unit observation vector, sensor frame
-  Vec3 v_dp = Vec3::UnitX();      // unit reference vector, DP frame, refraction corrected
+  Vec3 v_ref = Vec3::UnitX();     // unit reference vector, reference frame (see the top)
   double sigma_rad = 0.0;         // > 0; weight a_i = 1 / sigma_rad^2
 };
 
@@ -100,9 +108,9 @@ enum class AttitudeStatus {
 const char* AttitudeStatusReason(AttitudeStatus status);
 
 struct AttitudeEstimate {
-  Mat3 R_sensor_from_dp = Mat3::Identity();
-  Mat3 R_dp_from_sensor = Mat3::Identity();
-  Quat q_dp_from_sensor = Quat::Identity();
+  Mat3 R_sensor_from_ref = Mat3::Identity();
+  Mat3 R_ref_from_sensor = Mat3::Identity();
+  Quat q_ref_from_sensor = Quat::Identity();
   // Shuster covariance of d (see the header comment), rad^2, sensor frame.
   Mat3 covariance_sensor = Mat3::Zero();
   // Cross-boresight 1 sigma, RMS of the two cross axes: sqrt((P_yy + P_zz) / 2), arcsec.
@@ -116,7 +124,7 @@ struct AttitudeEstimate {
 
 struct StarResidual {
   std::uint32_t id = 0;
-  // Angle between w_i and R_sensor_from_dp * v_i with the final attitude, arcsec.
+  // Angle between w_i and R_sensor_from_ref * v_i with the final attitude, arcsec.
   double residual_arcsec = 0.0;
   double normalized = 0.0;  // residual / sigma_i
   bool rejected = false;
@@ -153,8 +161,8 @@ AttitudeResult EstimateAttitude(const AttitudeInput& input, const AttitudeConfig
 
 struct WahbaSolution {
   bool converged = false;          // false only for QUEST Newton failure
-  Mat3 R_sensor_from_dp = Mat3::Identity();
-  Quat q_dp_from_sensor = Quat::Identity();  // w >= 0
+  Mat3 R_sensor_from_ref = Mat3::Identity();
+  Quat q_ref_from_sensor = Quat::Identity();  // w >= 0
   double lambda_max = 0.0;         // normalised weights
   int newton_iterations = 0;       // QUEST only
   int sequential_rotation_axis = -1;  // QUEST only: -1 none, else 0/1/2

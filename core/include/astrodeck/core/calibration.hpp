@@ -56,7 +56,7 @@ struct CalibrationFrame {
   std::string reason;   // the pipeline's reason when not solved
   Mat3 R_dp_from_sensor = Mat3::Identity();  // when solved
   double residual_rms_arcsec = 0.0;
-  std::vector<AttitudeStar> stars;  // used stars, w_sensor and v_dp
+  std::vector<AttitudeStar> stars;  // used stars: w_sensor, and v_ref = the star's v_dp
 };
 
 // A frame's pipeline result as calibration input: its attitude and the stars the attitude
@@ -111,6 +111,11 @@ struct CalibrationResult {
 
 CalibrationResult CalibrateInstallation(const std::vector<CalibrationFrame>& frames, const Mat3& R_dp_from_deck,
                                         const CalibrationConfig& config = {});
+
+// estimate - reference per angle, arcsec: the azimuth difference times cos(elevation of the
+// estimate) (the boresight's horizontal error), the elevation difference, the roll
+// difference (azimuth and roll wrapped to (-180, 180] deg first).
+AngleTripleArcsec InstallationDifferenceArcsec(const InstallationAngles& estimate, const InstallationAngles& reference);
 
 // Sigmas of (azimuth, elevation, roll), radians, for a covariance of d about R_deck_from_sensor.
 Vec3 InstallationAngleSigmas(const Mat3& R_deck_from_sensor, const Mat3& covariance_sensor);

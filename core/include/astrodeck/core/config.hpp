@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "astrodeck/core/frames.hpp"
+
 namespace astrodeck {
 
 struct ConfigIssue {
@@ -21,6 +23,9 @@ using ConfigIssues = std::vector<ConfigIssue>;
 
 // Prefixes every issue's key with `prefix.`; used to nest struct validations.
 void AppendIssues(ConfigIssues& into, const ConfigIssues& from, const std::string& prefix);
+
+// One line for a person: "prefix.key = value outside allowed" (no prefix: "key = ...").
+std::string DescribeIssue(const ConfigIssue& issue, const std::string& prefix = "");
 
 // Sensor ids match the IDL constants SENSOR_ID_A1/SENSOR_ID_A2 (idl/common.idl).
 enum class SensorId : std::uint32_t { kA1 = 1, kA2 = 2 };
@@ -67,6 +72,14 @@ struct InstallationAnglesDeg {
   ConfigIssues Validate() const;
 };
 
+// Degrees (configuration, files) to radians (algorithms): the one place for these triples.
+InstallationAngles InstallationAnglesFromDeg(const InstallationAnglesDeg& angles);
+// Any struct with heading_deg, pitch_deg and roll_deg (a reference or scenario attitude).
+template <typename HeadingPitchRollDeg>
+ShipAttitudeAngles ShipAttitudeAnglesFromDeg(const HeadingPitchRollDeg& angles) {
+  return {angles.heading_deg * kDegToRad, angles.pitch_deg * kDegToRad, angles.roll_deg * kDegToRad};
+}
+
 struct SensorConfig {
   SensorId id = SensorId::kA1;
   std::string name = "A1 stern";
@@ -110,7 +123,8 @@ struct EarthOrientationConfig {
 struct RadarMountConfig {
   std::uint32_t id = 1;
   std::string name = "radar-1";
-  InstallationAnglesDeg R_deck_from_mount_angles;
+  // The angles of R_deck_from_mount, the same structure as a sensor's R_deck_from_sensor.
+  InstallationAnglesDeg installation;
   ConfigIssues Validate() const;
 };
 

@@ -19,6 +19,10 @@
 //   frame a:  v_a = R_a_from_b * v_b.  Composition: R_a_from_c = R_a_from_b * R_b_from_c.
 //   Inverse: R_b_from_a = R_a_from_b.transpose().
 //
+//   Code that works in any frame names it for its role: the attitude solver (attitude.hpp)
+//   returns R_ref_from_sensor, "ref" being whatever frame its reference vectors v_ref are in
+//   (DP in the pipeline, ICRS in identification, the deck in dock calibration).
+//
 //   The elementary matrices are frame rotations ("passive", as in the source paper): Rx(t)
 //   gives the components in a frame rotated by +t about X, right-handed.
 //

@@ -42,6 +42,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "astrodeck/core/apparent_place.hpp"
@@ -206,8 +207,24 @@ class SensorPipeline {
 
  private:
   struct Candidate;
+  using CandidateDetectionPairs = std::vector<std::pair<std::size_t, std::size_t>>;
   bool Track(const SkyFrame& sky, const Refraction& refraction, const Mat3& R_dp_from_sensor_prior,
              FrameSolution* solution) const;
+  // Tracking steps (TRACKING above): 1. the tracking stars near the prior's boresight,
+  // observed and projected with the prior; the mutual nearest (candidate, detection) pairs
+  // with the candidates shifted by an offset; 2. the coarse offset (median); 3. the pairs as
+  // observed stars; the candidates projected again with a new attitude.
+  std::vector<Candidate> PredictTrackingStars(const SkyFrame& sky, const Refraction& refraction,
+                                              const Mat3& R_dp_from_sensor_prior) const;
+  static CandidateDetectionPairs MutualNearest(const std::vector<Candidate>& candidates,
+                                               const std::vector<DetectedStar>& detections, double offset_col,
+                                               double offset_row, double gate_px);
+  static PixelCoord MedianOffset(const std::vector<Candidate>& candidates, const std::vector<DetectedStar>& detections,
+                                 const CandidateDetectionPairs& pairs);
+  std::vector<ObservedStar> TrackedStars(const std::vector<Candidate>& candidates,
+                                         const std::vector<DetectedStar>& detections,
+                                         const CandidateDetectionPairs& pairs) const;
+  void ProjectCandidates(const Mat3& R_sensor_from_dp, std::vector<Candidate>* candidates) const;
   bool LostInSpace(const SkyFrame& sky, const Refraction& refraction, FrameSolution* solution) const;
   void DropFragments(FrameSolution* solution) const;
   void SolveAttitude(FrameSolution* solution) const;
@@ -228,7 +245,8 @@ class SensorPipeline {
 // Predicts the attitude for the next frame from the accepted solutions: constant angular
 // rate (in DP) from the last two when they are at most max_rate_baseline_s apart, else
 // the last attitude; nothing once the last is older than max_prior_age_s. A fallback prior
-// (design installation with a ship attitude) can be set for when there is none.
+// (design installation with a ship attitude) can be set for when there is none. SensorRun
+// (sensor_run.hpp) owns one and is how callers run frames in time order.
 class AttitudeTracker {
  public:
   explicit AttitudeTracker(const TrackingConfig& config = TrackingConfig{});
@@ -248,9 +266,5 @@ class AttitudeTracker {
   std::optional<Sample> previous_;
   std::optional<Mat3> fallback_;
 };
-
-// R_dp_from_deck of a single-sensor ship attitude: the sensor attitude with the calibrated
-// installation, R_dp_from_deck = R_dp_from_sensor * R_deck_from_sensor^T (paper eq. 16).
-Mat3 ShipFromSensorAttitude(const Mat3& R_dp_from_sensor, const Mat3& R_deck_from_sensor);
 
 }  // namespace astrodeck

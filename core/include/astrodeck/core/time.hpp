@@ -45,4 +45,10 @@ TimeStatus ToErfaUtc(const UtcTime& utc, ErfaUtc* out);
 std::int64_t UnixNsFromUtc(const UtcTime& utc);
 UtcTime UtcFromUnixNs(std::int64_t unix_ns);
 
+// (later - earlier) in seconds. The difference is taken in integer nanoseconds first:
+// converting each ~1.7e18 ns value to double would lose ~256 ns each. Accurate to 1 ns for
+// spans below ~104 days (2^53 ns).
+double SecondsBetween(std::int64_t earlier_unix_ns, std::int64_t later_unix_ns);
+double SecondsBetween(const UtcTime& earlier, const UtcTime& later);
+
 }  // namespace astrodeck

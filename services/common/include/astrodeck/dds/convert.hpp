@@ -14,6 +14,7 @@
 #include <string>
 
 #include "astrodeck/core/calibration.hpp"
+#include "astrodeck/core/config.hpp"
 #include "astrodeck/core/frames.hpp"
 #include "astrodeck/core/pipeline.hpp"
 #include "astrodeck/dds/types.hpp"
@@ -49,6 +50,19 @@ void SetAngles(const ShipAttitudeAngles& angles, msg::RadarMountAttitude* m);
 InstallationAngles InstallationAnglesFromMsg(const msg::InstallationCalibration& m);
 void SetAngles(const InstallationAngles& angles, msg::InstallationCalibration* m);
 
+// --- live inputs: ship position, weather, dock reference -----------------------------------
+// The site of a position fix (velocity is not part of SiteConfig). Not validated here: the
+// receiver checks SiteConfig::Validate() and reports what it refuses.
+SiteConfig SiteFromMsg(const msg::ShipPosition& m);
+// Position and velocity (north, east, up; m/s) with the source and the fix time.
+msg::ShipPosition ShipPositionMsg(std::uint32_t source_id, std::int64_t utc_unix_ns, const SiteConfig& site,
+                                  const Vec3& velocity_neu_mps);
+// Weather from the wire; max_age_s is not on the wire and comes from `defaults`.
+WeatherConfig WeatherFromMsg(const msg::Weather& m, const WeatherConfig& defaults);
+msg::Weather WeatherMsg(std::uint32_t station_id, std::int64_t utc_unix_ns, const WeatherConfig& weather);
+msg::ReferenceAttitude ReferenceAttitudeMsg(std::uint32_t reference_id, std::int64_t utc_unix_ns,
+                                            const ShipAttitudeAngles& angles);
+
 // --- images: msg::RawImage <-> cv::Mat (CV_16UC1 / CV_8UC1, row 0 at the top) -----------
 // Copies pixels row-major, 16-bit little-endian. Fills width, height, encoding and data only.
 void SetImage(const cv::Mat& image, msg::RawImage* m);
@@ -80,7 +94,6 @@ InstallationCalibration CalibrationFromMsg(const msg::InstallationCalibration& m
 std::int64_t UtcUnixNsFromSystemClock(std::chrono::system_clock::time_point t);
 std::chrono::system_clock::time_point SystemClockFromUtcUnixNs(std::int64_t utc_unix_ns);
 std::int64_t NowUtcUnixNs();
-// (later - earlier) in seconds. Accurate to 1 ns for spans below ~104 days (2^53 ns).
-double SecondsBetween(std::int64_t earlier_utc_unix_ns, std::int64_t later_utc_unix_ns);
+// Differences of these counts: SecondsBetween in core/time.hpp.
 
 }  // namespace astrodeck::dds

@@ -10,7 +10,7 @@
 #include <string>
 
 #include "astrodeck/core/calibration.hpp"
-#include "astrodeck/io/config_loader.hpp"
+#include "astrodeck/io/loaded.hpp"
 
 namespace astrodeck::io {
 

@@ -16,7 +16,7 @@
 
 #include "astrodeck/core/config.hpp"
 #include "astrodeck/core/time.hpp"
-#include "astrodeck/io/config_loader.hpp"
+#include "astrodeck/io/loaded.hpp"
 
 namespace astrodeck::io {
 
@@ -81,8 +81,5 @@ class FrameFolderWriter {
 
 // session.yaml text for a session (also used by tests).
 std::string FormatSessionYaml(const SessionInfo& session);
-
-// Creates a directory and its parents; false with a message on failure.
-bool MakeDirectories(const std::string& dir, std::string* error);
 
 }  // namespace astrodeck::io

@@ -1,15 +1,16 @@
-#include "args.hpp"
+#include "astrodeck/app/args.hpp"
 
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <sstream>
 
-namespace astrodeck::cli {
+namespace astrodeck::app {
 
 ParsedArgs::ParsedArgs(const std::string& command, const std::vector<OptionSpec>& specs,
-                       const std::vector<std::string>& argv)
+                       const std::vector<std::string>& argv, const std::string& help_hint)
     : command_(command) {
+  const std::string hint = help_hint.empty() ? "astrodeck " + command + " --help" : help_hint;
   auto find_spec = [&](const std::string& name) -> const OptionSpec* {
     for (const OptionSpec& spec : specs) {
       if (spec.name == name) return &spec;
@@ -35,8 +36,7 @@ ParsedArgs::ParsedArgs(const std::string& command, const std::vector<OptionSpec>
     }
     const OptionSpec* spec = find_spec(name);
     if (spec == nullptr) {
-      throw UsageError(command_ + ": unknown option --" + name + " (see astrodeck " + command_ +
-                       " --help)");
+      throw UsageError(command_ + ": unknown option --" + name + " (see " + hint + ")");
     }
     if (spec->value_name.empty()) {
       if (inline_value) throw UsageError(command_ + ": --" + name + " takes no value");
@@ -87,6 +87,22 @@ std::optional<double> ParsedArgs::Number(const std::string& name, double lo, dou
   return value;
 }
 
+std::optional<long long> ParsedArgs::Integer(const std::string& name, long long lo, long long hi) const {
+  const auto text = Value(name);
+  if (!text) return std::nullopt;
+  const std::string range = "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+  errno = 0;
+  char* end = nullptr;
+  const long long value = std::strtoll(text->c_str(), &end, 10);
+  if (text->empty() || end == nullptr || *end != '\0' || errno == ERANGE) {
+    throw UsageError(command_ + ": --" + name + " '" + *text + "' is not a whole number; allowed " + range);
+  }
+  if (value < lo || value > hi) {
+    throw UsageError(command_ + ": --" + name + " " + *text + " is out of range; allowed " + range);
+  }
+  return value;
+}
+
 std::string FormatOptions(const std::vector<OptionSpec>& specs) {
   std::ostringstream out;
   for (const OptionSpec& spec : specs) {
@@ -99,4 +115,4 @@ std::string FormatOptions(const std::vector<OptionSpec>& specs) {
   return out.str();
 }
 
-}  // namespace astrodeck::cli
+}  // namespace astrodeck::app

@@ -7,6 +7,7 @@
 #include <cstdlib>
 
 #include "astrodeck/core/pipeline.hpp"
+#include "astrodeck/core/sensor_run.hpp"
 #include "astrodeck/core/simulator.hpp"
 #include "astrodeck/io/catalog_file.hpp"
 #include "astrodeck/io/config_loader.hpp"
@@ -212,11 +213,94 @@ TEST(AttitudeTracker, StaleSolutionsGiveTheFallbackPrior) {
   EXPECT_LT(RotationAngleBetween(*tracker.Predict(t0), fallback), 1e-15);
 }
 
-TEST(ShipFromSensorAttitude, InvertsTheInstallation) {
+TEST(DpFromDeckViaSensor, InvertsTheInstallation) {
   const Mat3 R_dp_from_deck = DpFromDeck({0.81, 0.01, -0.02});
   const Mat3 R_deck_from_sensor = DeckFromSensor({3.23, 0.69, -0.004});
-  EXPECT_LT(RotationAngleBetween(ShipFromSensorAttitude(R_dp_from_deck * R_deck_from_sensor, R_deck_from_sensor), R_dp_from_deck),
+  EXPECT_LT(RotationAngleBetween(DpFromDeckViaSensor(R_dp_from_deck * R_deck_from_sensor, R_deck_from_sensor), R_dp_from_deck),
             1e-14);
+}
+
+TEST(DeckAttitudeFromSensor, RotatesBothCovariancesIntoDeckAxes) {
+  const Mat3 R_dp_from_deck = DpFromDeck({0.81, 0.01, -0.02});
+  InstallationCalibration calibration;
+  calibration.R_deck_from_sensor = DeckFromSensor({kPi / 2, 0.0, 0.0});  // boresight to starboard
+  calibration.covariance_sensor = Vec3(4e-10, 1e-12, 1e-12).asDiagonal();
+  AttitudeEstimate sensor;
+  sensor.R_ref_from_sensor = R_dp_from_deck * calibration.R_deck_from_sensor;
+  sensor.covariance_sensor = Vec3(9e-10, 2e-12, 3e-12).asDiagonal();
+  const DeckAttitudeEstimate deck = DeckAttitudeFromSensor(sensor, calibration);
+  EXPECT_LT(RotationAngleBetween(deck.R_dp_from_deck, R_dp_from_deck), 1e-14);
+  // The boresight (sensor X) is deck Z here, so the weak roll about it lands on deck Z.
+  EXPECT_NEAR(deck.covariance_deck(2, 2), 13e-10, 1e-20);
+  EXPECT_NEAR(deck.covariance_deck(0, 0) + deck.covariance_deck(1, 1), 7e-12, 1e-20);
+  EXPECT_NEAR((deck.covariance_deck - deck.covariance_deck.transpose()).norm(), 0.0, 1e-25);
+}
+
+TEST(SensorRun, TheFirstFrameTracksFromTheShipAttitudeAndTheNextFromTheTracker) {
+  const Shared& s = Get();
+  SensorPipeline pipeline(s.setup.sensor, s.setup.pipeline, s.catalog, s.db);
+  const Mat3 R_deck_from_sensor_design = DeckFromSensor(InstallationAnglesFromDeg(s.setup.sensor.design_installation));
+  SensorRun run(pipeline, R_deck_from_sensor_design);
+  const Frame first = MakeFrame(0);
+  EXPECT_FALSE(run.Prior(first.conditions.utc).has_value());
+  const Mat3 R_dp_from_deck = DpFromDeck(ShipAttitudeAnglesFromDeg(s.scenario.attitude));
+  run.SetShipAttitude(R_dp_from_deck);
+  ASSERT_TRUE(run.Prior(first.conditions.utc).has_value());
+  EXPECT_LT(RotationAngleBetween(*run.Prior(first.conditions.utc), R_dp_from_deck * R_deck_from_sensor_design), 1e-15);
+
+  // The design installation is arcminutes off the true one (this scenario's), beyond the
+  // coarse gate: the prior is given, tracking does not hold, lost-in-space solves.
+  const FrameSolution a = run.Process(first.image, first.conditions);
+  ASSERT_TRUE(a.ok()) << a.reason;
+  EXPECT_TRUE(a.had_prior);
+  EXPECT_EQ(a.fell_back, a.mode == IdentificationMode::kLostInSpace);
+  // The next prior is the solution (the design installation is arcminutes off).
+  const Frame second = MakeFrame(1);
+  EXPECT_LT(RotationAngleBetween(*run.Prior(second.conditions.utc), *a.R_dp_from_sensor()), 1e-9);
+  const FrameSolution b = run.Process(second.image, second.conditions);
+  ASSERT_TRUE(b.ok()) << b.reason;
+  EXPECT_EQ(b.mode, IdentificationMode::kTracking);
+
+  // A bad image changes nothing; Reset forgets the solutions, not the ship attitude.
+  const FrameSolution bad = run.Process(cv::Mat(), second.conditions);
+  EXPECT_EQ(bad.status, FrameStatus::kBadImage);
+  EXPECT_LT(RotationAngleBetween(*run.Prior(second.conditions.utc), *b.R_dp_from_sensor()), 1e-9);
+  run.Reset();
+  EXPECT_LT(RotationAngleBetween(*run.Prior(second.conditions.utc), R_dp_from_deck * R_deck_from_sensor_design), 1e-15);
+  const Mat3 R_deck_from_sensor_calibrated = R_deck_from_sensor_design * Rx(1e-3);
+  run.SetInstallation(R_deck_from_sensor_calibrated);
+  EXPECT_LT(RotationAngleBetween(*run.Prior(second.conditions.utc), R_dp_from_deck * R_deck_from_sensor_calibrated),
+            1e-15);
+  run.SetShipAttitude(std::nullopt);
+  EXPECT_FALSE(run.Prior(second.conditions.utc).has_value());
+}
+
+TEST(SensorRun, AFallbackPriorCloseToTheTruthTracksTheFirstFrame) {
+  const Shared& s = Get();
+  SensorPipeline pipeline(s.setup.sensor, s.setup.pipeline, s.catalog, s.db);
+  // With the true installation (test only) the fallback prior is within the gates.
+  SensorRun run(pipeline, DeckFromSensor(InstallationAnglesFromDeg(s.scenario.sensors[0].true_installation)));
+  run.SetShipAttitude(DpFromDeck(ShipAttitudeAnglesFromDeg(s.scenario.attitude)));
+  const Frame first = MakeFrame(0);
+  const FrameSolution a = run.Process(first.image, first.conditions);
+  ASSERT_TRUE(a.ok()) << a.reason;
+  EXPECT_TRUE(a.had_prior);
+  EXPECT_FALSE(a.fell_back);
+  EXPECT_EQ(a.mode, IdentificationMode::kTracking);
+}
+
+TEST(SensorRun, WithoutTrackingEveryFrameIsLostInSpace) {
+  const Shared& s = Get();
+  SensorPipeline pipeline(s.setup.sensor, s.setup.pipeline, s.catalog, s.db);
+  SensorRun run(pipeline, DeckFromSensor(InstallationAnglesFromDeg(s.setup.sensor.design_installation)),
+                /*tracking=*/false);
+  run.SetShipAttitude(DpFromDeck(ShipAttitudeAnglesFromDeg(s.scenario.attitude)));
+  const Frame frame = MakeFrame(0);
+  EXPECT_FALSE(run.Prior(frame.conditions.utc).has_value());
+  const FrameSolution solution = run.Process(frame.image, frame.conditions);
+  ASSERT_TRUE(solution.ok()) << solution.reason;
+  EXPECT_FALSE(solution.had_prior);
+  EXPECT_EQ(solution.mode, IdentificationMode::kLostInSpace);
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
-// Minimal command-line parsing for the astrodeck subcommands: declared options only,
-// "--name VALUE" or "--name=VALUE", positionals, and a UsageError naming the argument.
+// Command-line parsing for every astrodeck executable (the astrodeck subcommands and the
+// services): declared options only, "--name VALUE" or "--name=VALUE", positionals, and a
+// UsageError naming the argument and the allowed range.
 #pragma once
 
 #include <map>
@@ -8,7 +9,7 @@
 #include <string>
 #include <vector>
 
-namespace astrodeck::cli {
+namespace astrodeck::app {
 
 // A usage error: exit code 2.
 class UsageError : public std::runtime_error {
@@ -30,9 +31,11 @@ struct OptionSpec {
 
 class ParsedArgs {
  public:
-  // Throws UsageError for an undeclared option or a missing value.
+  // Throws UsageError for an undeclared option or a missing value. `command` starts every
+  // message ("calibrate: ..."); `help_hint` is where an unknown option points the user
+  // (default "astrodeck <command> --help").
   ParsedArgs(const std::string& command, const std::vector<OptionSpec>& specs,
-             const std::vector<std::string>& argv);
+             const std::vector<std::string>& argv, const std::string& help_hint = "");
 
   bool Flag(const std::string& name) const;
   std::optional<std::string> Value(const std::string& name) const;
@@ -40,6 +43,8 @@ class ParsedArgs {
   // Parses a number in [lo, hi]; throws UsageError naming the option otherwise.
   std::optional<double> Number(const std::string& name, double lo, double hi,
                                const std::string& unit = "") const;
+  // A whole number in [lo, hi] ("3.7", "2e3" and "0x10" are refused); throws UsageError.
+  std::optional<long long> Integer(const std::string& name, long long lo, long long hi) const;
   const std::vector<std::string>& positionals() const { return positionals_; }
   bool help() const { return help_; }
 
@@ -52,4 +57,4 @@ class ParsedArgs {
 
 std::string FormatOptions(const std::vector<OptionSpec>& specs);
 
-}  // namespace astrodeck::cli
+}  // namespace astrodeck::app

@@ -1,0 +1,357 @@
+#include "centroid_fit.hpp"
+
+#include <Eigen/Dense>
+
+#include <cmath>
+#include <vector>
+
+namespace astrodeck::detail {
+namespace {
+
+using Vec6 = Eigen::Matrix<double, 6, 1>;
+using Mat6 = Eigen::Matrix<double, 6, 6>;
+
+// The Levenberg-Marquardt loop both fits share. `normal_equations(p, &N, &g)` fills the
+// weighted Gauss-Newton normal matrix N = sum w J J^T and gradient g = sum w (v - m) J at p;
+// `chi2(p)` is the weighted sum of squared residuals; `valid(p)` refuses a step outside the
+// model's domain; `small(step)` says the step is converged. A step is taken when it does not
+// raise chi2 (lambda then shrinks); up to 8 damping increases per iteration. When no step
+// lowers chi2 the fit is at its minimum (to precision): converged. Returns convergence.
+template <typename NormalEquations, typename Chi2, typename Valid, typename Small>
+bool LevenbergMarquardt(Vec6* p, int max_iterations, NormalEquations normal_equations, Chi2 chi2_at, Valid valid,
+                        Small small) {
+  double chi2 = chi2_at(*p);
+  double lambda = 1e-3;
+  bool converged = false;
+  Mat6 normal;
+  Vec6 gradient;
+  for (int iteration = 0; iteration < max_iterations && !converged; ++iteration) {
+    normal_equations(*p, &normal, &gradient);
+    bool improved = false;
+    for (int attempt = 0; attempt < 8 && !improved; ++attempt) {
+      Mat6 damped = normal;
+      damped.diagonal() *= 1.0 + lambda;
+      const Vec6 step = damped.ldlt().solve(gradient);
+      const Vec6 candidate = *p + step;
+      if (!step.allFinite() || !valid(candidate)) {
+        lambda *= 10.0;
+        continue;
+      }
+      const double candidate_chi2 = chi2_at(candidate);
+      if (candidate_chi2 <= chi2) {
+        improved = true;
+        converged = small(step);
+        *p = candidate;
+        chi2 = candidate_chi2;
+        lambda = std::max(lambda * 0.1, 1e-7);
+      } else {
+        lambda *= 10.0;
+      }
+    }
+    if (!improved) converged = true;
+  }
+  return converged;
+}
+
+// ---- streak ----------------------------------------------------------------------------------
+
+struct StreakSample {
+  double c, r, value, weight;
+};
+
+// The usable pixels within the streak's reach of its start, with inverse-variance weights.
+std::vector<StreakSample> StreakSamples(const cv::Mat& residual, const cv::Mat& labels, int label, double s, double h0,
+                                        const StreakStart& start, const PixelNoise& noise) {
+  const double reach = h0 * 1.5 + 4.0 * s + 2.0;
+  const Box b = ClipBox(static_cast<int>(std::floor(start.col - reach)), static_cast<int>(std::floor(start.row - reach)),
+                        static_cast<int>(std::ceil(start.col + reach)), static_cast<int>(std::ceil(start.row + reach)),
+                        residual.cols, residual.rows);
+  std::vector<StreakSample> samples;
+  const double ca0 = std::cos(start.angle_rad), sa0 = std::sin(start.angle_rad);
+  for (int r = b.y0; r <= b.y1; ++r) {
+    const float* res = residual.ptr<float>(r);
+    const int* lab = labels.ptr<int>(r);
+    for (int c = b.x0; c <= b.x1; ++c) {
+      if (!Usable(lab, c, label)) continue;
+      const double dx = c - start.col, dy = r - start.row;
+      const double along = dx * ca0 + dy * sa0, across = -dx * sa0 + dy * ca0;
+      if (std::abs(along) > h0 * 1.5 + 4.0 * s || std::abs(across) > 4.0 * s + 1.0) continue;
+      const double v = res[c];
+      samples.push_back({static_cast<double>(c), static_cast<double>(r), v, 1.0 / noise.Variance(v)});
+    }
+  }
+  return samples;
+}
+
+// The blurred-segment model (see centroid_fit.hpp) and its analytic Jacobian.
+class StreakModel {
+ public:
+  explicit StreakModel(double s) : s2_(s * s), inv_sqrt2_s_(kSqrtHalf / s), norm_(kInvSqrtTwoPi / s) {}
+
+  double operator()(const Vec6& q, const StreakSample& x, Vec6* jacobian) const {
+    const double cphi = std::cos(q[3]), sphi = std::sin(q[3]);
+    const double dx = x.c - q[0], dy = x.r - q[1];
+    const double a = dx * cphi + dy * sphi;
+    const double t = -dx * sphi + dy * cphi;
+    const double h = q[2];
+    const double g = norm_ * std::exp(-0.5 * t * t / s2_);
+    const double e = 0.5 * (std::erf((a + h) * inv_sqrt2_s_) - std::erf((a - h) * inv_sqrt2_s_));
+    const double n_plus = norm_ * std::exp(-0.5 * (a + h) * (a + h) / s2_);
+    const double n_minus = norm_ * std::exp(-0.5 * (a - h) * (a - h) / s2_);
+    const double k = q[4] / (2.0 * h);
+    const double model = q[5] + k * g * e;
+    if (jacobian != nullptr) {
+      const double de_da = n_plus - n_minus;
+      const double de_dh = n_plus + n_minus;
+      const double dg_dt = -t / s2_ * g;
+      // da/dcol = -cos, da/drow = -sin, dt/dcol = sin, dt/drow = -cos, da/dphi = t, dt/dphi = -a
+      (*jacobian)[0] = k * (dg_dt * sphi * e + g * de_da * -cphi);
+      (*jacobian)[1] = k * (dg_dt * -cphi * e + g * de_da * -sphi);
+      (*jacobian)[2] = q[4] * g * (de_dh / (2.0 * h) - e / (2.0 * h * h));
+      (*jacobian)[3] = k * (dg_dt * -a * e + g * de_da * t);
+      (*jacobian)[4] = g * e / (2.0 * h);
+      (*jacobian)[5] = 1.0;
+    }
+    return model;
+  }
+
+ private:
+  double s2_, inv_sqrt2_s_, norm_;
+};
+
+// ---- round spot ------------------------------------------------------------------------------
+
+// Fraction of a unit Gaussian (centre mu, sigma s) in pixel [p - 0.5, p + 0.5] and its
+// derivatives with respect to mu and s.
+struct AxisProfile {
+  double value, d_mu, d_sigma;
+};
+
+AxisProfile PixelFraction(int p, double mu, double s) {
+  const double u_hi = (p + 0.5 - mu) / s;
+  const double u_lo = (p - 0.5 - mu) / s;
+  const double phi_hi = kInvSqrtTwoPi * std::exp(-0.5 * u_hi * u_hi);
+  const double phi_lo = kInvSqrtTwoPi * std::exp(-0.5 * u_lo * u_lo);
+  AxisProfile a;
+  a.value = 0.5 * (std::erf(u_hi * kSqrtHalf) - std::erf(u_lo * kSqrtHalf));
+  a.d_mu = (phi_lo - phi_hi) / s;
+  a.d_sigma = (u_lo * phi_lo - u_hi * phi_hi) / s;
+  return a;
+}
+
+struct SpotSample {
+  int c, r;
+  double value, weight;
+};
+
+// The separable model b + A X(c) Y(r) over a box: the axis profiles are evaluated once per
+// column and row for a parameter vector p = [A, col, row, sigma_c, sigma_r, b].
+class SpotModel {
+ public:
+  explicit SpotModel(const Box& box)
+      : box_(box),
+        px_(static_cast<std::size_t>(box.x1 - box.x0 + 1)),
+        py_(static_cast<std::size_t>(box.y1 - box.y0 + 1)) {}
+
+  void SetParameters(const Vec6& q) {
+    for (int c = box_.x0; c <= box_.x1; ++c) px_[static_cast<std::size_t>(c - box_.x0)] = PixelFraction(c, q[1], q[3]);
+    for (int r = box_.y0; r <= box_.y1; ++r) py_[static_cast<std::size_t>(r - box_.y0)] = PixelFraction(r, q[2], q[4]);
+  }
+  const AxisProfile& X(int c) const { return px_[static_cast<std::size_t>(c - box_.x0)]; }
+  const AxisProfile& Y(int r) const { return py_[static_cast<std::size_t>(r - box_.y0)]; }
+
+ private:
+  Box box_;
+  std::vector<AxisProfile> px_, py_;
+};
+
+// Amplitude and offset by linear least squares for the starting shape (in `model`); false
+// when they are not determined or the amplitude is not positive.
+bool StartAmplitude(const std::vector<SpotSample>& samples, const SpotModel& model, Vec6* p) {
+  double sgg = 0, sg = 0, s1 = 0, sgv = 0, sv = 0;
+  for (const SpotSample& s : samples) {
+    const double g = model.X(s.c).value * model.Y(s.r).value;
+    sgg += s.weight * g * g;
+    sg += s.weight * g;
+    s1 += s.weight;
+    sgv += s.weight * g * s.value;
+    sv += s.weight * s.value;
+  }
+  const double det = sgg * s1 - sg * sg;
+  if (!(det > 0.0)) return false;
+  (*p)[0] = (sgv * s1 - sg * sv) / det;
+  (*p)[5] = (sgg * sv - sg * sgv) / det;
+  return (*p)[0] > 0.0;
+}
+
+}  // namespace
+
+bool WeightedCentroid(const cv::Mat& residual, const cv::Mat& labels, int label, const Covariance& weight,
+                      const Covariance& spot, double* col, double* row) {
+  const double det = weight.Det();
+  if (!(det > 0.0)) return false;
+  const double ia = weight.rr / det, ib = -weight.cr / det, ic = weight.cc / det;  // W^-1
+  // M = (S + W) W^-1
+  const double m11 = (spot.cc + weight.cc) * ia + (spot.cr + weight.cr) * ib;
+  const double m12 = (spot.cc + weight.cc) * ib + (spot.cr + weight.cr) * ic;
+  const double m21 = (spot.cr + weight.cr) * ia + (spot.rr + weight.rr) * ib;
+  const double m22 = (spot.cr + weight.cr) * ib + (spot.rr + weight.rr) * ic;
+  const int half_c = std::max(2, static_cast<int>(std::ceil(3.5 * std::sqrt(weight.cc))));
+  const int half_r = std::max(2, static_cast<int>(std::ceil(3.5 * std::sqrt(weight.rr))));
+  const double max_wander = 2.0 + std::sqrt(std::max(weight.cc, weight.rr));
+  const double start_col = *col, start_row = *row;
+  double x = start_col, y = start_row;
+  for (int iteration = 0; iteration < 100; ++iteration) {
+    const int cx = static_cast<int>(std::lround(x));
+    const int cy = static_cast<int>(std::lround(y));
+    const Box b = ClipBox(cx - half_c, cy - half_r, cx + half_c, cy + half_r, residual.cols, residual.rows);
+    double s0 = 0.0, sx = 0.0, sy = 0.0;
+    for (int r = b.y0; r <= b.y1; ++r) {
+      const float* res = residual.ptr<float>(r);
+      const int* lab = labels.ptr<int>(r);
+      const double dy = r - y;
+      for (int c = b.x0; c <= b.x1; ++c) {
+        if (!Usable(lab, c, label)) continue;
+        const double dx = c - x;
+        const double q = ia * dx * dx + 2.0 * ib * dx * dy + ic * dy * dy;
+        if (q > 16.0) continue;  // beyond 4 sigma of the weights: < 3.4e-4
+        const double v = std::exp(-0.5 * q) * static_cast<double>(res[c]);
+        s0 += v;
+        sx += v * dx;
+        sy += v * dy;
+      }
+    }
+    if (!(s0 > 0.0)) return false;
+    const double mx = sx / s0, my = sy / s0;
+    const double step_x = m11 * mx + m12 * my;
+    const double step_y = m21 * mx + m22 * my;
+    x += step_x;
+    y += step_y;
+    if (!std::isfinite(x) || !std::isfinite(y) || std::hypot(x - start_col, y - start_row) > max_wander) {
+      return false;
+    }
+    if (std::abs(step_x) < 1e-5 && std::abs(step_y) < 1e-5) {
+      *col = x;
+      *row = y;
+      return true;
+    }
+  }
+  return false;
+}
+
+bool StreakFit(const cv::Mat& residual, const cv::Mat& labels, int label, double psf_sigma, const PixelNoise& noise,
+               int max_iterations, const StreakStart& start, StreakFitResult* out) {
+  const double s = std::sqrt(psf_sigma * psf_sigma + 1.0 / 12.0);
+  // A uniform segment of half-length h has variance h^2 / 3 along it, plus the PSF's.
+  const double h0 = std::sqrt(3.0 * std::max(start.sigma_major_px * start.sigma_major_px - s * s, 0.25));
+  const std::vector<StreakSample> samples = StreakSamples(residual, labels, label, s, h0, start, noise);
+  if (samples.size() < 20) return false;
+
+  const StreakModel model(s);
+  auto normal_equations = [&](const Vec6& q, Mat6* normal, Vec6* gradient) {
+    normal->setZero();
+    if (gradient != nullptr) gradient->setZero();
+    for (const StreakSample& x : samples) {
+      Vec6 j;
+      const double d = x.value - model(q, x, &j);
+      normal->noalias() += x.weight * j * j.transpose();
+      if (gradient != nullptr) gradient->noalias() += x.weight * d * j;
+    }
+  };
+  auto chi2_at = [&](const Vec6& q) {
+    double chi2 = 0.0;
+    for (const StreakSample& x : samples) {
+      const double d = x.value - model(q, x, nullptr);
+      chi2 += x.weight * d * d;
+    }
+    return chi2;
+  };
+  Vec6 p;
+  p << start.col, start.row, h0, start.angle_rad, std::max(start.flux_adu, 1.0), 0.0;
+  const bool converged = LevenbergMarquardt(
+      &p, max_iterations, normal_equations, chi2_at,
+      [](const Vec6& q) { return q[2] > 0.25 && q[4] > 0.0; },
+      [](const Vec6& step) { return std::abs(step[0]) < 1e-4 && std::abs(step[1]) < 1e-4; });
+  const bool plausible = std::hypot(p[0] - start.col, p[1] - start.row) < 2.0 + 0.5 * h0 && p[2] < 3.0 * h0 + 3.0;
+  if (!converged || !plausible) return false;
+
+  // Covariance of the centre from the Gauss-Newton normal matrix at the solution.
+  Mat6 normal;
+  normal_equations(p, &normal, nullptr);
+  const Mat6 covariance = normal.inverse();
+  if (!covariance.allFinite()) return false;
+  const double cphi = std::cos(p[3]), sphi = std::sin(p[3]);
+  const Eigen::Vector2d u(cphi, sphi), v(-sphi, cphi);
+  const Eigen::Matrix2d c2 = covariance.topLeftCorner<2, 2>();
+  out->col = p[0];
+  out->row = p[1];
+  out->length_px = 2.0 * p[2];
+  out->sigma_along_px = std::sqrt(std::max(u.dot(c2 * u), 0.0));
+  out->sigma_across_px = std::sqrt(std::max(v.dot(c2 * v), 0.0));
+  return true;
+}
+
+bool GaussianFit(const cv::Mat& residual, const cv::Mat& labels, int label, double psf_sigma, const PixelNoise& noise,
+                 int max_iterations, double* col, double* row) {
+  const double sigma_eff = std::sqrt(psf_sigma * psf_sigma + 1.0 / 12.0);
+  const int half = std::max(3, static_cast<int>(std::ceil(3.0 * sigma_eff)) + 1);
+  const int cx = static_cast<int>(std::lround(*col));
+  const int cy = static_cast<int>(std::lround(*row));
+  const Box b = ClipBox(cx - half, cy - half, cx + half, cy + half, residual.cols, residual.rows);
+  std::vector<SpotSample> samples;
+  samples.reserve(static_cast<std::size_t>((b.x1 - b.x0 + 1) * (b.y1 - b.y0 + 1)));
+  for (int r = b.y0; r <= b.y1; ++r) {
+    const float* res = residual.ptr<float>(r);
+    const int* lab = labels.ptr<int>(r);
+    for (int c = b.x0; c <= b.x1; ++c) {
+      if (!Usable(lab, c, label)) continue;
+      const double v = res[c];
+      samples.push_back({c, r, v, 1.0 / noise.Variance(v)});
+    }
+  }
+  if (samples.size() < 12) return false;
+
+  // p = [A, col, row, sigma_c, sigma_r, b]
+  Vec6 p;
+  p << 0.0, *col, *row, psf_sigma, psf_sigma, 0.0;
+  SpotModel model(b);
+  model.SetParameters(p);
+  if (!StartAmplitude(samples, model, &p)) return false;
+
+  auto normal_equations = [&](const Vec6& q, Mat6* normal, Vec6* gradient) {
+    model.SetParameters(q);
+    normal->setZero();
+    gradient->setZero();
+    for (const SpotSample& s : samples) {
+      const AxisProfile& ax = model.X(s.c);
+      const AxisProfile& ay = model.Y(s.r);
+      Vec6 j;
+      j << ax.value * ay.value, q[0] * ax.d_mu * ay.value, q[0] * ax.value * ay.d_mu, q[0] * ax.d_sigma * ay.value,
+          q[0] * ax.value * ay.d_sigma, 1.0;
+      const double residual_value = s.value - (q[5] + q[0] * ax.value * ay.value);
+      normal->noalias() += s.weight * j * j.transpose();
+      gradient->noalias() += s.weight * residual_value * j;
+    }
+  };
+  auto chi2_at = [&](const Vec6& q) {
+    model.SetParameters(q);
+    double chi2 = 0.0;
+    for (const SpotSample& s : samples) {
+      const double m = q[5] + q[0] * model.X(s.c).value * model.Y(s.r).value;
+      chi2 += s.weight * (s.value - m) * (s.value - m);
+    }
+    return chi2;
+  };
+  const bool converged = LevenbergMarquardt(
+      &p, max_iterations, normal_equations, chi2_at,
+      [](const Vec6& q) { return q[3] > 0.05 && q[4] > 0.05; },
+      [](const Vec6& step) { return std::abs(step[1]) < 1e-5 && std::abs(step[2]) < 1e-5; });
+  const bool plausible = p[0] > 0.0 && p[3] > 0.3 * psf_sigma && p[3] < 4.0 * psf_sigma && p[4] > 0.3 * psf_sigma &&
+                         p[4] < 4.0 * psf_sigma && std::abs(p[1] - *col) < 1.0 && std::abs(p[2] - *row) < 1.0;
+  if (!converged || !plausible) return false;
+  *col = p[1];
+  *row = p[2];
+  return true;
+}
+
+}  // namespace astrodeck::detail

@@ -1,0 +1,76 @@
+#include "astrodeck/core/dock_calibration.hpp"
+
+#include <cassert>
+#include <cstdio>
+#include <utility>
+
+namespace astrodeck {
+
+const char* DockCalibrationStatusName(DockCalibrationStatus status) {
+  switch (status) {
+    case DockCalibrationStatus::kOk: return "ok";
+    case DockCalibrationStatus::kNotCollecting: return "not_collecting";
+    case DockCalibrationStatus::kNoReference: return "no_reference";
+    case DockCalibrationStatus::kSolveFailed: return "solve_failed";
+  }
+  return "unknown";
+}
+
+DockCalibration::DockCalibration(const DockCalibrationSettings& settings) : settings_(settings) {
+  assert(settings_.calibration.Validate().empty());
+  assert(settings_.target_solved_frames >= 0);
+}
+
+void DockCalibration::Start() {
+  collecting_ = true;
+  frames_.clear();
+  solved_frames_ = 0;
+}
+
+bool DockCalibration::Abort() {
+  const bool was_collecting = collecting_;
+  collecting_ = false;
+  frames_.clear();
+  solved_frames_ = 0;
+  return was_collecting;
+}
+
+bool DockCalibration::Add(const FrameSolution& solution, const std::string& label, const UtcTime& utc) {
+  if (!collecting_) return false;
+  if (solution.ok()) ++solved_frames_;
+  frames_.push_back(CalibrationFrameFrom(solution, label, utc));
+  return settings_.target_solved_frames > 0 && solved_frames_ >= settings_.target_solved_frames;
+}
+
+DockCalibrationOutcome DockCalibration::Finish(const std::optional<ShipAttitudeAngles>& reference) {
+  DockCalibrationOutcome outcome;
+  if (!collecting_) {
+    outcome.status = DockCalibrationStatus::kNotCollecting;
+    outcome.reason = "no dock calibration in progress";
+    return outcome;
+  }
+  collecting_ = false;
+  const std::vector<CalibrationFrame> frames = std::move(frames_);
+  frames_.clear();
+  solved_frames_ = 0;
+  if (!reference) {
+    outcome.status = DockCalibrationStatus::kNoReference;
+    outcome.reason = "no reference attitude (theodolite heading, level)";
+    return outcome;
+  }
+  outcome.result = CalibrateInstallation(frames, DpFromDeck(*reference), settings_.calibration);
+  if (!outcome.result.ok()) {
+    outcome.status = DockCalibrationStatus::kSolveFailed;
+    outcome.reason = std::string("calibration failed (") + CalibrationStatusName(outcome.result.status) +
+                     "): " + outcome.result.reason;
+    return outcome;
+  }
+  outcome.status = DockCalibrationStatus::kOk;
+  outcome.calibration = MakeCalibration(settings_.sensor, outcome.result, *reference, settings_.refraction_model);
+  char text[160];
+  std::snprintf(text, sizeof text, "%d frames, %d stars", outcome.result.frames_used, outcome.result.stars_used);
+  outcome.reason = text;
+  return outcome;
+}
+
+}  // namespace astrodeck
