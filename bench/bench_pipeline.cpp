@@ -2,9 +2,12 @@
 // order with the attitude tracker, as astrodeck solve runs them: per sensor, the share of
 // frames solved by tracking and lost-in-space, the median and 99th-percentile times of
 // extraction and of identification + attitude per mode, and the boresight / roll errors
-// against the simulator's truth.
+// against the simulator's truth (the sensor's actual attitude, mount motion included), and
+// whether the reported sigmas are honest: per sensor axis (roll about the boresight, cross Y,
+// cross Z), RMS(actual error) / RMS(reported sigma).
 //
-// Usage: astrodeck_bench_pipeline [frames=200]
+// Usage: astrodeck_bench_pipeline [frames=200] [scenario.yaml ...]
+//        (default: the bundled paper-dock, at-sea, paper-dock-real and at-sea-real)
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -33,8 +36,9 @@ double Rms(const std::vector<double>& v) {
 void RunScenario(const std::string& path, const StarCatalog& catalog, int frames) {
   const ScenarioConfig scenario = bench::LoadScenarioOrDie(path);
   for (std::size_t s = 0; s < scenario.sensors.size(); ++s) {
-    std::vector<double> extraction_ms, track_ms, lis_ms, boresight, roll;
-    int n = 0, ok = 0, tracked = 0, failed = 0, clouded = 0;
+    std::vector<double> extraction_ms, track_ms, lis_ms, boresight, roll, variance_factor;
+    std::vector<double> axis_error[3], axis_sigma[3];
+    int n = 0, ok = 0, tracked = 0, failed = 0, clouded = 0, stars_identified = 0, stars_rejected = 0;
     const io::SensorSetup setup =
         bench::RunSensorFrames(scenario, s, catalog, frames, [&](const SimulatedFrame& truth, const FrameSolution& solution) {
           ++n;
@@ -56,6 +60,15 @@ void RunScenario(const std::string& path, const StarCatalog& catalog, int frames
           boresight.push_back(AngleBetween(R_est.col(0), truth.R_dp_from_sensor.col(0)) / kArcsecToRad);
           const Eigen::AngleAxisd delta(Mat3(truth.R_dp_from_sensor.transpose() * R_est));
           roll.push_back((delta.axis() * delta.angle()).x() / kArcsecToRad);
+          const Vec3 d = delta.axis() * delta.angle();  // sensor axes
+          const Mat3& P = solution.attitude.estimate->covariance_sensor;
+          for (int a = 0; a < 3; ++a) {
+            axis_error[a].push_back(d[a] / kArcsecToRad);
+            axis_sigma[a].push_back(std::sqrt(P(a, a)) / kArcsecToRad);
+          }
+          variance_factor.push_back(solution.variance_factor);
+          stars_identified += solution.identified;
+          stars_rejected += solution.identified - solution.used;
           if (boresight.back() > 10.0) {
             std::printf("    frame %d: boresight error %.1f\" (%s, %d stars, residual %.1f\", sigma %.1f\")\n", truth.index,
                         boresight.back(), IdentificationModeName(solution.mode), solution.used,
@@ -71,6 +84,14 @@ void RunScenario(const std::string& path, const StarCatalog& catalog, int frames
     std::printf("    lost-in-space id+att median %6.3f ms   p99 %6.3f ms\n", Percentile(lis_ms, 0.5), Percentile(lis_ms, 0.99));
     std::printf("    boresight error RMS %5.2f\" (p99 %5.2f\"), roll error RMS %5.1f\"\n", Rms(boresight),
                 Percentile(boresight, 0.99), Rms(roll));
+    std::printf("    RMS error / RMS sigma: roll %.2f (%.2f\" / %.2f\"), cross Y %.2f (%.2f\" / %.2f\"), cross Z %.2f "
+                "(%.2f\" / %.2f\"); variance factor median %.2f\n",
+                Rms(axis_error[0]) / Rms(axis_sigma[0]), Rms(axis_error[0]), Rms(axis_sigma[0]),
+                Rms(axis_error[1]) / Rms(axis_sigma[1]), Rms(axis_error[1]), Rms(axis_sigma[1]),
+                Rms(axis_error[2]) / Rms(axis_sigma[2]), Rms(axis_error[2]), Rms(axis_sigma[2]),
+                Percentile(variance_factor, 0.5));
+    std::printf("    stars rejected by their frame's outlier test: %d of %d (%.2f %%)\n", stars_rejected, stars_identified,
+                stars_identified > 0 ? 100.0 * stars_rejected / stars_identified : 0.0);
   }
 }
 
@@ -85,8 +106,13 @@ int main(int argc, char** argv) {
     std::fputs(catalog.ErrorText().c_str(), stderr);
     return 1;
   }
-  for (const char* scenario : {"config/scenarios/paper-dock.yaml", "config/scenarios/at-sea.yaml"}) {
-    astrodeck::RunScenario(std::string(ASTRODECK_SOURCE_DIR) + "/" + scenario, catalog.value, frames);
+  std::vector<std::string> scenarios;
+  for (int i = 2; i < argc; ++i) scenarios.push_back(argv[i]);
+  if (scenarios.empty()) {
+    for (const char* name : {"paper-dock", "at-sea", "paper-dock-real", "at-sea-real"}) {
+      scenarios.push_back(std::string(ASTRODECK_SOURCE_DIR) + "/config/scenarios/" + name + ".yaml");
+    }
   }
+  for (const std::string& scenario : scenarios) astrodeck::RunScenario(scenario, catalog.value, frames);
   return 0;
 }

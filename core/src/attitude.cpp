@@ -361,16 +361,26 @@ AttitudeResult EstimateAttitude(const AttitudeInput& input, const AttitudeConfig
   estimate.q_ref_from_sensor = solution.q_ref_from_sensor;
   // P = F^-1 through the eigen-decomposition of the (symmetric, positive) information F.
   const Mat3& V = information.eigenvectors();
-  estimate.covariance_sensor = V * information.eigenvalues().cwiseInverse().asDiagonal() * V.transpose();
-  const Mat3& P = estimate.covariance_sensor;
-  estimate.sigma_roll_arcsec = std::sqrt(P(0, 0)) * kRadToArcsec;
-  estimate.sigma_cross_arcsec = std::sqrt(0.5 * (P(1, 1) + P(2, 2))) * kRadToArcsec;
-  const double mean = 0.5 * (P(1, 1) + P(2, 2));
-  const double half_difference = 0.5 * (P(1, 1) - P(2, 2));
-  estimate.sigma_cross_max_arcsec =
-      std::sqrt(mean + std::hypot(half_difference, P(1, 2))) * kRadToArcsec;
+  SetCovariance(V * information.eigenvalues().cwiseInverse().asDiagonal() * V.transpose(), &estimate);
   result.estimate = estimate;
   return result;
+}
+
+void SetCovariance(const Mat3& covariance_sensor, AttitudeEstimate* estimate) {
+  estimate->covariance_sensor = covariance_sensor;
+  const Mat3& P = estimate->covariance_sensor;
+  estimate->sigma_roll_arcsec = std::sqrt(P(0, 0)) * kRadToArcsec;
+  estimate->sigma_cross_arcsec = std::sqrt(0.5 * (P(1, 1) + P(2, 2))) * kRadToArcsec;
+  const double mean = 0.5 * (P(1, 1) + P(2, 2));
+  const double half_difference = 0.5 * (P(1, 1) - P(2, 2));
+  estimate->sigma_cross_max_arcsec = std::sqrt(mean + std::hypot(half_difference, P(1, 2))) * kRadToArcsec;
+}
+
+double ChiSquarePerDof(const AttitudeResult& result, double prior_dof) {
+  const double dof = 2.0 * result.diagnostics.stars_used - 3.0;
+  const double chi2 = 2.0 * result.diagnostics.loss;
+  if (!(dof > 0.0) || !(prior_dof + dof > 0.0)) return 1.0;
+  return (prior_dof + chi2) / (prior_dof + dof);
 }
 
 }  // namespace astrodeck

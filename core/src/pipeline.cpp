@@ -67,6 +67,7 @@ ConfigIssues StarNoiseModel::Validate() const {
   CheckPositive(issues, "streak_fit_scale", streak_fit_scale, 100.0, "");
   CheckClosed(issues, "centroid_floor_px", centroid_floor_px, 0.0, 10.0, " px");
   CheckClosed(issues, "systematic_arcsec", systematic_arcsec, 0.0, 3600.0, " arcsec");
+  CheckClosed(issues, "residual_prior_dof", residual_prior_dof, 0.0, 1e6, "");
   if (centroid_floor_px == 0.0 && systematic_arcsec == 0.0) {
     issues.push_back({"systematic_arcsec", "0", "> 0 when centroid_floor_px is 0 (a star of huge SNR would get infinite weight)"});
   }
@@ -405,6 +406,21 @@ void SensorPipeline::DropFragments(FrameSolution* solution) const {
   solution->stars.erase(end, solution->stars.end());
 }
 
+void SensorPipeline::ScaleByResiduals(AttitudeInput* input, FrameSolution* solution) const {
+  const double prior_dof = config_.noise.residual_prior_dof;
+  const double first = ChiSquarePerDof(solution->attitude, prior_dof);
+  const double scale = std::sqrt(first);
+  for (AttitudeStar& star : input->stars) star.sigma_rad *= scale;
+  AttitudeResult again = EstimateAttitude(*input, config_.attitude);
+  if (!again.ok()) return;  // keep the first solution and its model sigmas
+  const double second = ChiSquarePerDof(again, prior_dof);
+  SetCovariance(again.estimate->covariance_sensor * second, &*again.estimate);
+  solution->attitude = std::move(again);
+  solution->variance_factor = first * second;
+  const double star_scale = std::sqrt(solution->variance_factor);
+  for (ObservedStar& star : solution->stars) star.sigma_rad *= star_scale;
+}
+
 void SensorPipeline::SolveAttitude(FrameSolution* solution) const {
   const auto start = std::chrono::steady_clock::now();
   DropFragments(solution);
@@ -413,6 +429,7 @@ void SensorPipeline::SolveAttitude(FrameSolution* solution) const {
     input.stars.push_back({star.hip, star.w_sensor, star.v_dp, star.sigma_rad});
   }
   solution->attitude = EstimateAttitude(input, config_.attitude);
+  if (config_.noise.residual_scaling && solution->attitude.ok()) ScaleByResiduals(&input, solution);
   const AttitudeDiagnostics& diagnostics = solution->attitude.diagnostics;
   for (std::size_t i = 0; i < diagnostics.residuals.size() && i < solution->stars.size(); ++i) {
     solution->stars[i].residual_arcsec = diagnostics.residuals[i].residual_arcsec;

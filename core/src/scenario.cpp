@@ -51,6 +51,7 @@ ConfigIssues SimulatedSensorConfig::Validate() const {
     issues.push_back({"frames", std::to_string(frames), "[1, 1000000]"});
   }
   CheckClosed(issues, "time_offset_s", time_offset_s, -10.0, 10.0, " s");
+  AppendIssues(issues, mount_motion.Validate(), "mount_motion");
   return issues;
 }
 
@@ -65,6 +66,15 @@ ConfigIssues CloudConfig::Validate() const {
   ConfigIssues issues;
   CheckClosed(issues, "dropout_probability", dropout_probability, 0.0, 1.0, "");
   CheckClosed(issues, "max_clouded_transparency", max_clouded_transparency, 0.0, 1.0, "");
+  return issues;
+}
+
+ConfigIssues MountMotionConfig::Validate() const {
+  ConfigIssues issues;
+  CheckClosed(issues, "sigma_roll_arcsec", sigma_roll_arcsec, 0.0, 3600.0, " arcsec");
+  CheckClosed(issues, "sigma_y_arcsec", sigma_y_arcsec, 0.0, 3600.0, " arcsec");
+  CheckClosed(issues, "sigma_z_arcsec", sigma_z_arcsec, 0.0, 3600.0, " arcsec");
+  CheckClosed(issues, "correlation_time_s", correlation_time_s, 0.01, 86400.0, " s");
   return issues;
 }
 
@@ -85,6 +95,7 @@ ConfigIssues ScenarioConfig::Validate() const {
     issues.push_back({"exposure_s", Text(exposure_s), "at most 1 / frame_rate_hz"});
   }
   CheckClosed(issues, "seeing_sigma_arcsec", seeing_sigma_arcsec, 0.0, 30.0, " arcsec");
+  CheckClosed(issues, "scintillation_sigma", scintillation_sigma, 0.0, 1.0, "");
   CheckClosed(issues, "magnitude_limit", magnitude_limit, -2.0, 9.0, " mag");
   AppendIssues(issues, imaging.Validate(), "imaging");
   AppendIssues(issues, false_objects.Validate(), "false_objects");

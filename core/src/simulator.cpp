@@ -75,6 +75,30 @@ SensorSimulator::SensorSimulator(const ScenarioConfig& scenario, std::size_t sen
     if (star.v_mag > scenario.magnitude_limit) continue;
     if (sky.Topocentric(star).v_dp.dot(boresight_dp) >= cos_reach) candidates_.push_back(star);
   }
+  // The mount motion's path at the frame times (its own random stream, so a scenario without
+  // it renders exactly as before).
+  const MountMotionConfig& mount = sensor_.mount_motion;
+  if (mount.enabled()) {
+    std::mt19937_64 rng = Rng(0, 3);
+    std::normal_distribution<double> normal(0.0, 1.0);
+    const Vec3 sigma_rad =
+        Vec3(mount.sigma_roll_arcsec, mount.sigma_y_arcsec, mount.sigma_z_arcsec) * kArcsecToRad;
+    Vec3 m(normal(rng), normal(rng), normal(rng));
+    m = m.cwiseProduct(sigma_rad);  // stationary start
+    for (int k = 0; k < sensor_.frames; ++k) {
+      if (k > 0) {
+        const double a = std::exp(-(FrameTime(k) - FrameTime(k - 1)) / mount.correlation_time_s);
+        const Vec3 n(normal(rng), normal(rng), normal(rng));
+        m = a * m + std::sqrt(1.0 - a * a) * n.cwiseProduct(sigma_rad);
+      }
+      mount_offsets_rad_.push_back(m);
+    }
+  }
+}
+
+Vec3 SensorSimulator::MountOffset(int index) const {
+  if (index < 0 || static_cast<std::size_t>(index) >= mount_offsets_rad_.size()) return Vec3::Zero();
+  return mount_offsets_rad_[static_cast<std::size_t>(index)];
 }
 
 double SensorSimulator::FrameTime(int index) const {
@@ -100,7 +124,13 @@ SimulatedFrame SensorSimulator::Frame(int index) const {
   frame.position = motion_.PositionAt(frame.t_s);
   frame.ship_attitude = motion_.AttitudeAt(frame.t_s);
   frame.R_dp_from_deck = DpFromDeck(frame.ship_attitude);
-  frame.R_dp_from_sensor = frame.R_dp_from_deck * R_deck_from_sensor_;
+  frame.mount_offset_rad = MountOffset(index);
+  const double offset_angle = frame.mount_offset_rad.norm();
+  const Mat3 R_deck_from_sensor =
+      offset_angle > 0.0
+          ? Mat3(R_deck_from_sensor_ * Eigen::AngleAxisd(offset_angle, frame.mount_offset_rad / offset_angle).toRotationMatrix())
+          : R_deck_from_sensor_;
+  frame.R_dp_from_sensor = frame.R_dp_from_deck * R_deck_from_sensor;
 
   const Mat3 R_sensor_from_dp_mid = frame.R_dp_from_sensor.transpose();
   // The exposure in kBlurSegments equal parts: the star's path is rendered through the
@@ -112,7 +142,7 @@ SimulatedFrame SensorSimulator::Frame(int index) const {
   double dt_at[kBlurSegments + 1];
   for (int j = 0; j <= kBlurSegments; ++j) {
     dt_at[j] = scenario_.exposure_s * (static_cast<double>(j) / kBlurSegments - 0.5);
-    R_sensor_from_dp_at[j] = (motion_.DpFromDeckAt(frame.t_s + dt_at[j]) * R_deck_from_sensor_).transpose();
+    R_sensor_from_dp_at[j] = (motion_.DpFromDeckAt(frame.t_s + dt_at[j]) * R_deck_from_sensor).transpose();
   }
 
   RenderInput& render = frame.render;
@@ -154,8 +184,11 @@ SimulatedFrame SensorSimulator::Frame(int index) const {
     };
     for (const Projection& p : path) near = near || near_image(p.pixel);
     if (!near && !near_image(mid.pixel)) continue;
-    const double electrons = StarElectrons(scenario_.imaging, star.v_mag, Airmass(place.true_elevation_rad),
-                                           scenario_.exposure_s);
+    double electrons = StarElectrons(scenario_.imaging, star.v_mag, Airmass(place.true_elevation_rad),
+                                     scenario_.exposure_s);
+    if (scenario_.scintillation_sigma > 0.0) {
+      electrons *= std::max(0.0, 1.0 + scenario_.scintillation_sigma * std::normal_distribution<double>(0.0, 1.0)(rng));
+    }
     const double rendered = electrons * render.transparency;
     const PixelCoord& first = path[0].pixel;
     const PixelCoord& last = path[kBlurSegments].pixel;

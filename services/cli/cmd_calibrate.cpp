@@ -64,17 +64,21 @@ void PrintTable(const CalibrationResult& result, const InstallationCalibration& 
   const InstallationAngles& a = calibration.angles;
   std::printf("installation of %s (R_deck_from_sensor = Ry(A) Rz(-E) Rx(-g)), joint solve over %d frames, %d stars\n",
               SensorIdName(calibration.sensor), result.frames_used, result.stars_used);
-  std::printf("  %-10s %16s %14s %12s %14s\n", "", "estimate", "deg", "std\"", "sigma\"");
-  std::printf("  %-10s %16s %14.8f %12.2f %14.3f\n", "azimuth", Dms(a.azimuth_rad * kRadToDeg).c_str(),
-              a.azimuth_rad * kRadToDeg, result.std_arcsec.azimuth, result.sigma_arcsec.azimuth);
-  std::printf("  %-10s %16s %14.8f %12.2f %14.3f\n", "elevation", Dms(a.elevation_rad * kRadToDeg).c_str(),
-              a.elevation_rad * kRadToDeg, result.std_arcsec.elevation, result.sigma_arcsec.elevation);
-  std::printf("  %-10s %16s %14.8f %12.2f %14.3f\n", "roll", Dms(WrapPi(a.roll_rad) * kRadToDeg).c_str(),
-              WrapPi(a.roll_rad) * kRadToDeg, result.std_arcsec.roll, result.sigma_arcsec.roll);
-  std::printf("  frames used %d, rejected %d; stars used %d, rejected %d; joint residual RMS %.2f\"\n",
-              result.frames_used, result.frames_rejected, result.stars_used, result.stars_rejected,
-              result.residual_rms_arcsec);
-  std::printf("  std: scatter of the per-frame angles; sigma: 1-sigma uncertainty of the joint estimate\n");
+  std::printf("  %-10s %16s %14s %12s %14s %12s\n", "", "estimate", "deg", "std\"", "sigma\"", "eff. frames");
+  std::printf("  %-10s %16s %14.8f %12.2f %14.3f %12.1f\n", "azimuth", Dms(a.azimuth_rad * kRadToDeg).c_str(),
+              a.azimuth_rad * kRadToDeg, result.std_arcsec.azimuth, result.sigma_arcsec.azimuth,
+              result.effective_frames.azimuth);
+  std::printf("  %-10s %16s %14.8f %12.2f %14.3f %12.1f\n", "elevation", Dms(a.elevation_rad * kRadToDeg).c_str(),
+              a.elevation_rad * kRadToDeg, result.std_arcsec.elevation, result.sigma_arcsec.elevation,
+              result.effective_frames.elevation);
+  std::printf("  %-10s %16s %14.8f %12.2f %14.3f %12.1f\n", "roll", Dms(WrapPi(a.roll_rad) * kRadToDeg).c_str(),
+              WrapPi(a.roll_rad) * kRadToDeg, result.std_arcsec.roll, result.sigma_arcsec.roll,
+              result.effective_frames.roll);
+  std::printf("  frames used %d, rejected %d, over %.1f s; stars used %d; star residual RMS %.2f\"\n", result.frames_used,
+              result.frames_rejected, result.session_s, result.stars_used, result.residual_rms_arcsec);
+  std::printf("  std: scatter of the per-frame angles; sigma: 1-sigma uncertainty of the estimate; eff. frames:\n"
+              "  the independent frames the session is worth (frame errors correlated in time count once)\n");
+  for (const std::string& warning : result.warnings) std::printf("  warning: %s\n", warning.c_str());
 }
 
 // Per-frame installation angles minus the joint estimate, arcsec, against time since the

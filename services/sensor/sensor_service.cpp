@@ -246,6 +246,7 @@ void SensorService::FinishCalibration() {
                 path.c_str(), calibration.angles.azimuth_rad * kRadToDeg, calibration.angles.elevation_rad * kRadToDeg,
                 calibration.angles.roll_rad * kRadToDeg, result.frames_used, result.stars_used);
   Log(sensor_id_, text);
+  for (const std::string& warning : result.warnings) Log(sensor_id_, "warning: " + warning);
   PublishCalibration();
 }
 

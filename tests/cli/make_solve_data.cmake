@@ -1,10 +1,13 @@
 # ctest fixture: simulated dock and sea runs for the end-to-end pipeline tests.
 #   cmake -DASTRODECK=... -DOUT=... -P make_solve_data.cmake   (from the source root)
-file(REMOVE_RECURSE ${OUT}/dock ${OUT}/sea)
+file(REMOVE_RECURSE ${OUT}/dock ${OUT}/sea ${OUT}/dock-real)
 execute_process(COMMAND ${ASTRODECK} simulate config/scenarios/paper-dock.yaml --frames 30 --out ${OUT}/dock
                 RESULT_VARIABLE dock_result)
 execute_process(COMMAND ${ASTRODECK} simulate config/scenarios/at-sea.yaml --frames 80 --out ${OUT}/sea
                 RESULT_VARIABLE sea_result)
-if(NOT dock_result EQUAL 0 OR NOT sea_result EQUAL 0)
-  message(FATAL_ERROR "astrodeck simulate failed: dock ${dock_result}, sea ${sea_result}")
+# The paper's dock night at the paper's noise level, whole (16 s and 12 s).
+execute_process(COMMAND ${ASTRODECK} simulate config/scenarios/paper-dock-real.yaml --out ${OUT}/dock-real
+                RESULT_VARIABLE real_result)
+if(NOT dock_result EQUAL 0 OR NOT sea_result EQUAL 0 OR NOT real_result EQUAL 0)
+  message(FATAL_ERROR "astrodeck simulate failed: dock ${dock_result}, sea ${sea_result}, dock-real ${real_result}")
 endif()

@@ -66,9 +66,9 @@ struct PointingError {
   double roll_arcsec = 0.0;  // signed, about the boresight
 };
 
+// The sensor's actual attitude (mount motion included).
 inline Mat3 TruthDpFromSensor(const io::TruthSensorRecord& sensor, const io::TruthFrameRecord& frame) {
-  const ShipAttitudeAngles ship = ShipAttitudeAnglesFromDeg(frame.ship_attitude);
-  return DpFromDeck(ship) * sensor.R_deck_from_sensor;
+  return io::ActualDpFromSensor(sensor, frame);
 }
 
 inline PointingError ErrorOf(const Mat3& R_true, const Mat3& R_est) {

@@ -6,6 +6,8 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 
 #include "astrodeck/io/calibration_file.hpp"
@@ -24,6 +26,46 @@ std::string OutDir(const std::string& name) {
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
+}
+
+// The paper's noise level (paper-dock-real: the heads moving in their mounts, 3" seeing):
+// the frames are kept, the session is worth only a few independent frames, the error is
+// within the reported sigma (3 sigma; this night's run is deterministic), and the table warns
+// that the session is too short for the targets.
+TEST(CalibrateCli, APaperNoiseNightKeepsItsFramesAndReportsAnHonestSigma) {
+  const auto truth = io::ReadTruthFile(SolveDataDir() + "/dock-real/truth.yaml");
+  ASSERT_TRUE(truth.ok()) << truth.ErrorText();
+  const std::string dir = OutDir("real");
+  for (const auto& [id, file] : {std::pair{SensorId::kA1, "config/sensors/a1.yaml"}, {SensorId::kA2, "config/sensors/a2.yaml"}}) {
+    SCOPED_TRACE(SensorIdName(id));
+    const io::TruthSensorRecord& sensor = TruthSensor(truth.value, id);
+    const std::string out = dir + "/cal-" + SensorIdName(id) + ".yaml";
+    const RunResult run = RunAstrodeck("calibrate " + SolveDataDir() + "/dock-real/" + SensorIdName(id) + " --sensor " +
+                                       file + " --summary-only --out " + out + CacheOption());
+    ASSERT_EQ(run.exit_code, 0) << run.err;
+    EXPECT_THAT(run.out, HasSubstr("eff. frames"));
+    EXPECT_THAT(run.out, HasSubstr("warning: the roll sigma is"));
+    EXPECT_THAT(run.out, HasSubstr("minutes of frames are needed"));
+    const auto cal = io::ReadCalibrationFile(out);
+    ASSERT_TRUE(cal.ok()) << cal.ErrorText();
+    const int frames = static_cast<int>(sensor.frames.size());
+    EXPECT_GE(cal.value.frames_used, frames * 95 / 100);  // fewer than 5 % rejected
+    const AngleTripleArcsec error =
+        InstallationDifferenceArcsec(cal.value.angles, InstallationAnglesFromDeg(sensor.true_installation));
+    const double cos_e = std::cos(cal.value.angles.elevation_rad);
+    EXPECT_LE(std::abs(error.azimuth), 3.0 * cal.value.sigma_arcsec.azimuth * cos_e);
+    EXPECT_LE(std::abs(error.elevation), 3.0 * cal.value.sigma_arcsec.elevation);
+    EXPECT_LE(std::abs(error.roll), 3.0 * cal.value.sigma_arcsec.roll);
+    // Frames correlated over seconds: far fewer independent frames than frames.
+    EXPECT_GT(cal.value.effective_frames.roll, 0.0);
+    EXPECT_LT(cal.value.effective_frames.roll, frames / 10.0);
+    EXPECT_LT(cal.value.effective_frames.azimuth, frames / 10.0);
+    std::printf("[measured] %s at paper noise: dA cosE %.2f\" (sigma %.2f\"), dE %.2f\" (%.2f\"), dg %.1f\" (%.1f\"); "
+                "effective frames %.1f / %.1f / %.1f of %d\n",
+                SensorIdName(id), error.azimuth, cal.value.sigma_arcsec.azimuth * cos_e, error.elevation,
+                cal.value.sigma_arcsec.elevation, error.roll, cal.value.sigma_arcsec.roll, cal.value.effective_frames.azimuth,
+                cal.value.effective_frames.elevation, cal.value.effective_frames.roll, frames);
+  }
 }
 
 TEST(CalibrateCli, BothSensorsMeetTheInstallationTargetsAgainstTruth) {

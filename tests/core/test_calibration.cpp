@@ -4,6 +4,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdio>
 #include <random>
 
 #include "astrodeck/core/calibration.hpp"
@@ -21,10 +23,14 @@ struct DockTruth {
 
 // One frame: `stars` directions inside a 4 deg cone around the boresight, observed with
 // per-axis noise sigma. The per-frame attitude is solved from them, as the pipeline does.
-CalibrationFrame MakeFrame(const DockTruth& s, int stars, std::mt19937_64& rng, int index) {
+// `mount` is a frame-level rotation of the sensor (sensor axes) that every star shares.
+CalibrationFrame MakeFrame(const DockTruth& s, int stars, std::mt19937_64& rng, int index,
+                           const Vec3& mount = Vec3::Zero()) {
   std::normal_distribution<double> noise(0.0, s.sigma_rad);
   std::uniform_real_distribution<double> offset(-0.06, 0.06);
-  const Mat3 R_dp_from_sensor = s.R_dp_from_deck * s.R_deck_from_sensor;
+  const double angle = mount.norm();
+  const Mat3 R_mount = angle > 0.0 ? Mat3(Eigen::AngleAxisd(angle, mount / angle)) : Mat3::Identity();
+  const Mat3 R_dp_from_sensor = s.R_dp_from_deck * s.R_deck_from_sensor * R_mount;
   CalibrationFrame frame;
   frame.label = "frame " + std::to_string(index);
   frame.utc = UtcFromUnixNs(1363352400000000000LL + 100000000LL * index);
@@ -42,6 +48,7 @@ CalibrationFrame MakeFrame(const DockTruth& s, int stars, std::mt19937_64& rng, 
   frame.solved = attitude.ok();
   frame.R_dp_from_sensor = attitude.estimate->R_ref_from_sensor;
   frame.residual_rms_arcsec = attitude.diagnostics.residual_rms_arcsec;
+  frame.covariance_sensor = attitude.estimate->covariance_sensor;
   frame.stars = input.stars;
   return frame;
 }
@@ -63,6 +70,83 @@ TEST(Calibration, RecoversTheInstallationWithinItsSigma) {
   EXPECT_NEAR(result.std_arcsec.roll / result.sigma_arcsec.roll, std::sqrt(40.0), 3.0);
   EXPECT_NEAR(result.std_arcsec.elevation / result.sigma_arcsec.elevation, std::sqrt(40.0), 3.0);
   for (const CalibrationFrameReport& report : result.frames) EXPECT_EQ(report.reason, "ok");
+  // White star noise only: every frame counts (about 40 on each angle), no warning about the
+  // session's worth.
+  EXPECT_GT(result.effective_frames.roll, 25.0);
+  EXPECT_GT(result.effective_frames.elevation, 25.0);
+}
+
+// A first-order Gauss-Markov rotation per sensor axis, sampled every dt.
+std::vector<Vec3> GaussMarkov(const Vec3& sigma_rad, double tau_s, double dt_s, int n, std::mt19937_64& rng) {
+  std::normal_distribution<double> normal(0.0, 1.0);
+  const double a = std::exp(-dt_s / tau_s);
+  std::vector<Vec3> path;
+  Vec3 m = Vec3(normal(rng), normal(rng), normal(rng)).cwiseProduct(sigma_rad);
+  for (int k = 0; k < n; ++k) {
+    if (k > 0) m = a * m + std::sqrt(1.0 - a * a) * Vec3(normal(rng), normal(rng), normal(rng)).cwiseProduct(sigma_rad);
+    path.push_back(m);
+  }
+  return path;
+}
+
+// The paper's dock noise: the sensor moves in its mount (60" roll, 6" cross, 2 s correlation
+// time) for 60 s at 10 Hz. Monte Carlo over 150 sessions: the error normalised by the reported
+// sigma has an RMS near 1 per angle and Gaussian-like tails, few frames are rejected, and the
+// session is worth about 15 independent frames, not 600. (Shorter sessions are worth so few
+// that the sigma, estimated from their own scatter, has heavy tails: bench_calibration_mc.)
+TEST(Calibration, FrameErrorsCorrelatedInTimeGiveAnHonestSigma) {
+  const DockTruth s;
+  std::mt19937_64 rng(21);
+  const Vec3 sigma_mount = Vec3(60.0, 6.0, 6.0) * kArcsecToRad;
+  const InstallationAngles truth = InstallationFromMatrix(s.R_deck_from_sensor);
+  const int runs = 150;
+  double sum_norm2[3] = {0, 0, 0};
+  int beyond_3_sigma = 0, rejected_frames = 0, total_frames = 0;
+  double effective_roll = 0.0;
+  for (int run = 0; run < runs; ++run) {
+    const std::vector<Vec3> mount = GaussMarkov(sigma_mount, 2.0, 0.1, 600, rng);
+    std::vector<CalibrationFrame> frames;
+    for (int k = 0; k < 600; ++k) frames.push_back(MakeFrame(s, 15, rng, k, mount[static_cast<std::size_t>(k)]));
+    const CalibrationResult result = CalibrateInstallation(frames, s.R_dp_from_deck);
+    ASSERT_TRUE(result.ok()) << result.reason;
+    const double d[3] = {WrapPi(result.angles.azimuth_rad - truth.azimuth_rad) / kArcsecToRad,
+                         (result.angles.elevation_rad - truth.elevation_rad) / kArcsecToRad,
+                         WrapPi(result.angles.roll_rad - truth.roll_rad) / kArcsecToRad};
+    const double sigma[3] = {result.sigma_arcsec.azimuth, result.sigma_arcsec.elevation, result.sigma_arcsec.roll};
+    for (int i = 0; i < 3; ++i) {
+      sum_norm2[i] += d[i] * d[i] / (sigma[i] * sigma[i]);
+      if (std::abs(d[i]) > 3.0 * sigma[i]) ++beyond_3_sigma;
+    }
+    rejected_frames += result.frames_rejected;
+    total_frames += static_cast<int>(frames.size());
+    effective_roll += result.effective_frames.roll;
+  }
+  for (int i = 0; i < 3; ++i) {
+    const double ratio = std::sqrt(sum_norm2[i] / runs);
+    std::printf("[measured] angle %d: RMS(error / sigma) %.2f\n", i, ratio);
+    EXPECT_GT(ratio, 0.8) << "angle " << i;
+    EXPECT_LT(ratio, 1.25) << "angle " << i;
+  }
+  std::printf("[measured] %d of %d beyond 3 sigma, %d of %d frames rejected, effective frames (roll) %.1f\n",
+              beyond_3_sigma, 3 * runs, rejected_frames, total_frames, effective_roll / runs);
+  EXPECT_LT(beyond_3_sigma, 3 * runs * 2 / 100);  // a Gaussian gives 0.3 %
+  EXPECT_LT(rejected_frames, total_frames / 20);
+  // 60 s with a 2 s correlation time: tau_int = 2 tau = 40 frames, about 15 independent.
+  EXPECT_GT(effective_roll / runs, 8.0);
+  EXPECT_LT(effective_roll / runs, 25.0);
+}
+
+TEST(Calibration, ASessionTooShortForTheTargetSaysHowLongIsNeeded) {
+  const DockTruth s;
+  std::mt19937_64 rng(22);
+  const std::vector<Vec3> mount = GaussMarkov(Vec3(60.0, 6.0, 6.0) * kArcsecToRad, 2.0, 0.1, 100, rng);
+  std::vector<CalibrationFrame> frames;
+  for (int k = 0; k < 100; ++k) frames.push_back(MakeFrame(s, 15, rng, k, mount[static_cast<std::size_t>(k)]));
+  const CalibrationResult result = CalibrateInstallation(frames, s.R_dp_from_deck);
+  ASSERT_TRUE(result.ok()) << result.reason;
+  ASSERT_FALSE(result.warnings.empty());
+  EXPECT_THAT(result.warnings.front(), HasSubstr("sigma is"));
+  EXPECT_THAT(result.warnings.front(), HasSubstr("of frames are needed"));
 }
 
 TEST(Calibration, SigmasMatchTheMonteCarloScatter) {
@@ -105,7 +189,7 @@ TEST(Calibration, FramesFailingTheRulesAreRejectedWithReasons) {
   EXPECT_THAT(result.frames[2].reason, HasSubstr("no_match"));
   EXPECT_THAT(result.frames[4].reason, HasSubstr("3 stars"));
   EXPECT_THAT(result.frames[6].reason, HasSubstr("residual"));
-  EXPECT_THAT(result.frames[8].reason, HasSubstr("deviates"));
+  EXPECT_THAT(result.frames[8].reason, HasSubstr("from the median"));
   EXPECT_GT(result.frames[8].deviation_arcsec, 250.0);
   EXPECT_LT(RotationAngleBetween(result.R_deck_from_sensor, s.R_deck_from_sensor),
             5.0 * std::sqrt(result.covariance_sensor.trace()));

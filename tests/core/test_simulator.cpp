@@ -157,5 +157,66 @@ TEST(ShipMotion, TrackMovesAtTheGivenSpeedAndCourse) {
   EXPECT_NEAR(east_m, 1000.0, 0.01);
 }
 
+// Mount motion (scenario.hpp MountMotionConfig): the frames' actual attitude is the true
+// installation moved by a Gauss-Markov rotation with the configured sigmas and correlation,
+// the truth pixels follow the actual attitude, and without it nothing changes.
+TEST(Simulator, MountMotionIsAGaussMarkovRotationOfTheActualAttitude) {
+  ScenarioConfig scenario = AtSea();
+  scenario.dock = true;
+  scenario.track.speed_mps = 0.0;
+  scenario.attitude.roll_terms.clear();
+  scenario.attitude.pitch_terms.clear();
+  scenario.sensors[0].frames = 4000;  // 400 s: 100 correlation times
+  MountMotionConfig& mount = scenario.sensors[0].mount_motion;
+  mount.sigma_roll_arcsec = 60.0;
+  mount.sigma_y_arcsec = 7.0;
+  mount.sigma_z_arcsec = 5.0;
+  mount.correlation_time_s = 4.0;
+  for (const ConfigIssue& issue : scenario.Validate()) ADD_FAILURE() << issue.key << " = " << issue.value;
+  const StarCatalog catalog = SyntheticCatalog(scenario, scenario.sensors[0]);
+  const SensorSimulator moving(scenario, 0, catalog);
+  ScenarioConfig still_scenario = scenario;
+  still_scenario.sensors[0].mount_motion = MountMotionConfig{};
+  const SensorSimulator still(still_scenario, 0, catalog);
+
+  Vec3 sum2 = Vec3::Zero(), lag = Vec3::Zero();
+  Vec3 previous = moving.MountOffset(0);
+  const int n = scenario.sensors[0].frames;
+  for (int k = 0; k < n; ++k) {
+    const Vec3 m = moving.MountOffset(k);
+    sum2 += m.cwiseProduct(m);
+    if (k > 0) lag += m.cwiseProduct(previous);
+    previous = m;
+  }
+  const Vec3 sigma_arcsec = (sum2 / n).cwiseSqrt() / kArcsecToRad;
+  EXPECT_NEAR(sigma_arcsec.x(), 60.0, 60.0 * 0.2);
+  EXPECT_NEAR(sigma_arcsec.y(), 7.0, 7.0 * 0.2);
+  EXPECT_NEAR(sigma_arcsec.z(), 5.0, 5.0 * 0.2);
+  const Vec3 rho = lag.cwiseQuotient(sum2);
+  const double expected_rho = std::exp(-0.1 / 4.0);  // 10 Hz frames
+  for (int a = 0; a < 3; ++a) EXPECT_NEAR(rho[a], expected_rho, 0.01) << "axis " << a;
+
+  // Frame 7: actual attitude = nominal * exp(m); the stars are drawn with it (seeing and
+  // every other draw are unchanged, so each truth pixel moves exactly as that rotation says).
+  const SimulatedFrame a = moving.Frame(7);
+  const SimulatedFrame b = still.Frame(7);
+  const Vec3 m = moving.MountOffset(7);
+  EXPECT_EQ(a.mount_offset_rad, m);
+  EXPECT_EQ(b.mount_offset_rad, Vec3::Zero());
+  const Mat3 R_mount = Eigen::AngleAxisd(m.norm(), m.normalized()).toRotationMatrix();
+  EXPECT_LT(RotationAngleBetween(a.R_dp_from_sensor, b.R_dp_from_sensor * R_mount), 1e-12);
+  const PinholeCamera camera(scenario.sensors[0].sensor.camera);
+  int compared = 0;
+  for (const TruthStar& star_b : b.stars) {
+    const auto match = std::find_if(a.stars.begin(), a.stars.end(), [&](const TruthStar& s) { return s.hip == star_b.hip; });
+    if (match == a.stars.end()) continue;
+    const Projection predicted = camera.SensorToPixel(R_mount.transpose() * camera.PixelToSensor(star_b.pixel));
+    EXPECT_NEAR(predicted.pixel.col_px, match->pixel.col_px, 1e-6);
+    EXPECT_NEAR(predicted.pixel.row_px, match->pixel.row_px, 1e-6);
+    ++compared;
+  }
+  EXPECT_GT(compared, 10);
+}
+
 }  // namespace
 }  // namespace astrodeck

@@ -303,5 +303,42 @@ TEST(SensorRun, WithoutTrackingEveryFrameIsLostInSpace) {
   EXPECT_EQ(solution.mode, IdentificationMode::kLostInSpace);
 }
 
+// The frame's own residuals set its sigmas (pipeline.hpp WEIGHTS): 3" seeing where the model
+// assumes 1" gives a large variance factor and stars whose sigmas are scaled by its root;
+// the bundled night's noise gives a factor near 1; switched off, the model's sigmas stay.
+TEST(SensorPipeline, SigmasFollowTheFramesOwnResiduals) {
+  const Shared& s = Get();
+  ScenarioConfig noisy = s.scenario;
+  noisy.seeing_sigma_arcsec = 3.0;
+  auto solve = [&](const ScenarioConfig& scenario, const PipelineConfig& config) {
+    SensorPipeline pipeline(s.setup.sensor, config, s.catalog, s.db);
+    const SensorSimulator simulator(scenario, 0, s.catalog);
+    const SimulatedFrame truth = simulator.Frame(3);
+    std::mt19937_64 rng = simulator.ImageRng(3);
+    const cv::Mat image = RenderFrame(truth.render, scenario.imaging, rng).image;
+    return pipeline.Process(image, {truth.utc, truth.position, scenario.weather, scenario.earth_orientation}, std::nullopt);
+  };
+  const FrameSolution quiet = solve(s.scenario, s.setup.pipeline);
+  ASSERT_TRUE(quiet.ok()) << quiet.reason;
+  EXPECT_GT(quiet.variance_factor, 0.5);
+  EXPECT_LT(quiet.variance_factor, 2.0);
+
+  const FrameSolution scaled = solve(noisy, s.setup.pipeline);
+  ASSERT_TRUE(scaled.ok()) << scaled.reason;
+  EXPECT_GT(scaled.variance_factor, 3.0);
+  PipelineConfig off = s.setup.pipeline;
+  off.noise.residual_scaling = false;
+  const FrameSolution model = solve(noisy, off);
+  ASSERT_TRUE(model.ok()) << model.reason;
+  EXPECT_EQ(model.variance_factor, 1.0);
+  // Same stars, sigmas scaled by sqrt(F); the covariance grows with them.
+  ASSERT_EQ(scaled.stars.size(), model.stars.size());
+  for (std::size_t i = 0; i < scaled.stars.size(); ++i) {
+    EXPECT_NEAR(scaled.stars[i].sigma_rad, model.stars[i].sigma_rad * std::sqrt(scaled.variance_factor),
+                1e-9 * model.stars[i].sigma_rad);
+  }
+  EXPECT_GT(scaled.attitude.estimate->sigma_roll_arcsec, 1.5 * model.attitude.estimate->sigma_roll_arcsec);
+}
+
 }  // namespace
 }  // namespace astrodeck

@@ -67,6 +67,8 @@ void ReadCalibration(MapReader root, InstallationCalibration* out) {
   root.Read("frames_used", &out->frames_used, true);
   root.Read("frames_rejected", &out->frames_rejected, true);
   root.Read("stars_used", &out->stars_used, true);
+  // Files written before the two-level calibration have none: 0 means unknown.
+  if (root.Has("effective_frames")) ReadTriple(root.Map("effective_frames", true), &out->effective_frames);
   const bool have_matrix = ReadMatrix(root, "matrix", &out->R_deck_from_sensor);
   if (root.Has("covariance_sensor_rad2")) ReadMatrix(root, "covariance_sensor_rad2", &out->covariance_sensor);
   MapReader reference = root.Map("reference_attitude", true);
@@ -119,6 +121,8 @@ std::string FormatCalibrationYaml(const InstallationCalibration& c) {
   out << "frames_used: " << c.frames_used << "\n";
   out << "frames_rejected: " << c.frames_rejected << "\n";
   out << "stars_used: " << c.stars_used << "\n";
+  out << "effective_frames: " << triple(c.effective_frames)
+      << "   # independent frames the session is worth (frame errors correlated in time count once)\n";
   out << "matrix:\n";
   for (int r = 0; r < 3; ++r) {
     out << "  - [" << FormatSignificant(c.R_deck_from_sensor(r, 0), 17) << ", " << FormatSignificant(c.R_deck_from_sensor(r, 1), 17) << ", "

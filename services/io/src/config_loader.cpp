@@ -114,6 +114,8 @@ void ReadPipeline(MapReader map, PipelineConfig* out) {
   noise.Read("streak_fit_scale", &out->noise.streak_fit_scale, false);
   noise.Read("centroid_floor_px", &out->noise.centroid_floor_px, false);
   noise.Read("systematic_arcsec", &out->noise.systematic_arcsec, false);
+  noise.Read("residual_scaling", &out->noise.residual_scaling, false);
+  noise.Read("residual_prior_dof", &out->noise.residual_prior_dof, false);
   noise.Finish();
 
   MapReader streak = map.Map("streak_check", false);
@@ -157,6 +159,12 @@ void ReadService(MapReader map, SensorServiceConfig* out) {
   calibration.Read("min_stars_per_frame", &out->calibration.min_stars_per_frame, false);
   calibration.Read("max_frame_residual_arcsec", &out->calibration.max_frame_residual_arcsec, false);
   calibration.Read("max_frame_deviation_arcsec", &out->calibration.max_frame_deviation_arcsec, false);
+  calibration.Read("frame_outlier_k_sigma", &out->calibration.frame_outlier_k_sigma, false);
+  MapReader target = calibration.Map("target_sigma_arcsec", false);
+  target.Read("azimuth", &out->calibration.target_sigma_arcsec.azimuth, false);
+  target.Read("elevation", &out->calibration.target_sigma_arcsec.elevation, false);
+  target.Read("roll", &out->calibration.target_sigma_arcsec.roll, false);
+  target.Finish();
   calibration.Finish();
   map.Finish();
 }
@@ -312,6 +320,8 @@ void ReadScenario(MapReader root, ScenarioConfig* out, const std::string& scenar
   root.Read("truth_wavelength_um", &out->truth_wavelength_um, false);
   root.Read("exposure_s", &out->exposure_s, false);
   root.Read("seeing_sigma_arcsec", &out->seeing_sigma_arcsec, false);
+  root.Read("scintillation_sigma", &out->scintillation_sigma, false);
+
   root.Read("magnitude_limit", &out->magnitude_limit, false);
   ReadImaging(root.Map("imaging", false), &out->imaging);
   MapReader false_objects = root.Map("false_objects", false);
@@ -350,6 +360,12 @@ void ReadScenario(MapReader root, ScenarioConfig* out, const std::string& scenar
     ReadInstallation(installation, &sensor.true_installation);
     entry.Read("frames", &sensor.frames, true);
     entry.Read("time_offset_s", &sensor.time_offset_s, false);
+    MapReader mount = entry.Map("mount_motion", false);
+    mount.Read("sigma_roll_arcsec", &sensor.mount_motion.sigma_roll_arcsec, false);
+    mount.Read("sigma_y_arcsec", &sensor.mount_motion.sigma_y_arcsec, false);
+    mount.Read("sigma_z_arcsec", &sensor.mount_motion.sigma_z_arcsec, false);
+    mount.Read("correlation_time_s", &sensor.mount_motion.correlation_time_s, false);
+    mount.Finish();
     entry.Finish();
     out->sensors.push_back(sensor);
   }

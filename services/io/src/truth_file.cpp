@@ -7,6 +7,14 @@
 
 namespace astrodeck::io {
 
+Mat3 ActualDpFromSensor(const TruthSensorRecord& sensor, const TruthFrameRecord& frame) {
+  const Mat3 R_dp_from_deck = DpFromDeck(ShipAttitudeAnglesFromDeg(frame.ship_attitude));
+  const Vec3 m_rad = frame.mount_offset_arcsec * kArcsecToRad;
+  const double angle = m_rad.norm();
+  const Mat3 mount = angle > 0.0 ? Mat3(Eigen::AngleAxisd(angle, m_rad / angle).toRotationMatrix()) : Mat3::Identity();
+  return R_dp_from_deck * sensor.R_deck_from_sensor * mount;
+}
+
 std::string FormatTruthYaml(const TruthRun& run) {
   std::ostringstream out;
   out.precision(12);
@@ -35,6 +43,8 @@ std::string FormatTruthYaml(const TruthRun& run) {
           << ", pitch_deg: " << f.ship_attitude.pitch_deg << ", roll_deg: " << f.ship_attitude.roll_deg << "}\n";
       out << "        position: {latitude_deg: " << f.position.latitude_deg << ", longitude_deg: "
           << f.position.longitude_deg << ", height_m: " << f.position.height_m << "}\n";
+      out << "        mount_offset_arcsec: [" << f.mount_offset_arcsec.x() << ", " << f.mount_offset_arcsec.y() << ", "
+          << f.mount_offset_arcsec.z() << "]  # roll, cross Y, cross Z (sensor axes)\n";
       out << "        clouded: " << (f.clouded ? "true" : "false") << "\n";
       out << "        false_objects: " << f.false_objects << "\n";
       out << "        stars:  # [hip, col_px, row_px, v_mag]\n";
@@ -83,6 +93,9 @@ Loaded<TruthRun> ReadTruthFile(const std::string& path) {
                                f["ship_attitude"]["roll_deg"].as<double>()};
         frame.position = {f["position"]["latitude_deg"].as<double>(), f["position"]["longitude_deg"].as<double>(),
                           f["position"]["height_m"].as<double>()};
+        if (const YAML::Node m = f["mount_offset_arcsec"]) {
+          frame.mount_offset_arcsec = Vec3(m[0].as<double>(), m[1].as<double>(), m[2].as<double>());
+        }
         frame.clouded = f["clouded"].as<bool>();
         frame.false_objects = f["false_objects"].as<int>();
         for (const YAML::Node& star : f["stars"]) {

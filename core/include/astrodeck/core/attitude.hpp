@@ -157,6 +157,15 @@ struct AttitudeResult {
 // `config` must be valid (asserted).
 AttitudeResult EstimateAttitude(const AttitudeInput& input, const AttitudeConfig& config = {});
 
+// Sets the covariance and the sigmas derived from it (sigma_cross, sigma_cross_max,
+// sigma_roll, as described on AttitudeEstimate).
+void SetCovariance(const Mat3& covariance_sensor, AttitudeEstimate* estimate);
+
+// The variance factor the residuals support: chi2 / dof with chi2 = 2 * loss over the used
+// stars and dof = 2 N - 3, shrunk toward 1 by a prior worth `prior_dof` degrees of freedom:
+// (prior_dof + chi2) / (prior_dof + dof). 1 when nothing was solved.
+double ChiSquarePerDof(const AttitudeResult& result, double prior_dof);
+
 // --- Wahba solvers on their own (all stars used, no rejection, no covariance) -------------
 
 struct WahbaSolution {

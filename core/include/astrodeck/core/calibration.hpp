@@ -2,29 +2,54 @@
 //
 // In dock the ship attitude is known: the theodolite gives the true heading K0 and the level
 // the pitch psi0 and roll theta0, so R_dp_from_deck = DpFromDeck(K0, psi0, theta0) (eq. 3).
-// Each identified star of each accepted frame gives an observation w_sensor and a reference
-// v_dp (refraction-corrected apparent place, DP); its reference in the deck frame is
-// v_deck = R_dp_from_deck^T v_dp. One Wahba problem over all stars of all accepted frames,
-//     min sum_i a_i |w_i - R_sensor_from_deck v_deck_i|^2,
-// solved by QUEST (attitude.hpp) with outlier rejection, gives R_deck_from_sensor and its
-// Shuster covariance. Stars that are seen in many frames enter many times: the frames are
-// independent exposures (centroid noise, seeing), so that is what the data says.
+// Each accepted frame k gives, from its own stars, the sensor attitude R_dp_from_sensor_k
+// with its Shuster covariance P_k (sensor axes, pipeline.hpp), hence a per-frame
+// installation R_k = R_dp_from_deck^T R_dp_from_sensor_k (paper eq. 17).
 //
-// Per frame, R_deck_from_sensor_k = R_dp_from_deck^T R_dp_from_sensor_k gives installation
-// angles for statistics only (the paper's Tables 2 and 3): their scatter is reported as a
-// standard deviation of the per-frame angles. The estimate itself never comes from averaging
-// Euler angles.
+// TWO LEVELS. A frame's error has two parts: the star noise, seen in its residuals and in
+// P_k, and a rotation common to all its stars (the sensor moving in its mount, image motion)
+// that no residual shows and that frames close in time share. So:
+//   1. stars are judged only against their own frame's solution (the pipeline's outlier
+//      rejection); this calibration never rejects single stars;
+//   2. the installation R is the weighted mean rotation of the R_k:
+//        e_k = log(R^T R_k) (sensor axes),  R <- R exp([sum W_k]^-1 sum W_k e_k),
+//        W_k = (P_k + Q)^-1, iterated to convergence,
+//      with Q = diag(q) the frame-level variance per sensor axis, estimated from the scatter:
+//      q_a = max(0, s_a^2 - mean_k P_k,aa), s_a the robust (MAD) spread of e_k,a;
+//   3. a frame is rejected when its e_k is more than frame_outlier_k_sigma robust spreads
+//      from the median on any axis, or more than max_frame_deviation_arcsec (a gross error:
+//      a wrong identification) from the estimate; then steps 2-3 are repeated.
 //
-// Frames are rejected when their pipeline solution failed, when they have fewer than
-// min_stars_per_frame identified stars, an RMS residual above max_frame_residual_arcsec, or
-// a per-frame installation more than max_frame_deviation_arcsec (rotation angle) from the
-// joint estimate (then the joint estimate is solved again without them).
+// SIGMAS, WITH FRAMES CORRELATED IN TIME. The frame-level part is modelled per axis as a
+// first-order Gauss-Markov (AR(1)) sequence: its lag-1 correlation phi = gamma_1 / q_a
+// (gamma_1 the lag-1 autocovariance of e_k,a in time order), averaged over the axes where the
+// frame-level part exceeds the star part (one process: the mount settles as one) and
+// corrected for its small-sample bias (+ (1 + 3 phi) / N), gives the integrated correlation time tau = (1 + phi) / (1 - phi)
+// in frames and the effective number of independent frames n = N / tau. The variance of the
+// mean is then
+//   var_a = mean_k P_k,aa / N + q_a / (n - 1)
+// (white star noise averages over all N frames; the frame-level part only over n, and its
+// sample variance is low by (n - 1) / n). effective_frames_a = (mean P_aa + q_a) / var_a is
+// how many independent frames the session is worth on that axis. The covariance
+// (sensor axes, rad^2) is [sum W_k]^-1 with each axis scaled to var_a; without a frame-level
+// error it is the joint Shuster covariance of all the stars. A session worth fewer than 2
+// independent frames on an axis gets var_a = 2 q_a and a warning. The angle sigmas follow by
+// linearisation (below).
 //
-// SIGMAS. The covariance P (rad^2) is of the small rotation d in the sensor frame,
-// R_deck_from_sensor_true = R_deck_from_sensor_est * exp([d]x). The 1-sigma of the angles
-// (azimuth, elevation, roll) follows by linearisation: S = J P J^T with J the numerical
-// Jacobian of InstallationFromMatrix at the estimate. sigma_azimuth is of the azimuth angle
-// itself; times cos(elevation) it is the boresight's horizontal error.
+// Per frame, R_k's Euler angles give statistics only (the paper's Tables 2 and 3): their
+// scatter is reported as a standard deviation of the per-frame angles. The estimate itself
+// never comes from averaging Euler angles.
+//
+// Frames are rejected before the solve when their pipeline solution failed, or when they
+// have fewer than min_stars_per_frame used stars or an RMS residual above
+// max_frame_residual_arcsec.
+//
+// SIGMAS OF THE ANGLES. The covariance P (rad^2) is of the small rotation d in the sensor
+// frame, R_deck_from_sensor_true = R_deck_from_sensor_est * exp([d]x). The 1-sigma of the
+// angles (azimuth, elevation, roll) follows by linearisation: S = J P J^T with J the
+// numerical Jacobian of InstallationFromMatrix at the estimate. sigma_azimuth is of the
+// azimuth angle itself; times cos(elevation) it is the boresight's horizontal error. The dock
+// reference's own error (theodolite, level) is not included: it is common to every frame.
 #pragma once
 
 #include <optional>
@@ -39,12 +64,24 @@
 
 namespace astrodeck {
 
+// Per-angle values in arcsec.
+struct AngleTripleArcsec {
+  double azimuth = 0.0;
+  double elevation = 0.0;
+  double roll = 0.0;
+};
+
 struct CalibrationConfig {
   int min_frames = 3;
   int min_stars_per_frame = 5;
   double max_frame_residual_arcsec = 10.0;
-  double max_frame_deviation_arcsec = 60.0;
-  AttitudeConfig attitude;  // the joint solve (its outlier rejection works on single stars)
+  // Gross errors only (a wrong identification moves a frame by degrees): the mount motion of
+  // a real dock moves frames by a minute of roll.
+  double max_frame_deviation_arcsec = 600.0;
+  // Frames further than this many robust spreads from the median, on any axis, are rejected.
+  double frame_outlier_k_sigma = 5.0;
+  // The accuracy wanted; a larger sigma prints a warning with the session length needed.
+  AngleTripleArcsec target_sigma_arcsec{1.0, 1.0, 5.0};
   ConfigIssues Validate() const;
 };
 
@@ -56,19 +93,13 @@ struct CalibrationFrame {
   std::string reason;   // the pipeline's reason when not solved
   Mat3 R_dp_from_sensor = Mat3::Identity();  // when solved
   double residual_rms_arcsec = 0.0;
+  Mat3 covariance_sensor = Mat3::Zero();  // of the frame's attitude, rad^2 (attitude.hpp)
   std::vector<AttitudeStar> stars;  // used stars: w_sensor, and v_ref = the star's v_dp
 };
 
 // A frame's pipeline result as calibration input: its attitude and the stars the attitude
 // used (those rejected as outliers are left out). `reason` is "status: reason".
 CalibrationFrame CalibrationFrameFrom(const FrameSolution& solution, const std::string& label, const UtcTime& utc);
-
-// Per-angle values in arcsec.
-struct AngleTripleArcsec {
-  double azimuth = 0.0;
-  double elevation = 0.0;
-  double roll = 0.0;
-};
 
 struct CalibrationFrameReport {
   std::string label;
@@ -79,6 +110,14 @@ struct CalibrationFrameReport {
   double residual_rms_arcsec = 0.0;
   InstallationAngles angles;  // per-frame installation (when solved)
   double deviation_arcsec = 0.0;  // rotation angle from the joint estimate
+};
+
+// Per sensor axis (roll about the boresight X, cross Y, cross Z), see TWO LEVELS and SIGMAS.
+struct FrameErrorModel {
+  Vec3 star_variance = Vec3::Zero();        // mean_k P_k,aa, rad^2
+  Vec3 frame_variance = Vec3::Zero();       // q_a, rad^2
+  Vec3 lag1_correlation = Vec3::Zero();     // phi, bias-corrected
+  Vec3 effective_frames = Vec3::Zero();     // (mean P_aa + q_a) / var_a
 };
 
 enum class CalibrationStatus {
@@ -102,9 +141,14 @@ struct CalibrationResult {
   AngleTripleArcsec mean_frame_offset_arcsec;
   int frames_used = 0;
   int frames_rejected = 0;
-  int stars_used = 0;
-  int stars_rejected = 0;
-  double residual_rms_arcsec = 0.0;
+  int stars_used = 0;             // in the accepted frames
+  double residual_rms_arcsec = 0.0;  // RMS star residual of the accepted frames (own solutions)
+  FrameErrorModel error_model;
+  // Effective independent frames per angle (azimuth, elevation, roll): of the sensor axes
+  // that dominate each angle (Y, Z, roll X).
+  AngleTripleArcsec effective_frames;
+  double session_s = 0.0;             // first to last accepted frame
+  std::vector<std::string> warnings;  // e.g. the session is too short for the target sigma
   std::vector<CalibrationFrameReport> frames;  // input order
   bool ok() const { return status == CalibrationStatus::kOk; }
 };
@@ -132,6 +176,7 @@ struct InstallationCalibration {
   int frames_used = 0;
   int frames_rejected = 0;
   int stars_used = 0;
+  AngleTripleArcsec effective_frames;  // CalibrationResult::effective_frames
   ShipAttitudeAngles reference_attitude;  // the dock reference used
   RefractionModel refraction_model = RefractionModel::kErfa;
   UtcTime first_utc;

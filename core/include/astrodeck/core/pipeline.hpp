@@ -33,8 +33,27 @@
 // error is ~sqrt(2) psf_sigma / snr (Cramer-Rao, docs/extraction.md); along a motion-blur
 // streak it grows with the streak's length, and the weight must follow or a few long
 // streaks dominate the solution. A streak fitted by the extractor uses at least
-// streak_fit_scale times its fit's along-trail sigma. systematic_arcsec covers seeing and
-// residual refraction.
+// streak_fit_scale times its fit's along-trail sigma. systematic_arcsec is the floor of
+// what the centroid SNR does not know: seeing and residual refraction.
+//
+// THE FRAME'S OWN RESIDUALS. The model above is a prior: seeing, scintillation or a worse
+// focus than assumed show up as star residuals larger than the sigmas. With
+// noise.residual_scaling, after the first solve the variance factor
+//   F = (prior_dof + chi2) / (prior_dof + 2 N - 3),  chi2 = sum over the used stars of
+//   |w_i - R v_i|^2 / sigma_i^2 (attitude.hpp ChiSquarePerDof)
+// scales every star's sigma by sqrt(F) and the attitude is solved again with them (so the
+// outlier test judges residuals against the honest sigmas); the factor of that second solve
+// scales its covariance once more. prior_dof (default 8) is how many degrees of freedom the
+// noise model is worth: with few stars F stays near 1, with many it follows the data.
+// FrameSolution::variance_factor is the product. The covariance is Shuster's,
+// P = [sum sigma_i^-2 (I - w_i w_i^T)]^-1 with those sigmas, in sensor axes;
+// sigma_cross_arcsec = sqrt((P_yy + P_zz) / 2) (the RMS of the two cross-boresight axes) and
+// sigma_roll_arcsec = sqrt(P_xx) (about the boresight).
+//
+// What no frame can see: a rotation common to all its stars (the sensor moving in its mount,
+// image motion) is absorbed by the attitude. It is part of the sensor's actual attitude,
+// which is what the frame estimates; for the installation it is an error, which dock
+// calibration models (calibration.hpp).
 #pragma once
 
 #include <opencv2/core.hpp>
@@ -82,6 +101,9 @@ struct StarNoiseModel {
   double streak_fit_scale = 1.7;
   double centroid_floor_px = 0.01;
   double systematic_arcsec = 1.0;
+  // Scale the sigmas by the frame's own chi-square per degree of freedom (WEIGHTS above).
+  bool residual_scaling = true;
+  double residual_prior_dof = 8.0;
   ConfigIssues Validate() const;
 };
 
@@ -176,6 +198,7 @@ struct FrameSolution {
   int used = 0;         // not rejected by the attitude solution
   int tracking_matches = 0;  // fine matches of the tracking attempt (diagnostic)
   int fragments_dropped = 0;  // by StreakCheckConfig
+  double variance_factor = 1.0;  // F applied to the noise model's star variances (WEIGHTS)
   double median_trail_px = 0.0;  // median fitted trail length of the detections, 0 if < 3
   std::optional<IdentificationResult> lost_in_space;  // when it ran
   AttitudeResult attitude;
@@ -228,6 +251,7 @@ class SensorPipeline {
   bool LostInSpace(const SkyFrame& sky, const Refraction& refraction, FrameSolution* solution) const;
   void DropFragments(FrameSolution* solution) const;
   void SolveAttitude(FrameSolution* solution) const;
+  void ScaleByResiduals(AttitudeInput* input, FrameSolution* solution) const;
   ObservedStar MakeStar(const DetectedStar& detection, std::size_t detection_index,
                         std::size_t catalog_index, const ObservedPlace& place) const;
 

@@ -40,12 +40,32 @@ struct TrackConfig {
   ConfigIssues Validate() const;
 };
 
+// Slow motion of each sensor in its mount, and of the image as a whole (tip-tilt): a
+// first-order Gauss-Markov rotation m(t) in sensor axes about the true installation,
+//   R_deck_from_sensor(t) = R_deck_from_sensor_true * exp([m(t)]x),
+//   m(t + dt) = a m(t) + sqrt(1 - a^2) sigma n,  a = exp(-dt / tau),  n ~ N(0, 1) per axis,
+// stationary with zero mean, per-axis variance sigma^2 and correlation exp(-|dt| / tau).
+// Each sensor has its own (SimulatedSensorConfig) and draws its own path. It is a common rotation of all the frame's stars, so it
+// never shows in star residuals; frames close in time share it, which is what makes a dock
+// session worth fewer independent frames than it has.
+struct MountMotionConfig {
+  double sigma_roll_arcsec = 0.0;  // about the boresight (sensor X)
+  // About sensor Y (image up): moves the boresight sideways, i.e. in azimuth for a level
+  // sensor; about sensor Z (image right): moves it up and down, in elevation.
+  double sigma_y_arcsec = 0.0;
+  double sigma_z_arcsec = 0.0;
+  double correlation_time_s = 5.0;
+  bool enabled() const { return sigma_roll_arcsec > 0.0 || sigma_y_arcsec > 0.0 || sigma_z_arcsec > 0.0; }
+  ConfigIssues Validate() const;
+};
+
 struct SimulatedSensorConfig {
   std::string sensor_config;  // path of the sensor YAML (camera), relative to the scenario
   SensorConfig sensor;        // loaded from sensor_config
   InstallationAnglesDeg true_installation;
   int frames = 100;            // number of frames
   double time_offset_s = 0.0;  // exposure offset relative to the scenario clock
+  MountMotionConfig mount_motion;  // none by default
   ConfigIssues Validate() const;
 };
 
@@ -76,6 +96,9 @@ struct ScenarioConfig {
   double truth_wavelength_um = 0.65;
   double exposure_s = 0.1;
   double seeing_sigma_arcsec = 1.0;  // per star, per axis, per frame
+  // Scintillation: each star's flux in each frame times (1 + this * n), n ~ N(0, 1), at
+  // least 0 (relative 1 sigma).
+  double scintillation_sigma = 0.0;
   double magnitude_limit = 7.5;      // faintest catalog star rendered
   ImagingConfig imaging;
   FalseObjectConfig false_objects;

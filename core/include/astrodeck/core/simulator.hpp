@@ -37,7 +37,10 @@ struct SimulatedFrame {
   SiteConfig position;
   ShipAttitudeAngles ship_attitude;  // at mid-exposure
   Mat3 R_dp_from_deck = Mat3::Identity();
-  Mat3 R_dp_from_sensor = Mat3::Identity();  // true sensor attitude at mid-exposure
+  // The sensor's actual attitude at mid-exposure: the true installation moved by the mount
+  // motion (scenario.hpp MountMotionConfig), R_dp_from_deck R_deck_from_sensor exp([m]x).
+  Mat3 R_dp_from_sensor = Mat3::Identity();
+  Vec3 mount_offset_rad = Vec3::Zero();  // m, sensor axes (roll, cross Y, cross Z)
   std::vector<TruthStar> stars;  // mid-exposure position inside the image
   bool clouded = false;
   RenderInput render;
@@ -52,7 +55,10 @@ class SensorSimulator {
   // The engine for frame `index`'s image noise; independent of the forward model's draws.
   std::mt19937_64 ImageRng(int index) const;
 
+  // The true (nominal) installation; a frame's actual one includes its mount offset.
   const Mat3& R_deck_from_sensor() const { return R_deck_from_sensor_; }
+  // The mount-motion rotation m of frame `index` (zero without mount motion).
+  Vec3 MountOffset(int index) const;
   const SimulatedSensorConfig& sensor() const { return sensor_; }
   std::size_t candidate_count() const { return candidates_.size(); }
   double FrameTime(int index) const;
@@ -68,6 +74,7 @@ class SensorSimulator {
   Refraction truth_refraction_;
   Mat3 R_deck_from_sensor_;
   std::vector<CatalogStar> candidates_;  // stars that can enter the field during the run
+  std::vector<Vec3> mount_offsets_rad_;  // m per frame, drawn once for the whole run
 };
 
 }  // namespace astrodeck

@@ -27,6 +27,9 @@ struct TruthFrameRecord {
   UtcTime utc;
   ReferenceAttitudeDeg ship_attitude;  // true heading, pitch, roll at mid-exposure
   SiteConfig position;
+  // The mount-motion rotation m of the frame, sensor axes (roll, cross Y, cross Z), arcsec:
+  // the sensor's actual attitude is R_dp_from_deck R_deck_from_sensor exp([m]x).
+  Vec3 mount_offset_arcsec = Vec3::Zero();
   bool clouded = false;
   int false_objects = 0;
   std::vector<TruthStarRecord> stars;
@@ -46,6 +49,10 @@ struct TruthRun {
   std::string truth_refraction_model;
   std::vector<TruthSensorRecord> sensors;
 };
+
+// The sensor's actual attitude R_dp_from_sensor at a frame's mid-exposure (mount motion
+// included): what a per-frame estimate is compared with.
+Mat3 ActualDpFromSensor(const TruthSensorRecord& sensor, const TruthFrameRecord& frame);
 
 std::string FormatTruthYaml(const TruthRun& run);
 bool WriteTruthFile(const std::string& path, const TruthRun& run, std::string* error);
