@@ -7,7 +7,9 @@
 // per-frame sigmas, the rejected frames, and how the error shrinks with the session length
 // against the reported sigma.
 //
-// Usage: astrodeck_bench_calibration_mc [nights=50] [frames=200] [seed=1]
+// Usage: astrodeck_bench_calibration_mc [nights=50] [frames=200] [seed=1] [truth_refraction]
+//   truth_refraction: the simulator's refraction model (default paper's, as the scenario;
+//   erfa = the estimator's, which removes the model difference from the errors)
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -55,6 +57,10 @@ int main(int argc, char** argv) {
   ScenarioConfig base =
       bench::LoadScenarioOrDie(std::string(ASTRODECK_SOURCE_DIR) + "/config/scenarios/paper-dock-real.yaml");
   base.sensors.resize(1);  // A1's camera and mount motion
+  if (argc > 4 && !ParseRefractionModel(argv[4], &base.truth_refraction_model)) {
+    std::fprintf(stderr, "truth_refraction: %s\n", kRefractionModelAllowed);
+    return 2;
+  }
   base.sensors[0].frames = frames;
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> uniform(0.0, 1.0);
@@ -120,8 +126,9 @@ int main(int argc, char** argv) {
   }
   std::fprintf(stderr, "\n");
   const Normalised& full = calibration[2];
-  std::printf("%d dock nights, %d frames each (%.0f s), paper-dock-real noise; %d calibrations failed\n", nights,
-              frames, frames / base.frame_rate_hz, failed);
+  std::printf("%d dock nights, %d frames each (%.0f s), paper-dock-real noise, truth refraction %s; %d calibrations "
+              "failed\n",
+              nights, frames, frames / base.frame_rate_hz, RefractionModelName(base.truth_refraction_model), failed);
   std::printf("calibration error / reported sigma:   RMS    beyond 3 sigma\n");
   const char* names[3] = {"azimuth cos E", "elevation", "roll"};
   for (int a = 0; a < 3; ++a) std::printf("  %-14s                       %5.2f   %5.1f %%\n", names[a], full.Rms(a), full.Beyond(a));

@@ -194,6 +194,31 @@ TEST(TimeConversion, CountsFromTheUnixEpochInUtc) {
   EXPECT_EQ(utc.tm_sec, 0);
 }
 
+TEST(CalibrationConversion, RoundTripKeepsTheMatrixSigmasAndEffectiveFrames) {
+  InstallationCalibration c;
+  c.sensor = SensorId::kA2;
+  c.angles = {274.9246 * kDegToRad, 35.1031 * kDegToRad, 0.0789 * kDegToRad};
+  c.R_deck_from_sensor = DeckFromSensor(c.angles);
+  c.std_arcsec = {6.29, 2.34, 39.6};
+  c.sigma_arcsec = {3.7, 1.36, 22.2};
+  c.covariance_sensor = Vec3(1e-8, 2e-10, 3e-10).asDiagonal();
+  c.frames_used = 120;
+  c.frames_rejected = 1;
+  c.stars_used = 5580;
+  c.effective_frames = {2.9, 3.0, 3.05};
+  c.reference_attitude = {46.474586111 * kDegToRad, 0.0, 0.0};
+  c.refraction_model = RefractionModel::kPaper;
+  const InstallationCalibration back = CalibrationFromMsg(CalibrationMsg(c, 1363352400000000000LL));
+  EXPECT_EQ(back.sensor, SensorId::kA2);
+  EXPECT_EQ(back.R_deck_from_sensor, c.R_deck_from_sensor);
+  EXPECT_EQ(back.covariance_sensor, c.covariance_sensor);
+  EXPECT_EQ(back.sigma_arcsec.roll, 22.2);
+  EXPECT_EQ(back.stars_used, 5580);
+  EXPECT_EQ(back.effective_frames.azimuth, 2.9);
+  EXPECT_EQ(back.effective_frames.roll, 3.05);
+  EXPECT_EQ(back.refraction_model, RefractionModel::kPaper);
+}
+
 TEST(LiveInputConversion, PositionWeatherAndReferenceRoundTrip) {
   const SiteConfig site{31.9012345678, 120.2612345678, 5.25};
   const msg::ShipPosition position = ShipPositionMsg(3, 1363352400123456789LL, site, Vec3(1.5, -2.5, 0.25));

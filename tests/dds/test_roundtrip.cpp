@@ -116,6 +116,7 @@ msg::InstallationCalibration MakeInstallationCalibration() {
   m.frames_used(600);
   m.frames_rejected(12);
   m.stars_used(13'457);
+  m.effective_frames({3.1, 2.9, 3.25});
   m.span_start_utc_unix_ns(1'700'000'100'000'000'000LL);
   m.span_end_utc_unix_ns(1'700'000'700'000'000'001LL);
   m.computed_utc_unix_ns(1'700'000'701'999'999'999LL);
@@ -285,6 +286,7 @@ void ExpectEq(const msg::InstallationCalibration& a, const msg::InstallationCali
   EXPECT_EQ(a.frames_used(), b.frames_used());
   EXPECT_EQ(a.frames_rejected(), b.frames_rejected());
   EXPECT_EQ(a.stars_used(), b.stars_used());
+  EXPECT_EQ(a.effective_frames(), b.effective_frames());
   EXPECT_EQ(a.span_start_utc_unix_ns(), b.span_start_utc_unix_ns());
   EXPECT_EQ(a.span_end_utc_unix_ns(), b.span_end_utc_unix_ns());
   EXPECT_EQ(a.computed_utc_unix_ns(), b.computed_utc_unix_ns());

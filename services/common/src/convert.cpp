@@ -331,6 +331,7 @@ msg::InstallationCalibration CalibrationMsg(const InstallationCalibration& c, st
   m.frames_used(static_cast<std::uint32_t>(std::max(c.frames_used, 0)));
   m.frames_rejected(static_cast<std::uint32_t>(std::max(c.frames_rejected, 0)));
   m.stars_used(static_cast<std::uint32_t>(std::max(c.stars_used, 0)));
+  m.effective_frames({c.effective_frames.azimuth, c.effective_frames.elevation, c.effective_frames.roll});
   m.span_start_utc_unix_ns(UnixNsFromUtc(c.first_utc));
   m.span_end_utc_unix_ns(UnixNsFromUtc(c.last_utc));
   m.computed_utc_unix_ns(computed_utc_unix_ns);
@@ -350,6 +351,7 @@ InstallationCalibration CalibrationFromMsg(const msg::InstallationCalibration& m
   c.frames_used = static_cast<int>(m.frames_used());
   c.frames_rejected = static_cast<int>(m.frames_rejected());
   c.stars_used = static_cast<int>(m.stars_used());
+  c.effective_frames = {m.effective_frames()[0], m.effective_frames()[1], m.effective_frames()[2]};
   c.first_utc = UtcFromUnixNs(m.span_start_utc_unix_ns());
   c.last_utc = UtcFromUnixNs(m.span_end_utc_unix_ns());
   c.refraction_model = RefractionModelFromMsg(m.refraction_model());
