@@ -3,7 +3,8 @@
 # configuration, shows the geometry of both sensors at the paper's dock heading, places
 # catalog stars through the full apparent-place chain with refraction, simulates the
 # paper's dock night into frame folders, solves the A1 frames, calibrates both sensors from
-# their folders and live over DDS with two sensor services, and lists the DDS topics.
+# their folders (and A1 again at the paper's noise level) and live over DDS with two sensor
+# services, and lists the DDS topics.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${1:-build}"
@@ -47,6 +48,13 @@ step "dock calibration of both sensors from their folders (the paper's Table 2, 
 "$astrodeck" calibrate "$here/out/paper-dock/A2" --sensor config/sensors/a2.yaml --summary-only \
   --out "$here/out/calibration-a2.yaml"
 echo "true installation (scenario): A1 185.1093 / 39.3734 / -0.2262 deg, A2 274.9246 / 35.1031 / 0.0789 deg"
+
+step "the same night at the paper's noise level (paper-dock-real: 3\" seeing, the heads moving in their mounts)"
+"$astrodeck" simulate config/scenarios/paper-dock-real.yaml --out "$here/out/paper-dock-real" >/dev/null
+"$astrodeck" calibrate "$here/out/paper-dock-real/A1" --sensor config/sensors/a1.yaml --summary-only \
+  --out "$here/out/calibration-a1-real.yaml"
+echo "per-frame std against the paper's Table 2 (A1 9.18 / 5.89 / 63.6\"); the sigma counts the"
+echo "independent frames, not all of them, and says how long a session the targets need"
 
 step "live: two sensor services calibrate from the simulator over DDS (shared memory, domain 42)"
 sensor="$build/services/sensor/astrodeck-sensor"
