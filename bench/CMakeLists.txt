@@ -32,3 +32,7 @@ target_compile_definitions(astrodeck_bench_calibration PRIVATE ASTRODECK_SOURCE_
 add_executable(astrodeck_bench_calibration_mc bench_calibration_mc.cpp)
 target_link_libraries(astrodeck_bench_calibration_mc PRIVATE astrodeck::core astrodeck::io astrodeck::warnings)
 target_compile_definitions(astrodeck_bench_calibration_mc PRIVATE ASTRODECK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(astrodeck_bench_fusion bench_fusion.cpp)
+target_link_libraries(astrodeck_bench_fusion PRIVATE astrodeck::core astrodeck::io astrodeck::warnings)
+target_compile_definitions(astrodeck_bench_fusion PRIVATE ASTRODECK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -20,6 +20,10 @@ add_library(astrodeck_core
   src/sensor_run.cpp
   src/calibration.cpp
   src/dock_calibration.cpp
+  src/angular_motion.cpp
+  src/fusion.cpp
+  src/head_alignment.cpp
+  src/fusion_engine.cpp
   src/service_config.cpp
 )
 add_library(astrodeck::core ALIAS astrodeck_core)

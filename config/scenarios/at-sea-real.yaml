@@ -34,6 +34,9 @@ imaging:
   noise: true
 false_objects: {satellite_streaks_per_frame: 0.05, cosmic_rays_per_frame: 0.5}
 clouds: {dropout_probability: 0.03, max_clouded_transparency: 0.2}
+# The ship's INS: its deck angular rate at 100 Hz, 1.2"/s noise per sample (a ring-laser
+# grade 0.002 deg/sqrt(h)); `astrodeck fuse --rates` aligns the heads' exposures with it.
+gyro: {rate_hz: 100, noise_arcsec_per_s: 1.2}
 seed: 20241120
 sensors:
   - config: ../sensors/a1.yaml

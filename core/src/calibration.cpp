@@ -11,12 +11,6 @@
 namespace astrodeck {
 namespace {
 
-Mat3 SmallRotation(const Vec3& d) {
-  const double angle = d.norm();
-  if (angle == 0.0) return Mat3::Identity();
-  return Eigen::AngleAxisd(angle, d / angle).toRotationMatrix();
-}
-
 // (azimuth, elevation, roll) of R minus those of R0, wrapped, radians.
 Vec3 AngleDifference(const InstallationAngles& a, const InstallationAngles& b) {
   return Vec3(WrapPi(a.azimuth_rad - b.azimuth_rad), a.elevation_rad - b.elevation_rad,
@@ -79,18 +73,7 @@ const char* CalibrationStatusName(CalibrationStatus status) {
 }
 
 Vec3 InstallationAngleSigmas(const Mat3& R_deck_from_sensor, const Mat3& covariance_sensor) {
-  const InstallationAngles base = InstallationFromMatrix(R_deck_from_sensor);
-  constexpr double kStep = 1e-6;  // rad: small against the angles, large against rounding
-  Mat3 J;
-  for (int k = 0; k < 3; ++k) {
-    Vec3 d = Vec3::Zero();
-    d[k] = kStep;
-    const InstallationAngles plus = InstallationFromMatrix(R_deck_from_sensor * SmallRotation(d));
-    const InstallationAngles minus = InstallationFromMatrix(R_deck_from_sensor * SmallRotation(-d));
-    J.col(k) = (AngleDifference(plus, base) - AngleDifference(minus, base)) / (2 * kStep);
-  }
-  const Mat3 S = J * covariance_sensor * J.transpose();
-  return Vec3(std::sqrt(std::max(S(0, 0), 0.0)), std::sqrt(std::max(S(1, 1), 0.0)), std::sqrt(std::max(S(2, 2), 0.0)));
+  return EulerAngleSigmas(R_deck_from_sensor, covariance_sensor);
 }
 
 namespace {
@@ -129,12 +112,6 @@ std::vector<bool> ScreenFrames(const std::vector<CalibrationFrame>& frames, cons
     accepted[k] = true;
   }
   return accepted;
-}
-
-// The rotation vector of R (axis * angle, radians).
-Vec3 LogRotation(const Mat3& R) {
-  const Eigen::AngleAxisd angle_axis(R);
-  return angle_axis.axis() * angle_axis.angle();
 }
 
 double Median(std::vector<double> values) {
@@ -211,7 +188,7 @@ Mat3 WeightedMeanRotation(std::vector<FrameSample>* samples, Mat3* R, Vec3* q_ou
     }
     information_inverse = information.inverse();
     const Vec3 step = information_inverse * weighted;
-    *R = NearestRotation(*R * SmallRotation(step));
+    *R = NearestRotation(*R * ExpRotation(step));
     *q_out = q;
     if (step.norm() < 1e-13) break;
   }

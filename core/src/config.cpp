@@ -30,24 +30,18 @@ void AppendIssues(ConfigIssues& into, const ConfigIssues& from, const std::strin
 }
 
 const char* SensorIdName(SensorId id) {
-  switch (id) {
-    case SensorId::kA1: return "A1";
-    case SensorId::kA2: return "A2";
-  }
-  return "?";
+  static constexpr const char* kNames[] = {"A1", "A2", "A3", "A4", "A5", "A6", "A7", "A8"};
+  const auto index = static_cast<std::uint32_t>(id);
+  return index >= 1 && index <= kMaxSensorHeads ? kNames[index - 1] : "?";
 }
 
 bool ParseSensorId(const std::string& text, SensorId* out) {
   const std::string lower = Lower(text);
-  if (lower == "a1") {
-    *out = SensorId::kA1;
-    return true;
+  if (lower.size() != 2 || lower[0] != 'a' || lower[1] < '1' || lower[1] > '0' + static_cast<int>(kMaxSensorHeads)) {
+    return false;
   }
-  if (lower == "a2") {
-    *out = SensorId::kA2;
-    return true;
-  }
-  return false;
+  *out = static_cast<SensorId>(lower[1] - '0');
+  return true;
 }
 
 const char* RefractionModelName(RefractionModel model) {
@@ -149,24 +143,58 @@ ConfigIssues RadarMountConfig::Validate() const {
   if (id == 0) issues.push_back({"id", "0", "an integer >= 1"});
   if (name.empty()) issues.push_back({"name", "\"\"", "a non-empty string"});
   AppendIssues(issues, installation.Validate(), "installation");
+  CheckClosed(issues, "sigma_arcsec", sigma_arcsec, 0.0, 3600.0, " arcsec");
+  return issues;
+}
+
+ConfigIssues FusionHeadConfig::Validate() const {
+  ConfigIssues issues;
+  if (sensor_file.empty()) issues.push_back({"sensor", "\"\"", "the head's sensor file"});
+  return issues;
+}
+
+ConfigIssues MotionModelConfig::Validate() const {
+  ConfigIssues issues;
+  CheckPositive(issues, "window_s", window_s, 10.0, " s");
+  if (!(polynomial_degree >= 1 && polynomial_degree <= 3)) {
+    issues.push_back({"polynomial_degree", std::to_string(polynomial_degree), "1, 2 or 3"});
+  }
+  CheckPositive(issues, "max_rate_age_s", max_rate_age_s, 10.0, " s");
+  return issues;
+}
+
+ConfigIssues AlignmentMonitorConfig::Validate() const {
+  ConfigIssues issues;
+  CheckPositive(issues, "window_s", window_s, 86400.0, " s");
+  CheckPositive(issues, "alarm_arcsec", alarm_arcsec, 3600.0, " arcsec");
+  if (!(min_epochs >= 1 && min_epochs <= 100000)) {
+    issues.push_back({"min_epochs", std::to_string(min_epochs), "[1, 100000]"});
+  }
   return issues;
 }
 
 ConfigIssues FusionConfig::Validate() const {
   ConfigIssues issues;
-  if (sensors.empty()) issues.push_back({"sensors", "[]", "a list of 1 or 2 of A1, A2"});
+  if (heads.empty() || heads.size() > kMaxSensorHeads) {
+    issues.push_back({"heads", std::to_string(heads.size()) + " heads", "1 to 8 heads"});
+  }
   std::set<SensorId> seen;
-  for (SensorId id : sensors) {
-    if (!seen.insert(id).second) {
-      issues.push_back({"sensors", SensorIdName(id), "each sensor at most once"});
+  for (std::size_t i = 0; i < heads.size(); ++i) {
+    const std::string prefix = "heads[" + std::to_string(i) + "]";
+    AppendIssues(issues, heads[i].Validate(), prefix);
+    if (!seen.insert(heads[i].id).second) {
+      issues.push_back({prefix + ".id", SensorIdName(heads[i].id), "each head at most once"});
     }
   }
-  CheckPositive(issues, "max_time_offset_s", max_time_offset_s, 10.0, " s");
-  if (!(min_stars_per_sensor >= 2 && min_stars_per_sensor <= 100)) {
-    issues.push_back({"min_stars_per_sensor", std::to_string(min_stars_per_sensor), "[2, 100]"});
+  CheckPositive(issues, "max_skew_s", max_skew_s, 1.0, " s");
+  if (!(min_stars_per_sensor >= 3 && min_stars_per_sensor <= 100)) {
+    issues.push_back({"min_stars_per_sensor", std::to_string(min_stars_per_sensor), "[3, 100]"});
   }
   CheckPositive(issues, "max_sensor_age_s", max_sensor_age_s, 60.0, " s");
-  CheckPositive(issues, "output_rate_hz", output_rate_hz, 1000.0, " Hz");
+  CheckClosed(issues, "consistency_chi2", consistency_chi2, 7.81, 1e6,
+              " (7.81: the 95 % point of chi-square with 3 degrees of freedom)");
+  AppendIssues(issues, motion.Validate(), "motion");
+  AppendIssues(issues, alignment.Validate(), "alignment");
   std::set<std::uint32_t> mount_ids;
   for (std::size_t i = 0; i < radar_mounts.size(); ++i) {
     const std::string prefix = "radar_mounts[" + std::to_string(i) + "]";

@@ -135,6 +135,35 @@ double RotationAngleBetween(const Quat& q_a, const Quat& q_b) {
 
 double AngleBetween(const Vec3& a, const Vec3& b) { return std::atan2(a.cross(b).norm(), a.dot(b)); }
 
+Mat3 ExpRotation(const Vec3& phi) {
+  const double angle = phi.norm();
+  if (angle < 1e-15) return Mat3::Identity();
+  return Eigen::AngleAxisd(angle, phi / angle).toRotationMatrix();
+}
+
+Vec3 LogRotation(const Mat3& R) {
+  const Eigen::AngleAxisd angle_axis(R);
+  return angle_axis.axis() * angle_axis.angle();
+}
+
+Vec3 EulerAngleSigmas(const Mat3& R_outer_from_inner, const Mat3& covariance_inner) {
+  const EulerAzElRoll base = EulerFromMatrix(R_outer_from_inner);
+  auto difference = [&](const EulerAzElRoll& e) {
+    return Vec3(WrapPi(e.a_rad - base.a_rad), e.b_rad - base.b_rad, WrapPi(e.c_rad - base.c_rad));
+  };
+  constexpr double kStep = 1e-6;  // rad: small against the angles, large against rounding
+  Mat3 J;
+  for (int k = 0; k < 3; ++k) {
+    Vec3 d = Vec3::Zero();
+    d[k] = kStep;
+    const EulerAzElRoll plus = EulerFromMatrix(R_outer_from_inner * ExpRotation(d));
+    const EulerAzElRoll minus = EulerFromMatrix(R_outer_from_inner * ExpRotation(-d));
+    J.col(k) = (difference(plus) - difference(minus)) / (2 * kStep);
+  }
+  const Mat3 S = J * covariance_inner * J.transpose();
+  return Vec3(std::sqrt(std::max(S(0, 0), 0.0)), std::sqrt(std::max(S(1, 1), 0.0)), std::sqrt(std::max(S(2, 2), 0.0)));
+}
+
 Mat3 NearestRotation(const Mat3& M) {
   const Eigen::JacobiSVD<Mat3> svd(M, Eigen::ComputeFullU | Eigen::ComputeFullV);
   Mat3 D = Mat3::Identity();

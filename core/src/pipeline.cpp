@@ -34,18 +34,6 @@ Refraction RefractionFor(const SensorConfig& sensor, const WeatherConfig& weathe
   return Refraction(params);
 }
 
-// Rotation vector (axis * angle) of a rotation matrix.
-Vec3 RotationVector(const Mat3& R) {
-  const Eigen::AngleAxisd angle_axis(R);
-  return angle_axis.axis() * angle_axis.angle();
-}
-
-Mat3 RotationFromVector(const Vec3& phi) {
-  const double angle = phi.norm();
-  if (angle < 1e-15) return Mat3::Identity();
-  return Eigen::AngleAxisd(angle, phi / angle).toRotationMatrix();
-}
-
 }  // namespace
 
 // --- configuration -------------------------------------------------------------------------
@@ -551,8 +539,8 @@ std::optional<Mat3> AttitudeTracker::Predict(const UtcTime& utc) const {
   const double baseline_s = SecondsBetween(previous_->utc, last_->utc);
   if (!(baseline_s > 0.0 && baseline_s <= config_.max_rate_baseline_s)) return last_->R_dp_from_sensor;
   // Rotation in DP from the previous to the last attitude, scaled to the prediction time.
-  const Vec3 phi_dp = RotationVector(last_->R_dp_from_sensor * previous_->R_dp_from_sensor.transpose());
-  return RotationFromVector(phi_dp * (age_s / baseline_s)) * last_->R_dp_from_sensor;
+  const Vec3 phi_dp = LogRotation(last_->R_dp_from_sensor * previous_->R_dp_from_sensor.transpose());
+  return ExpRotation(phi_dp * (age_s / baseline_s)) * last_->R_dp_from_sensor;
 }
 
 }  // namespace astrodeck

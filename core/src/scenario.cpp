@@ -78,11 +78,19 @@ ConfigIssues MountMotionConfig::Validate() const {
   return issues;
 }
 
+ConfigIssues GyroConfig::Validate() const {
+  ConfigIssues issues;
+  CheckClosed(issues, "rate_hz", rate_hz, 1.0, 10000.0, " Hz");
+  CheckClosed(issues, "noise_arcsec_per_s", noise_arcsec_per_s, 0.0, 36000.0, " arcsec/s");
+  return issues;
+}
+
 ConfigIssues ScenarioConfig::Validate() const {
   ConfigIssues issues;
   if (name.empty()) issues.push_back({"name", "\"\"", "a non-empty string"});
   CheckClosed(issues, "frame_rate_hz", frame_rate_hz, 0.01, 100.0, " Hz");
   AppendIssues(issues, track.Validate(), "track");
+  AppendIssues(issues, gyro.Validate(), "gyro");
   if (dock && track.speed_mps != 0.0) {
     issues.push_back({"track.speed_mps", Text(track.speed_mps), "0 in dock"});
   }

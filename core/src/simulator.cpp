@@ -125,11 +125,7 @@ SimulatedFrame SensorSimulator::Frame(int index) const {
   frame.ship_attitude = motion_.AttitudeAt(frame.t_s);
   frame.R_dp_from_deck = DpFromDeck(frame.ship_attitude);
   frame.mount_offset_rad = MountOffset(index);
-  const double offset_angle = frame.mount_offset_rad.norm();
-  const Mat3 R_deck_from_sensor =
-      offset_angle > 0.0
-          ? Mat3(R_deck_from_sensor_ * Eigen::AngleAxisd(offset_angle, frame.mount_offset_rad / offset_angle).toRotationMatrix())
-          : R_deck_from_sensor_;
+  const Mat3 R_deck_from_sensor = R_deck_from_sensor_ * ExpRotation(frame.mount_offset_rad);
   frame.R_dp_from_sensor = frame.R_dp_from_deck * R_deck_from_sensor;
 
   const Mat3 R_sensor_from_dp_mid = frame.R_dp_from_sensor.transpose();
@@ -226,6 +222,35 @@ SimulatedFrame SensorSimulator::Frame(int index) const {
     render.false_objects.push_back(hit);
   }
   return frame;
+}
+
+}  // namespace astrodeck
+
+namespace astrodeck {
+
+std::vector<GyroSample> SimulateGyro(const ScenarioConfig& scenario, double duration_s) {
+  std::vector<GyroSample> samples;
+  if (!scenario.gyro.enabled) return samples;
+  const ShipMotion motion(scenario.attitude, scenario.track);
+  // Stream 7 of its own seed sequence: independent of every sensor's draws.
+  std::seed_seq seq{static_cast<std::uint32_t>(scenario.seed), static_cast<std::uint32_t>(scenario.seed >> 32), 0xFFFFu, 7u};
+  std::mt19937_64 rng(seq);
+  std::normal_distribution<double> noise(0.0, scenario.gyro.noise_arcsec_per_s * kArcsecToRad);
+  const double step = 1.0 / scenario.gyro.rate_hz;
+  const std::int64_t start_ns = UnixNsFromUtc(scenario.start_utc);
+  constexpr double kH = 1e-4;  // s: central difference of the attitude
+  for (long k = 0; k * step <= duration_s + 1e-9; ++k) {
+    GyroSample sample;
+    sample.t_s = k * step;
+    sample.utc_unix_ns = start_ns + static_cast<std::int64_t>(std::llround(sample.t_s * 1e9));
+    sample.utc = UtcFromUnixNs(sample.utc_unix_ns);
+    const Vec3 truth =
+        LogRotation(motion.DpFromDeckAt(sample.t_s - kH).transpose() * motion.DpFromDeckAt(sample.t_s + kH)) / (2 * kH);
+    sample.omega_deck = truth + Vec3(noise(rng), noise(rng), noise(rng));
+    sample.sigma_rad_per_s = scenario.gyro.noise_arcsec_per_s * kArcsecToRad;
+    samples.push_back(sample);
+  }
+  return samples;
 }
 
 }  // namespace astrodeck

@@ -12,6 +12,7 @@ add_executable(astrodeck
   cmd_observe.cpp
   cmd_topics.cpp
   cmd_solve.cpp
+  cmd_fuse.cpp
   cmd_calibrate.cpp
   cmd_calibration.cpp
   folder_run.cpp

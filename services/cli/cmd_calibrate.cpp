@@ -84,9 +84,13 @@ void PrintTable(const CalibrationResult& result, const InstallationCalibration& 
 // Per-frame installation angles minus the joint estimate, arcsec, against time since the
 // first frame; rejected frames in red, +-1 std shaded.
 std::string CalibrationPlot(const CalibrationResult& result, SensorId sensor) {
-  SvgPanel panels[3] = {{"azimuth - estimate (arcsec)", {}, {}, {}, result.std_arcsec.azimuth},
-                        {"elevation - estimate (arcsec)", {}, {}, {}, result.std_arcsec.elevation},
-                        {"roll - estimate (arcsec)", {}, {}, {}, result.std_arcsec.roll}};
+  SvgPanel panels[3];
+  const char* const titles[3] = {"azimuth - estimate (arcsec)", "elevation - estimate (arcsec)", "roll - estimate (arcsec)"};
+  const double bands[3] = {result.std_arcsec.azimuth, result.std_arcsec.elevation, result.std_arcsec.roll};
+  for (int k = 0; k < 3; ++k) {
+    panels[k].title = titles[k];
+    panels[k].band = bands[k];
+  }
   const std::int64_t t0 = result.frames.empty() ? 0 : UnixNsFromUtc(result.frames.front().utc);
   for (const CalibrationFrameReport& f : result.frames) {
     if (f.stars == 0 && !f.accepted) continue;

@@ -15,6 +15,7 @@
 #include "astrodeck/dds/writer.hpp"
 #include "astrodeck/io/catalog_file.hpp"
 #include "astrodeck/io/atomic_file.hpp"
+#include "astrodeck/io/rate_file.hpp"
 #include "astrodeck/io/frame_folder.hpp"
 #include "astrodeck/io/truth_file.hpp"
 #include "commands.hpp"
@@ -108,6 +109,19 @@ int WriteFolders(const ScenarioConfig& scenario, const StarCatalog& catalog, con
     std::printf("%s: %d frames, %.1f stars per frame on average, in %s/%s\n", name.c_str(), sensor.frames,
                 sensor.frames > 0 ? static_cast<double>(stars) / sensor.frames : 0.0, out_dir.c_str(), name.c_str());
     truth.sensors.push_back(std::move(record));
+  }
+  if (scenario.gyro.enabled) {
+    double duration_s = 0.0;
+    for (const SimulatedSensorConfig& sensor : scenario.sensors) {
+      duration_s = std::max(duration_s, sensor.time_offset_s + sensor.frames / scenario.frame_rate_hz);
+    }
+    std::vector<AngularRateSample> rates;
+    for (const GyroSample& g : SimulateGyro(scenario, duration_s + 0.5)) {
+      rates.push_back({g.utc_unix_ns, g.omega_deck, g.sigma_rad_per_s * g.sigma_rad_per_s * Mat3::Identity()});
+    }
+    if (!io::WriteRateFile(out_dir + "/rates.csv", rates, &error)) throw Failure(error);
+    std::printf("gyro: %zu angular-rate samples at %.0f Hz in %s/rates.csv\n", rates.size(), scenario.gyro.rate_hz,
+                out_dir.c_str());
   }
   if (!io::WriteTruthFile(out_dir + "/truth.yaml", truth, &error)) throw Failure(error);
   std::printf("truth: %s/truth.yaml (for tests and benchmarks; the estimator never reads it)\n", out_dir.c_str());

@@ -11,6 +11,7 @@
 #include "commands.hpp"
 #include "folder_run.hpp"
 #include "svg_plot.hpp"
+#include "text_util.hpp"
 
 namespace astrodeck::cli {
 namespace {
@@ -21,20 +22,6 @@ std::vector<OptionSpec> Options() {
   options.push_back({"out", "FILE", "write the CSV here (atomically) instead of stdout"});
   options.push_back({"plot", "FILE.svg", "picture of the solved angles over time (ship attitude with --calibration)"});
   return options;
-}
-
-// CSV field: quoted when it holds a comma, quote or newline.
-std::string Field(const std::string& text) {
-  if (text.find_first_of(",\"\n") == std::string::npos) return text;
-  std::string quoted = "\"";
-  for (char c : text) quoted += c == '"' ? std::string("\"\"") : std::string(1, c == '\n' ? ' ' : c);
-  return quoted + "\"";
-}
-
-double Median(std::vector<double> values) {
-  if (values.empty()) return 0.0;
-  std::sort(values.begin(), values.end());
-  return values[values.size() / 2];
 }
 
 // Each series about its median (a heading of 120 deg and a roll of 5 deg share no scale).
@@ -101,7 +88,7 @@ int RunSolve(const std::vector<std::string>& argv) {
   RunFrames(runner, !args.Flag("no-tracking"), "solve", [&](const FrameOutcome& outcome) {
     const FrameSolution& s = outcome.solution;
     ++by_status[FrameStatusName(s.status)];
-    csv << Field(outcome.record->file) << "," << FormatIso8601Utc(outcome.record->utc, 3) << ","
+    csv << CsvField(outcome.record->file) << "," << FormatIso8601Utc(outcome.record->utc, 3) << ","
         << FrameStatusName(s.status) << "," << IdentificationModeName(s.mode) << "," << s.detected << ","
         << s.identified << ",";
     if (s.ok()) {
@@ -134,7 +121,7 @@ int RunSolve(const std::vector<std::string>& argv) {
       csv << ",,,,,";
       if (calibration) csv << ",,,";
     }
-    csv << "," << Field(s.reason) << "\n";
+    csv << "," << CsvField(s.reason) << "\n";
   });
 
   if (const auto out = args.Value("out")) {

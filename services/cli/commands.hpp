@@ -29,6 +29,7 @@ int RunObserve(const std::vector<std::string>& args);
 int RunTopics(const std::vector<std::string>& args);
 int RunSimulate(const std::vector<std::string>& args);
 int RunSolve(const std::vector<std::string>& args);
+int RunFuse(const std::vector<std::string>& args);
 int RunCalibrate(const std::vector<std::string>& args);
 int RunCalibration(const std::vector<std::string>& args);
 

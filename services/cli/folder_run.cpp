@@ -17,11 +17,14 @@ const std::vector<OptionSpec> kPipelineOptions = {
 };
 
 FolderRunner OpenFolderRun(const ParsedArgs& args, const std::string& dir) {
+  return OpenFolderRun(args, dir, args.Required("sensor"));
+}
+
+FolderRunner OpenFolderRun(const ParsedArgs& args, const std::string& dir, const std::string& sensor_path) {
   FolderRunner runner;
   io::Loaded<io::FrameFolder> folder = io::ReadFrameFolder(dir);
   if (!folder.ok()) throw Failure("frame folder " + dir + ":\n" + folder.ErrorText());
   runner.folder = std::move(folder.value);
-  const std::string sensor_path = args.Required("sensor");
   const std::string cache_dir = args.Flag("no-cache") ? "" : args.Value("cache-dir").value_or(io::DefaultCacheDir());
   std::string error;
   runner.resources =

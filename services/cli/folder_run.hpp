@@ -31,6 +31,9 @@ struct FolderRunner {
 // Reads DIR and the sensor file (--sensor), the catalog and the database; throws Failure
 // with the files' error text. Checks that the folder was taken by that sensor.
 FolderRunner OpenFolderRun(const ParsedArgs& args, const std::string& dir);
+// The same with the sensor file given (`fuse` has one per head); the catalog and cache from
+// the kPipelineOptions in `args`.
+FolderRunner OpenFolderRun(const ParsedArgs& args, const std::string& dir, const std::string& sensor_path);
 
 // Runs every frame; `on_frame` sees each outcome in order. The first frame's prior is the
 // design installation with the session's reference attitude, when the session has one.

@@ -25,11 +25,13 @@ const Command kCommands[] = {
      astrodeck::cli::RunCalibration},
     {"solve", "the sensor attitude for every frame of a frame folder, as CSV",
      astrodeck::cli::RunSolve},
+    {"fuse", "the ship attitude fused from several heads' frame folders, with the radar mounts, as CSV",
+     astrodeck::cli::RunFuse},
     {"topics", "list the DDS topics, their types and QoS profiles", astrodeck::cli::RunTopics},
 };
 
 // Capabilities that later issues add; listed so users know the shape of the tool.
-const char* const kPlanned[] = {"fuse", "record", "replay", "report"};
+const char* const kPlanned[] = {"record", "replay", "report"};
 
 void PrintHelp(std::FILE* out) {
   std::fprintf(out,

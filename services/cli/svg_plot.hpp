@@ -11,12 +11,22 @@
 
 namespace astrodeck::cli {
 
+// A further series in a panel, drawn as a line with its name in the panel's legend.
+struct SvgSeries {
+  std::string name;
+  std::string color;  // e.g. "#e67e22"
+  std::vector<double> x;
+  std::vector<double> y;
+};
+
 struct SvgPanel {
   std::string title;            // e.g. "azimuth - estimate (arcsec)"
   std::vector<double> x;        // same length as y
   std::vector<double> y;
   std::vector<bool> highlight;  // drawn in red (e.g. rejected frames); may be empty
   double band = 0.0;            // +-band drawn around zero (e.g. 1 std), 0 = none
+  std::string name;             // legend entry of the points, when there are further series
+  std::vector<SvgSeries> series;
 };
 
 inline std::string SvgNumber(double v) {
@@ -42,6 +52,9 @@ inline std::string SvgStripChart(const std::string& title, const std::string& x_
       x_max = *std::max_element(panel.x.begin(), panel.x.end());
       for (double v : panel.y) y_abs = std::max(y_abs, std::abs(v));
     }
+    for (const SvgSeries& series : panel.series) {
+      for (double v : series.y) y_abs = std::max(y_abs, std::abs(v));
+    }
     if (x_max <= x_min) x_max = x_min + 1;
     y_abs *= 1.1;
     auto px = [&](double x) { return left + (x - x_min) / (x_max - x_min) * (width - left - right); };
@@ -63,6 +76,20 @@ inline std::string SvgStripChart(const std::string& title, const std::string& x_
       const bool red = i < panel.highlight.size() && panel.highlight[i];
       svg << "<circle cx=\"" << SvgNumber(px(panel.x[i])) << "\" cy=\"" << SvgNumber(py(panel.y[i]))
           << "\" r=\"2.5\" fill=\"" << (red ? "#c0392b" : "#1f4e8c") << "\"/>\n";
+    }
+    double legend_x = width - right - 8;
+    for (auto series = panel.series.rbegin(); series != panel.series.rend(); ++series) {
+      svg << "<polyline fill=\"none\" stroke-width=\"1.2\" stroke=\"" << series->color << "\" points=\"";
+      for (std::size_t i = 0; i < series->x.size() && i < series->y.size(); ++i) {
+        svg << SvgNumber(px(series->x[i])) << "," << SvgNumber(py(series->y[i])) << " ";
+      }
+      svg << "\"/>\n<text x=\"" << SvgNumber(legend_x) << "\" y=\"" << y0 - 6 << "\" text-anchor=\"end\" fill=\""
+          << series->color << "\">" << series->name << "</text>\n";
+      legend_x -= 12.0 + 7.0 * static_cast<double>(series->name.size());
+    }
+    if (!panel.series.empty() && !panel.name.empty()) {
+      svg << "<text x=\"" << SvgNumber(legend_x) << "\" y=\"" << y0 - 6 << "\" text-anchor=\"end\" fill=\"#1f4e8c\">"
+          << panel.name << "</text>\n";
     }
     if (p + 1 == panels.size()) {
       svg << "<text x=\"" << left << "\" y=\"" << y0 + panel_height + 16 << "\">" << SvgNumber(x_min) << "</text>\n";

@@ -10,6 +10,7 @@ add_library(astrodeck_io
   src/identification_cache.cpp
   src/calibration_file.cpp
   src/sensor_resources.cpp
+  src/rate_file.cpp
 )
 add_library(astrodeck::io ALIAS astrodeck_io)
 target_include_directories(astrodeck_io PUBLIC

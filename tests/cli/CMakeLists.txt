@@ -14,7 +14,7 @@ add_test(NAME solve_data_setup
 set_tests_properties(solve_data_setup PROPERTIES FIXTURES_SETUP solve_data LABELS cli TIMEOUT 300)
 
 astrodeck_add_gtest(astrodeck_solve_tests
-  SOURCES test_solve_cli.cpp test_calibrate_cli.cpp
+  SOURCES test_solve_cli.cpp test_calibrate_cli.cpp test_fuse_cli.cpp
   LIBS astrodeck::io astrodeck::sim_truth
   LABELS cli
   FIXTURES solve_data)

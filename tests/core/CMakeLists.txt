@@ -10,5 +10,6 @@ astrodeck_add_gtest(astrodeck_core_tests
           test_attitude.cpp
           test_calibration.cpp
           test_dock_calibration.cpp
+          test_fusion.cpp
   LIBS astrodeck::core
   LABELS core)

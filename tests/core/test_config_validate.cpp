@@ -52,20 +52,38 @@ TEST(ConfigValidate, InstallationAngleRanges) {
   EXPECT_TRUE(HasIssue(issues, "roll_deg"));  // (-180, 180]: -180 is written as 180
 }
 
-TEST(ConfigValidate, FusionRejectsDuplicateSensorsAndMountIds) {
+TEST(ConfigValidate, FusionRejectsDuplicateHeadsAndMountIds) {
   FusionConfig fusion;
-  fusion.sensors = {SensorId::kA1, SensorId::kA1};
+  fusion.heads = {{SensorId::kA1, "a1.yaml"}, {SensorId::kA1, "a1.yaml"}};
   fusion.radar_mounts = {RadarMountConfig{}, RadarMountConfig{}};
   const ConfigIssues issues = fusion.Validate();
-  EXPECT_TRUE(HasIssue(issues, "sensors"));
+  EXPECT_TRUE(HasIssue(issues, "heads[1].id"));
   EXPECT_TRUE(HasIssue(issues, "radar_mounts[1].id"));
 }
 
-TEST(SensorIdParse, AcceptsA1A2Only) {
+TEST(ConfigValidate, FusionTakesOneToEightHeads) {
+  FusionConfig fusion;
+  fusion.heads.clear();
+  EXPECT_TRUE(HasIssue(fusion.Validate(), "heads"));
+  for (std::uint32_t i = 1; i <= 8; ++i) fusion.heads.push_back({static_cast<SensorId>(i), "s.yaml"});
+  EXPECT_TRUE(fusion.Validate().empty());
+  fusion.motion.polynomial_degree = 4;
+  fusion.consistency_chi2 = 2.0;
+  const ConfigIssues issues = fusion.Validate();
+  EXPECT_TRUE(HasIssue(issues, "motion.polynomial_degree"));
+  EXPECT_TRUE(HasIssue(issues, "consistency_chi2"));
+}
+
+TEST(SensorIdParse, AcceptsA1ToA8Only) {
   SensorId id{};
   EXPECT_TRUE(ParseSensorId("a2", &id));
   EXPECT_EQ(id, SensorId::kA2);
-  EXPECT_FALSE(ParseSensorId("A3", &id));
+  EXPECT_TRUE(ParseSensorId("A8", &id));
+  EXPECT_EQ(static_cast<int>(id), 8);
+  EXPECT_STREQ(SensorIdName(id), "A8");
+  EXPECT_FALSE(ParseSensorId("A9", &id));
+  EXPECT_FALSE(ParseSensorId("A0", &id));
+  EXPECT_FALSE(ParseSensorId("A10", &id));
   EXPECT_FALSE(ParseSensorId("", &id));
 }
 

@@ -83,10 +83,13 @@ TEST(EnvironmentConfigFile, BundledSiteIsThePaperDock) {
   EXPECT_NEAR(loaded.value.weather.pressure_hpa, 1021.70, 1e-12);
 }
 
-TEST(FusionConfigFile, BundledFusionUsesBothSensors) {
+TEST(FusionConfigFile, BundledFusionUsesBothSensorsWithTheirFilesBesideIt) {
   const auto loaded = LoadFusionConfig("config/fusion.yaml");
   ASSERT_TRUE(loaded.ok()) << loaded.ErrorText();
-  EXPECT_EQ(loaded.value.sensors, (std::vector<SensorId>{SensorId::kA1, SensorId::kA2}));
+  ASSERT_EQ(loaded.value.heads.size(), 2u);
+  EXPECT_EQ(loaded.value.heads[0].id, SensorId::kA1);
+  EXPECT_EQ(loaded.value.heads[1].id, SensorId::kA2);
+  EXPECT_EQ(loaded.value.heads[0].sensor_file, "config/sensors/a1.yaml");  // relative to the fusion file
   EXPECT_EQ(loaded.value.radar_mounts.size(), 2u);
 }
 
@@ -114,12 +117,12 @@ TEST(SensorConfigFile, MissingPrincipalPointIsNamed) {
 TEST(SensorConfigFile, UnknownSensorIdListsTheAllowedIds) {
   const auto loaded = ParseSensorConfig(SensorYaml("94.938",
                                                    "  principal_point: {col_px: 512.556, row_px: 497.985}\n",
-                                                   "A3"),
+                                                   "A9"),
                                         "bad.yaml");
   const ConfigError* error = FindError(loaded.errors, "sensor");
   ASSERT_NE(error, nullptr) << loaded.ErrorText();
   EXPECT_EQ(error->line, 1);
-  EXPECT_EQ(error->value, "A3");
+  EXPECT_EQ(error->value, "A9");
   EXPECT_THAT(error->allowed, HasSubstr("A1"));
   EXPECT_THAT(error->allowed, HasSubstr("A2"));
 }
@@ -172,11 +175,17 @@ TEST(EnvironmentConfigFile, LatitudeOutOfRangeIsNamed) {
   EXPECT_EQ(error->allowed, "[-90, 90] deg");
 }
 
-TEST(FusionConfigFile, UnknownSensorInListIsNamedWithIndex) {
-  const auto loaded = ParseFusionConfig("sensors: [A1, B7]\n", "fusion.yaml");
-  const ConfigError* error = FindError(loaded.errors, "sensors[1]");
+TEST(FusionConfigFile, UnknownHeadIsNamedWithIndex) {
+  const auto loaded = ParseFusionConfig("heads:\n  - {id: A1, sensor: a1.yaml}\n  - {id: B7, sensor: b.yaml}\n", "fusion.yaml");
+  const ConfigError* error = FindError(loaded.errors, "heads[1].id");
   ASSERT_NE(error, nullptr) << loaded.ErrorText();
   EXPECT_EQ(error->value, "B7");
+  EXPECT_EQ(error->line, 3);
+}
+
+TEST(FusionConfigFile, UnknownMotionKeyIsRefused) {
+  const auto loaded = ParseFusionConfig("motion: {window_s: 0.5, degree: 2}\n", "fusion.yaml");
+  EXPECT_NE(FindError(loaded.errors, "motion.degree"), nullptr) << loaded.ErrorText();
 }
 
 TEST(FusionConfigFile, MountInstallationErrorPointsAtTheMount) {

@@ -50,6 +50,7 @@ ParsedArgs::ParsedArgs(const std::string& command, const std::vector<OptionSpec>
     } else {
       throw UsageError(command_ + ": --" + name + " needs a value " + spec->value_name);
     }
+    if (spec->repeatable) repeated_[name].push_back(values_[name]);
   }
 }
 
@@ -58,6 +59,12 @@ bool ParsedArgs::Flag(const std::string& name) const { return values_.count(name
 std::optional<std::string> ParsedArgs::Value(const std::string& name) const {
   const auto found = values_.find(name);
   if (found == values_.end()) return std::nullopt;
+  return found->second;
+}
+
+std::vector<std::string> ParsedArgs::Values(const std::string& name) const {
+  const auto found = repeated_.find(name);
+  if (found == repeated_.end()) return {};
   return found->second;
 }
 

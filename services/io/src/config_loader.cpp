@@ -185,25 +185,53 @@ void ReadEnvironment(MapReader root, EnvironmentConfig* out) {
   root.Finish();
 }
 
-void ReadFusion(MapReader root, FusionConfig* out) {
-  const YAML::Node sensors = root.Sequence("sensors", false);
-  if (sensors.IsDefined()) {
-    out->sensors.clear();
-    for (std::size_t i = 0; i < sensors.size(); ++i) {
-      SensorId id{};
-      const std::string text = sensors[i].IsScalar() ? sensors[i].Scalar() : std::string();
-      if (ParseSensorId(text, &id)) {
-        out->sensors.push_back(id);
-      } else {
-        root.context()->AddError(sensors[i].Mark(), "sensors[" + std::to_string(i) + "]", text,
-                                 "unknown sensor id", kSensorIdAllowed);
+// Directory part of a path, with a trailing slash ("" for a bare file name).
+std::string DirectoryOf(const std::string& path) {
+  const std::size_t slash = path.find_last_of('/');
+  return slash == std::string::npos ? std::string() : path.substr(0, slash + 1);
+}
+
+void ReadFusion(MapReader root, FusionConfig* out, const std::string& fusion_path) {
+  const YAML::Node heads = root.Sequence("heads", false);
+  if (heads.IsDefined()) {
+    out->heads.clear();
+    for (std::size_t i = 0; i < heads.size(); ++i) {
+      const std::string path = "heads[" + std::to_string(i) + "]";
+      MapReader entry(root.context(), heads[i], path);
+      if (!entry.valid()) {
+        root.context()->AddError(heads[i].Mark(), path, "", "expected a map of keys {id, sensor}", "");
+        continue;
       }
+      FusionHeadConfig head;
+      std::string id;
+      if (entry.Read("id", &id, true) && !ParseSensorId(id, &head.id)) {
+        root.context()->AddError(entry.MarkOf("id"), path + ".id", id, "unknown sensor id", kSensorIdAllowed);
+      }
+      if (entry.Read("sensor", &head.sensor_file, true) && !head.sensor_file.empty() && head.sensor_file[0] != '/') {
+        head.sensor_file = DirectoryOf(fusion_path) + head.sensor_file;  // relative to the fusion file
+      }
+      entry.Finish();
+      out->heads.push_back(head);
     }
   }
-  root.Read("max_time_offset_s", &out->max_time_offset_s, false);
+  root.Read("max_skew_s", &out->max_skew_s, false);
   root.Read("min_stars_per_sensor", &out->min_stars_per_sensor, false);
   root.Read("max_sensor_age_s", &out->max_sensor_age_s, false);
-  root.Read("output_rate_hz", &out->output_rate_hz, false);
+  root.Read("consistency_chi2", &out->consistency_chi2, false);
+  MapReader motion = root.Map("motion", false);
+  if (motion.valid()) {
+    motion.Read("window_s", &out->motion.window_s, false);
+    motion.Read("polynomial_degree", &out->motion.polynomial_degree, false);
+    motion.Read("max_rate_age_s", &out->motion.max_rate_age_s, false);
+    motion.Finish();
+  }
+  MapReader alignment = root.Map("alignment", false);
+  if (alignment.valid()) {
+    alignment.Read("window_s", &out->alignment.window_s, false);
+    alignment.Read("alarm_arcsec", &out->alignment.alarm_arcsec, false);
+    alignment.Read("min_epochs", &out->alignment.min_epochs, false);
+    alignment.Finish();
+  }
   const YAML::Node mounts = root.Sequence("radar_mounts", false);
   if (mounts.IsDefined()) {
     out->radar_mounts.clear();
@@ -218,6 +246,7 @@ void ReadFusion(MapReader root, FusionConfig* out) {
       mount.Read("id", &config.id, true);
       mount.Read("name", &config.name, true);
       ReadInstallation(mount.Map("installation", true), &config.installation);
+      mount.Read("sigma_arcsec", &config.sigma_arcsec, false);
       mount.Finish();
       out->radar_mounts.push_back(config);
     }
@@ -280,12 +309,6 @@ void ReadImaging(MapReader map, ImagingConfig* out) {
   map.Finish();
 }
 
-// Directory part of a path, with a trailing slash ("" for a bare file name).
-std::string DirectoryOf(const std::string& path) {
-  const std::size_t slash = path.find_last_of('/');
-  return slash == std::string::npos ? std::string() : path.substr(0, slash + 1);
-}
-
 void ReadScenario(MapReader root, ScenarioConfig* out, const std::string& scenario_path) {
   root.Read("name", &out->name, true);
   ReadUtc(root, "start_utc", &out->start_utc, true);
@@ -321,6 +344,13 @@ void ReadScenario(MapReader root, ScenarioConfig* out, const std::string& scenar
   root.Read("exposure_s", &out->exposure_s, false);
   root.Read("seeing_sigma_arcsec", &out->seeing_sigma_arcsec, false);
   root.Read("scintillation_sigma", &out->scintillation_sigma, false);
+  MapReader gyro = root.Map("gyro", false);
+  if (gyro.valid()) {
+    out->gyro.enabled = true;
+    gyro.Read("rate_hz", &out->gyro.rate_hz, false);
+    gyro.Read("noise_arcsec_per_s", &out->gyro.noise_arcsec_per_s, false);
+    gyro.Finish();
+  }
 
   root.Read("magnitude_limit", &out->magnitude_limit, false);
   ReadImaging(root.Map("imaging", false), &out->imaging);
@@ -466,10 +496,12 @@ Loaded<EnvironmentConfig> ParseEnvironmentConfig(const std::string& yaml_text,
   return Load<EnvironmentConfig>(name, &yaml_text, ReadEnvironment, ValidateEnvironment);
 }
 Loaded<FusionConfig> LoadFusionConfig(const std::string& path) {
-  return Load<FusionConfig>(path, nullptr, ReadFusion, ValidateFusion);
+  return Load<FusionConfig>(path, nullptr, [&path](MapReader root, FusionConfig* out) { ReadFusion(root, out, path); },
+                            ValidateFusion);
 }
 Loaded<FusionConfig> ParseFusionConfig(const std::string& yaml_text, const std::string& name) {
-  return Load<FusionConfig>(name, &yaml_text, ReadFusion, ValidateFusion);
+  return Load<FusionConfig>(name, &yaml_text, [&name](MapReader root, FusionConfig* out) { ReadFusion(root, out, name); },
+                            ValidateFusion);
 }
 
 Loaded<ScenarioConfig> LoadScenarioConfig(const std::string& path) {
@@ -489,12 +521,12 @@ ConfigKind DetectConfigKind(const std::string& path, std::string* error) {
   if (root["sensor"]) return ConfigKind::kSensor;
   if (root["site"]) return ConfigKind::kEnvironment;
   if (root["start_utc"] || root["mode"]) return ConfigKind::kScenario;
-  if (root["sensors"] || root["radar_mounts"] || root["max_time_offset_s"]) {
+  if (root["heads"] || root["radar_mounts"] || root["max_skew_s"]) {
     return ConfigKind::kFusion;
   }
   if (error != nullptr) {
     *error = path + ": cannot tell the kind of config: expected a top-level key 'sensor' "
-                    "(sensor), 'site' (environment) or 'sensors' (fusion)";
+                    "(sensor), 'site' (environment), 'start_utc' (scenario) or 'heads' (fusion)";
   }
   return ConfigKind::kUnknown;
 }

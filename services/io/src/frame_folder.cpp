@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "astrodeck/io/atomic_file.hpp"
+#include "csv_util.hpp"
 #include "yaml_reader.hpp"
 
 namespace astrodeck::io {
@@ -18,6 +19,8 @@ namespace {
 using detail::LoadDocument;
 using detail::MapReader;
 using detail::YamlContext;
+using detail::CsvError;
+using detail::ParseDouble;
 
 constexpr const char* kCsvHeaderDock = "file,utc,exposure_s";
 constexpr const char* kCsvHeaderSea = "file,utc,exposure_s,latitude_deg,longitude_deg,height_m";
@@ -58,26 +61,6 @@ void ReadSession(YamlContext* context, const YAML::Node& root, SessionInfo* out)
     if (!(r.roll_deg > -180.0 && r.roll_deg <= 180.0)) issues.push_back({"roll_deg", FormatSignificant(r.roll_deg, 10), "(-180, 180] deg"});
     context->AddValidationIssues(issues, "reference_attitude");
   }
-}
-
-ConfigError CsvError(const std::string& file, int line, const std::string& column,
-                     const std::string& value, const std::string& problem, const std::string& allowed) {
-  ConfigError error;
-  error.file = file;
-  error.line = line;
-  error.key = column;
-  error.value = value;
-  error.problem = problem;
-  error.allowed = allowed;
-  return error;
-}
-
-bool ParseDouble(const std::string& text, double* out) {
-  if (text.empty()) return false;
-  char* end = nullptr;
-  errno = 0;
-  *out = std::strtod(text.c_str(), &end);
-  return errno == 0 && end != nullptr && *end == '\0';
 }
 
 void ReadFramesCsv(const std::string& path, FrameFolder* folder, std::vector<ConfigError>* errors) {

@@ -9,10 +9,7 @@ namespace astrodeck::io {
 
 Mat3 ActualDpFromSensor(const TruthSensorRecord& sensor, const TruthFrameRecord& frame) {
   const Mat3 R_dp_from_deck = DpFromDeck(ShipAttitudeAnglesFromDeg(frame.ship_attitude));
-  const Vec3 m_rad = frame.mount_offset_arcsec * kArcsecToRad;
-  const double angle = m_rad.norm();
-  const Mat3 mount = angle > 0.0 ? Mat3(Eigen::AngleAxisd(angle, m_rad / angle).toRotationMatrix()) : Mat3::Identity();
-  return R_dp_from_deck * sensor.R_deck_from_sensor * mount;
+  return R_dp_from_deck * sensor.R_deck_from_sensor * ExpRotation(frame.mount_offset_arcsec * kArcsecToRad);
 }
 
 std::string FormatTruthYaml(const TruthRun& run) {

@@ -178,6 +178,11 @@ struct InstallationCalibration {
   int stars_used = 0;
   AngleTripleArcsec effective_frames;  // CalibrationResult::effective_frames
   ShipAttitudeAngles reference_attitude;  // the dock reference used
+  // 1 sigma of that reference (theodolite heading; level pitch and roll), arcsec; 0: not
+  // given. Common to every head calibrated against it; not in covariance_sensor, which is
+  // statistical only. Fusion adds it (fusion.hpp).
+  double reference_sigma_heading_arcsec = 0.0;
+  double reference_sigma_level_arcsec = 0.0;
   RefractionModel refraction_model = RefractionModel::kErfa;
   UtcTime first_utc;
   UtcTime last_utc;

@@ -27,12 +27,15 @@ void AppendIssues(ConfigIssues& into, const ConfigIssues& from, const std::strin
 // One line for a person: "prefix.key = value outside allowed" (no prefix: "key = ...").
 std::string DescribeIssue(const ConfigIssue& issue, const std::string& prefix = "");
 
-// Sensor ids match the IDL constants SENSOR_ID_A1/SENSOR_ID_A2 (idl/common.idl).
-enum class SensorId : std::uint32_t { kA1 = 1, kA2 = 2 };
-const char* SensorIdName(SensorId id);
-// Parses "A1"/"A2" (case-insensitive). Returns false for anything else.
+// Star-sensor heads A1 to A8; the id is the number (sensor_id on the wire). A1 (stern) and A2
+// (port) are the IDL constants SENSOR_ID_A1/SENSOR_ID_A2 (idl/common.idl) and the bundled
+// heads; further heads (A3..A8) are valid anywhere a head is named.
+enum class SensorId : std::uint32_t { kA1 = 1, kA2 = 2, kA3 = 3, kA4 = 4, kA5 = 5, kA6 = 6, kA7 = 7, kA8 = 8 };
+inline constexpr std::uint32_t kMaxSensorHeads = 8;
+const char* SensorIdName(SensorId id);  // "A1".."A8"
+// Parses "A1".."A8" (case-insensitive). Returns false for anything else.
 bool ParseSensorId(const std::string& text, SensorId* out);
-inline constexpr const char* kSensorIdAllowed = "one of A1 (stern), A2 (port)";
+inline constexpr const char* kSensorIdAllowed = "one of A1 to A8 (A1 stern, A2 port)";
 
 enum class RefractionModel { kNone, kPaper, kErfa };
 const char* RefractionModelName(RefractionModel model);
@@ -125,18 +128,58 @@ struct RadarMountConfig {
   std::string name = "radar-1";
   // The angles of R_deck_from_mount, the same structure as a sensor's R_deck_from_sensor.
   InstallationAnglesDeg installation;
+  // 1 sigma of the mount's own installation, per axis (isotropic), arcsec; 0: exact.
+  double sigma_arcsec = 0.0;
   ConfigIssues Validate() const;
 };
 
+// One head of the fusion: its id and its sensor file (relative to the fusion file).
+struct FusionHeadConfig {
+  SensorId id = SensorId::kA1;
+  std::string sensor_file;
+  ConfigIssues Validate() const;
+};
+
+// How the ship's rotation between two heads' exposures is known (core/angular_motion.hpp).
+struct MotionModelConfig {
+  // The recent single-head attitudes fitted, s before the epoch.
+  double window_s = 0.5;
+  // Degree of the polynomial fitted to the rotation vector over the window: 1 (constant rate)
+  // to 3.
+  int polynomial_degree = 3;
+  // An angular-rate input (gyro, INS) older than this at the epoch is not used, s.
+  double max_rate_age_s = 0.2;
+  ConfigIssues Validate() const;
+};
+
+// The head-alignment (hull flexure) monitor (core/head_alignment.hpp).
+struct AlignmentMonitorConfig {
+  // Epochs within this time before the latest are averaged, s.
+  double window_s = 60.0;
+  // Alarm when the mean misalignment of a pair exceeds this angle (and is significant), arcsec.
+  double alarm_arcsec = 10.0;
+  // No alarm before this many epochs are in the window.
+  int min_epochs = 10;
+  ConfigIssues Validate() const;
+};
+
+// Fusion of the heads into the ship attitude and the radar-mount attitudes (core/fusion.hpp).
 struct FusionConfig {
-  std::vector<SensorId> sensors = {SensorId::kA1, SensorId::kA2};
-  // Sensor attitudes further apart in time than this are not fused together.
-  double max_time_offset_s = 0.05;
-  // A sensor contributes only with at least this many identified stars.
+  // The heads, 1 to 8, each once. The first is the reference head: the fused epochs are its
+  // mid-exposure epochs (the next head's when it is missing).
+  std::vector<FusionHeadConfig> heads = {{SensorId::kA1, "sensors/a1.yaml"}, {SensorId::kA2, "sensors/a2.yaml"}};
+  // A head whose exposure is further than this from the epoch is not used, s.
+  double max_skew_s = 0.06;
+  // A head contributes only with at least this many used stars.
   int min_stars_per_sensor = 4;
-  // A sensor whose last attitude is older than this is dropped from the fusion.
+  // astrodeck-fusion: a head's latest frame older than this (against the newest input) is
+  // missing, and the next head gives the epochs when the reference head is, s.
   double max_sensor_age_s = 0.5;
-  double output_rate_hz = 10.0;
+  // A head whose attitude disagrees with the other heads' by more than this chi-square
+  // (3 degrees of freedom, with both covariances) is left out.
+  double consistency_chi2 = 30.0;
+  MotionModelConfig motion;
+  AlignmentMonitorConfig alignment;
   std::vector<RadarMountConfig> radar_mounts = {RadarMountConfig{}};
   ConfigIssues Validate() const;
 };

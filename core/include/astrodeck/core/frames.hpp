@@ -149,6 +149,17 @@ double RotationAngleBetween(const Mat3& R_a, const Mat3& R_b);
 double AngleBetween(const Vec3& a, const Vec3& b);
 double RotationAngleBetween(const Quat& q_a, const Quat& q_b);
 
+// The rotation vector maps (axis * angle, radians): ExpRotation(phi) rotates by |phi| about
+// phi / |phi| (Eigen's AngleAxis, so R_true = R_est * ExpRotation(d) is the small-error
+// convention of attitude.hpp); LogRotation is its inverse for angles in [0, pi].
+Mat3 ExpRotation(const Vec3& phi);
+Vec3 LogRotation(const Mat3& R);
+
+// 1-sigma of the three angles (a, b, c) of EulerFromMatrix, radians, for a covariance (rad^2)
+// of the small rotation d in the INNER frame: R_true = R * exp([d]x). Linearised with a
+// numerical Jacobian (central differences of 1e-6 rad; a and c wrapped).
+Vec3 EulerAngleSigmas(const Mat3& R_outer_from_inner, const Mat3& covariance_inner);
+
 // Re-orthonormalises a near-rotation matrix (nearest rotation in the Frobenius norm).
 Mat3 NearestRotation(const Mat3& M);
 // Orthonormality and determinant check with a tolerance on |R^T R - I| (max abs element).

@@ -59,6 +59,16 @@ struct MountMotionConfig {
   ConfigIssues Validate() const;
 };
 
+// A gyro (or INS) on the deck: its angular rate omega_deck (dR_dp_from_deck/dt =
+// R_dp_from_deck [omega_deck]x) sampled at rate_hz with white noise, written as rates.csv
+// (docs/simulator.md) and read by `astrodeck fuse --rates`.
+struct GyroConfig {
+  bool enabled = false;
+  double rate_hz = 100.0;
+  double noise_arcsec_per_s = 1.0;  // 1 sigma per axis per sample
+  ConfigIssues Validate() const;
+};
+
 struct SimulatedSensorConfig {
   std::string sensor_config;  // path of the sensor YAML (camera), relative to the scenario
   SensorConfig sensor;        // loaded from sensor_config
@@ -103,6 +113,7 @@ struct ScenarioConfig {
   ImagingConfig imaging;
   FalseObjectConfig false_objects;
   CloudConfig clouds;
+  GyroConfig gyro;  // none by default
   std::uint64_t seed = 1;
   std::vector<SimulatedSensorConfig> sensors;
   ConfigIssues Validate() const;

@@ -77,4 +77,15 @@ class SensorSimulator {
   std::vector<Vec3> mount_offsets_rad_;  // m per frame, drawn once for the whole run
 };
 
+// The scenario's gyro (GyroConfig) over [0, duration_s] of the scenario clock: its samples in
+// time order, each with the noise's covariance. Own random stream: the frames do not change.
+struct GyroSample {
+  double t_s = 0.0;
+  UtcTime utc;
+  std::int64_t utc_unix_ns = 0;
+  Vec3 omega_deck = Vec3::Zero();  // rad/s, measured (truth + noise)
+  double sigma_rad_per_s = 0.0;    // per axis
+};
+std::vector<GyroSample> SimulateGyro(const ScenarioConfig& scenario, double duration_s);
+
 }  // namespace astrodeck

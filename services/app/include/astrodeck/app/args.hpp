@@ -27,6 +27,7 @@ struct OptionSpec {
   std::string name;  // without the leading "--"
   std::string value_name;  // empty for a flag
   std::string help;
+  bool repeatable = false;  // may be given several times (Values()); else the last one wins
 };
 
 class ParsedArgs {
@@ -39,6 +40,8 @@ class ParsedArgs {
 
   bool Flag(const std::string& name) const;
   std::optional<std::string> Value(const std::string& name) const;
+  // Every value of a repeatable option, in command-line order.
+  std::vector<std::string> Values(const std::string& name) const;
   std::string Required(const std::string& name) const;
   // Parses a number in [lo, hi]; throws UsageError naming the option otherwise.
   std::optional<double> Number(const std::string& name, double lo, double hi,
@@ -51,6 +54,7 @@ class ParsedArgs {
  private:
   std::string command_;
   std::map<std::string, std::string> values_;
+  std::map<std::string, std::vector<std::string>> repeated_;
   std::vector<std::string> positionals_;
   bool help_ = false;
 };

@@ -1,0 +1,245 @@
+// Fusion on the bundled scenarios: A1 and A2 calibrated from the paper's dock night
+// (config/scenarios/paper-dock.yaml, every frame through the real pipeline and the joint
+// calibration), then an at-sea scenario (default config/scenarios/at-sea.yaml: 300 frames
+// per head at 10 Hz, A2 exposing 50 ms after A1, rolling 5 deg) through the pipelines and the
+// fusion engine as `astrodeck fuse` runs it. Against the simulator's truth (benchmark only).
+//
+// Targets (issue 11): fused heading, pitch and roll RMS <= 1" each; >= 5x better than the best
+// single head on its weak axis; RMS(error) / RMS(sigma) per axis in [0.67, 1.5]; fusion
+// compute <= 50 us per epoch for 2 heads with 60 stars each.
+//
+// Usage: astrodeck_bench_fusion [frames=all] [scenario|-] [no_gyro|-] [window_s/degree]
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "astrodeck/core/calibration.hpp"
+#include "astrodeck/core/fusion_engine.hpp"
+#include "astrodeck/io/catalog_file.hpp"
+#include "scenario_run.hpp"
+
+namespace {
+
+using namespace astrodeck;
+
+Vec3 Angles(const Mat3& R_dp_from_deck) {
+  const ShipAttitudeAngles a = ShipAttitudeFromMatrix(R_dp_from_deck);
+  return Vec3(a.heading_rad, a.pitch_rad, a.roll_rad);
+}
+
+Vec3 Difference(const Vec3& a, const Vec3& b) { return Vec3(WrapPi(a.x() - b.x()), a.y() - b.y(), WrapPi(a.z() - b.z())); }
+
+struct Accumulator {
+  Vec3 error2 = Vec3::Zero();
+  Vec3 sigma2 = Vec3::Zero();
+  Vec3 z2 = Vec3::Zero();
+  int beyond3 = 0;
+  int n = 0;
+  void Add(const Vec3& error, const Vec3& sigma) {
+    error2 += error.cwiseProduct(error);
+    sigma2 += sigma.cwiseProduct(sigma);
+    const Vec3 z = error.cwiseQuotient(sigma);
+    z2 += z.cwiseProduct(z);
+    beyond3 += (z.cwiseAbs().array() > 3.0).count();
+    ++n;
+  }
+  Vec3 Rms() const { return (error2 / std::max(n, 1)).cwiseSqrt() * kRadToArcsec; }
+  Vec3 SigmaRms() const { return (sigma2 / std::max(n, 1)).cwiseSqrt() * kRadToArcsec; }
+  Vec3 ZRms() const { return (z2 / std::max(n, 1)).cwiseSqrt(); }
+};
+
+// Median engine time per epoch for 2 heads with 60 stars each (synthetic, exact geometry).
+double FusionMicroseconds() {
+  FusionConfig config;
+  FusionEngine engine(config);
+  std::mt19937 rng(1);
+  std::uniform_real_distribution<double> offset(-4.0 * kDegToRad, 4.0 * kDegToRad);
+  const InstallationAngles installations[2] = {{185.1 * kDegToRad, 39.4 * kDegToRad, 0.0},
+                                               {274.9 * kDegToRad, 35.1 * kDegToRad, 0.0}};
+  for (int h = 0; h < 2; ++h) {
+    InstallationCalibration c;
+    c.sensor = static_cast<SensorId>(h + 1);
+    c.R_deck_from_sensor = DeckFromSensor(installations[h]);
+    c.angles = installations[h];
+    c.covariance_sensor = 1e-12 * Mat3::Identity();
+    engine.SetCalibration(c);
+  }
+  std::vector<double> us;
+  for (int k = 0; k < 400; ++k) {
+    const double t = 0.1 * k;
+    std::vector<HeadFrame> frames;
+    for (int h = 0; h < 2; ++h) {
+      const double th = t - 0.05 * h;
+      const Mat3 R_ship = DpFromDeck({0.5 + 0.001 * th, 0.01 * std::sin(th), 0.08 * std::cos(0.57 * th)});
+      HeadFrame frame{static_cast<SensorId>(h + 1), static_cast<std::int64_t>(std::llround(th * 1e9)), 0.05, {}};
+      const Mat3 R_dp_from_sensor = R_ship * DeckFromSensor(installations[h]);
+      for (int i = 0; i < 60; ++i) {
+        const Vec3 w = Vec3(1.0, offset(rng), offset(rng)).normalized();
+        frame.stars.push_back({static_cast<std::uint32_t>(i), w, R_dp_from_sensor * w, 5e-6});
+      }
+      frames.push_back(std::move(frame));
+    }
+    const auto start = std::chrono::steady_clock::now();
+    const FusionEpoch epoch = engine.Fuse(frames);
+    us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count());
+    if (!epoch.ship.valid()) std::fprintf(stderr, "synthetic epoch %d: %s\n", k, epoch.ship.reason.c_str());
+  }
+  std::sort(us.begin() + 20, us.end());  // the first epochs fill the motion history
+  return us[20 + (us.size() - 20) / 2];
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const int frames = argc > 1 ? std::atoi(argv[1]) : 0;
+  const std::string sea_path =
+      argc > 2 && std::string(argv[2]) != "-" ? std::string(argv[2])
+                                              : std::string(ASTRODECK_SOURCE_DIR) + "/config/scenarios/at-sea.yaml";
+  // no_gyro: the scenario's gyro is ignored (the motion history aligns the heads).
+  const bool no_gyro = argc > 3 && std::string(argv[3]) == "no_gyro";
+  // window_s/degree of the motion fit, e.g. 0.8/3 (default: the fusion defaults).
+  FusionConfig config;
+  if (argc > 4) std::sscanf(argv[4], "%lf/%d", &config.motion.window_s, &config.motion.polynomial_degree);
+  const io::Loaded<StarCatalog> catalog = io::LoadCatalog(std::string(ASTRODECK_SOURCE_DIR) + "/data/hipparcos_nav_v75.csv");
+  if (!catalog.ok()) {
+    std::fputs(catalog.ErrorText().c_str(), stderr);
+    return 1;
+  }
+
+  // 1. Dock calibrations.
+  const ScenarioConfig dock = bench::LoadScenarioOrDie(std::string(ASTRODECK_SOURCE_DIR) + "/config/scenarios/paper-dock.yaml");
+  const ShipAttitudeAngles reference = ShipAttitudeAnglesFromDeg(dock.attitude);
+  FusionEngine engine(config);
+  std::map<SensorId, InstallationCalibration> calibrations;
+  for (std::size_t s = 0; s < dock.sensors.size(); ++s) {
+    std::vector<CalibrationFrame> input;
+    bench::RunSensorFrames(dock, s, catalog.value, 0, [&](const SimulatedFrame& truth, const FrameSolution& solution) {
+      input.push_back(CalibrationFrameFrom(solution, "frame " + std::to_string(truth.index), truth.utc));
+    });
+    const CalibrationResult result = CalibrateInstallation(input, DpFromDeck(reference));
+    if (!result.ok()) {
+      std::fprintf(stderr, "calibration of sensor %zu failed: %s\n", s, result.reason.c_str());
+      return 1;
+    }
+    const SensorId id = dock.sensors[s].sensor.id;
+    calibrations[id] = MakeCalibration(id, result, reference, dock.sensors[s].sensor.refraction_model);
+    engine.SetCalibration(calibrations[id]);
+    std::printf("calibrated %s from %d dock frames: sigma %.3f / %.3f / %.3f\"\n", SensorIdName(id), result.frames_used,
+                result.sigma_arcsec.azimuth, result.sigma_arcsec.elevation, result.sigma_arcsec.roll);
+  }
+
+  // 2. The sea run, both heads through their pipelines.
+  const ScenarioConfig sea = bench::LoadScenarioOrDie(sea_path);
+  std::vector<std::vector<HeadFrame>> head_frames(sea.sensors.size());
+  std::vector<std::vector<Mat3>> truth(sea.sensors.size());
+  std::vector<SensorId> ids;
+  for (std::size_t s = 0; s < sea.sensors.size(); ++s) {
+    const SensorId id = sea.sensors[s].sensor.id;
+    ids.push_back(id);
+    bench::RunSensorFrames(sea, s, catalog.value, frames, [&](const SimulatedFrame& t, const FrameSolution& solution) {
+      truth[s].push_back(t.R_dp_from_deck);
+      if (solution.ok()) {
+        head_frames[s].push_back(HeadFrameFrom(id, t.utc_unix_ns, sea.exposure_s, solution));
+      } else {
+        head_frames[s].push_back({id, t.utc_unix_ns, sea.exposure_s, {}});
+      }
+    });
+  }
+
+  // The scenario's gyro, when it has one (fed as it would arrive live, as `fuse --rates`).
+  std::vector<AngularRateSample> rates;
+  if (!no_gyro) {
+    double duration_s = 0.0;
+    for (const SimulatedSensorConfig& sensor : sea.sensors) {
+      duration_s = std::max(duration_s, sensor.time_offset_s + sensor.frames / sea.frame_rate_hz);
+    }
+    for (const GyroSample& g : SimulateGyro(sea, duration_s + 0.5)) {
+      rates.push_back({g.utc_unix_ns, g.omega_deck, g.sigma_rad_per_s * g.sigma_rad_per_s * Mat3::Identity()});
+    }
+  }
+  std::printf("time alignment: %s\n", rates.empty() ? "the motion history (no gyro, or no_gyro)" : "the scenario's gyro");
+  std::size_t next_rate = 0;
+
+  // 3. Fusion at A1's epochs; single heads at their own frames.
+  Accumulator fused;
+  std::vector<Accumulator> heads(sea.sensors.size());
+  int by_status[3] = {0, 0, 0};
+  int reasons_shown = 0;
+  std::vector<double> engine_us;
+  FusionEpoch last;
+  for (std::size_t e = 0; e < head_frames[0].size(); ++e) {
+    const std::int64_t epoch = head_frames[0][e].utc_unix_ns;
+    std::vector<HeadFrame> input{head_frames[0][e]};
+    for (std::size_t s = 1; s < head_frames.size(); ++s) {
+      const long k = NearestFrameIndex(head_frames[s], epoch);
+      if (k >= 0) input.push_back(head_frames[s][static_cast<std::size_t>(k)]);
+    }
+    while (next_rate < rates.size() && rates[next_rate].utc_unix_ns <= epoch + 1'000'000'000) {
+      engine.AddAngularRate(rates[next_rate++]);
+    }
+    const auto start = std::chrono::steady_clock::now();
+    last = engine.Fuse(input);
+    engine_us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count());
+    ++by_status[static_cast<int>(last.ship.status)];
+    if (last.ship.status != FusionStatus::kFused && reasons_shown < 6) {
+      ++reasons_shown;
+      std::string why;
+      for (const HeadContribution& c : last.ship.heads) why += std::string(" ") + SensorIdName(c.head) + ": " + c.reason + ";";
+      std::printf("epoch %zu %s:%s\n", e, FusionStatusName(last.ship.status), why.c_str());
+    }
+    if (last.ship.status == FusionStatus::kFused) {
+      fused.Add(Difference(Angles(last.ship.R_dp_from_deck), Angles(truth[0][e])), last.ship.sigma_rad);
+    }
+  }
+  // The single heads at their own frames: the head's stars alone with its calibration, the
+  // covariance of eq. 16 (fusion.hpp SolveHead).
+  for (std::size_t s = 0; s < head_frames.size(); ++s) {
+    const InstallationCalibration& calibration = calibrations.at(ids[s]);
+    for (std::size_t e = 0; e < head_frames[s].size(); ++e) {
+      if (head_frames[s][e].stars.size() < 3) continue;
+      const std::optional<HeadSolution> own = SolveHead({&head_frames[s][e], &calibration, {}});
+      if (!own) continue;
+      heads[s].Add(Difference(Angles(own->R_dp_from_deck), Angles(truth[s][e])),
+                   EulerAngleSigmas(own->R_dp_from_deck, own->covariance_deck));
+    }
+  }
+  std::printf("\n%zu epochs: fused %d, single %d, invalid %d\n", head_frames[0].size(), by_status[0], by_status[1], by_status[2]);
+  const Vec3 rms = fused.Rms();
+  const Vec3 sigma = fused.SigmaRms();
+  const Vec3 z = fused.ZRms();
+  std::printf("%-10s %10s %10s %10s\n", "fused", "heading", "pitch", "roll");
+  std::printf("%-10s %10.3f %10.3f %10.3f   arcsec\n", "RMS error", rms.x(), rms.y(), rms.z());
+  std::printf("%-10s %10.3f %10.3f %10.3f   arcsec\n", "RMS sigma", sigma.x(), sigma.y(), sigma.z());
+  std::printf("%-10s %10.3f %10.3f %10.3f   (target 0.67-1.5)\n", "err/sigma", rms.x() / sigma.x(), rms.y() / sigma.y(),
+              rms.z() / sigma.z());
+  std::printf("%-10s %10.3f %10.3f %10.3f   RMS of error/sigma; %.2f %% of |z| beyond 3\n", "z", z.x(), z.y(), z.z(),
+              100.0 * fused.beyond3 / std::max(1, 3 * fused.n));
+  std::printf("\n%-10s %10s %10s %10s %8s   single head at its own frames, RMS error (sigma) arcsec\n", "head", "heading",
+              "pitch", "roll", "frames");
+  double weak_ratio = 1e9;
+  for (std::size_t s = 0; s < heads.size(); ++s) {
+    const Vec3 r = heads[s].Rms();
+    const Vec3 g = heads[s].SigmaRms();
+    std::printf("%-10s %4.2f (%4.2f) %4.2f (%4.2f) %4.2f (%4.2f) %8d\n", SensorIdName(ids[s]), r.x(), g.x(), r.y(), g.y(), r.z(),
+                g.z(), heads[s].n);
+    // The head's weak axis: its largest RMS error; fused on that axis.
+    int weak = 0;
+    r.maxCoeff(&weak);
+    weak_ratio = std::min(weak_ratio, r[weak] / rms[weak]);
+  }
+  std::printf("best single head's weak axis / fused on that axis: %.1fx (target >= 5)\n", weak_ratio);
+  for (const HeadPairAlignment& pair : last.alignment) {
+    std::printf("head alignment %s-%s: %.2f\" over %d epochs (%s)\n", SensorIdName(pair.first), SensorIdName(pair.second),
+                pair.angle_arcsec, pair.epochs, pair.reason.c_str());
+  }
+  std::sort(engine_us.begin(), engine_us.end());
+  std::printf("engine per epoch on this run: median %.1f us\n", engine_us.empty() ? 0.0 : engine_us[engine_us.size() / 2]);
+  std::printf("engine per epoch, 2 heads x 60 stars (synthetic): median %.1f us (target <= 50)\n", FusionMicroseconds());
+  return 0;
+}
