@@ -171,6 +171,7 @@ int main(int argc, char** argv) {
   std::vector<Accumulator> heads(sea.sensors.size());
   int by_status[3] = {0, 0, 0};
   int reasons_shown = 0;
+  int left_out[3] = {0, 0, 0};  // heads left out: inconsistent, too few stars (clouds), other
   std::vector<double> engine_us;
   FusionEpoch last;
   for (std::size_t e = 0; e < head_frames[0].size(); ++e) {
@@ -187,6 +188,10 @@ int main(int argc, char** argv) {
     last = engine.Fuse(input);
     engine_us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count());
     ++by_status[static_cast<int>(last.ship.status)];
+    for (const HeadContribution& c : last.ship.heads) {
+      if (c.used) continue;
+      ++left_out[c.reason.find("inconsistent") != std::string::npos ? 0 : c.reason.find("stars <") != std::string::npos ? 1 : 2];
+    }
     if (last.ship.status != FusionStatus::kFused && reasons_shown < 6) {
       ++reasons_shown;
       std::string why;
@@ -209,7 +214,8 @@ int main(int argc, char** argv) {
                    EulerAngleSigmas(own->R_dp_from_deck, own->covariance_deck));
     }
   }
-  std::printf("\n%zu epochs: fused %d, single %d, invalid %d\n", head_frames[0].size(), by_status[0], by_status[1], by_status[2]);
+  std::printf("\n%zu epochs: fused %d, single %d, invalid %d; heads left out: %d inconsistent, %d with too few stars, %d other\n",
+              head_frames[0].size(), by_status[0], by_status[1], by_status[2], left_out[0], left_out[1], left_out[2]);
   const Vec3 rms = fused.Rms();
   const Vec3 sigma = fused.SigmaRms();
   const Vec3 z = fused.ZRms();

@@ -3,8 +3,8 @@
 # configuration, shows the geometry of both sensors at the paper's dock heading, places
 # catalog stars through the full apparent-place chain with refraction, simulates the
 # paper's dock night into frame folders, solves the A1 frames, calibrates both sensors from
-# their folders (and A1 again at the paper's noise level) and live over DDS with two sensor
-# services, and lists the DDS topics.
+# their folders (and A1 again at the paper's noise level), fuses both heads on an at-sea
+# run, calibrates live over DDS with two sensor services, and lists the DDS topics.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${1:-build}"
@@ -55,6 +55,14 @@ step "the same night at the paper's noise level (paper-dock-real: 3\" seeing, th
   --out "$here/out/calibration-a1-real.yaml"
 echo "per-frame std against the paper's Table 2 (A1 9.18 / 5.89 / 63.6\"); the sigma counts the"
 echo "independent frames, not all of them, and says how long a session the targets need"
+
+step "at sea: A1 and A2 exposing 50 ms apart on a rolling ship, with the ship's INS rates; both heads fused"
+"$astrodeck" simulate config/scenarios/at-sea.yaml --frames 150 --out "$here/out/at-sea" >/dev/null
+"$astrodeck" fuse --config config/fusion.yaml --input A1="$here/out/at-sea/A1" --input A2="$here/out/at-sea/A2" \
+  --calibration A1="$here/out/calibration-a1.yaml" --calibration A2="$here/out/calibration-a2.yaml" \
+  --rates "$here/out/at-sea/rates.csv" --out "$here/out/fused.csv" --plot "$here/out/fused.svg"
+head -3 "$here/out/fused.csv"
+echo "(out/fused.svg: the fused heading, pitch and roll beside each head alone)"
 
 step "live: two sensor services calibrate from the simulator over DDS (shared memory, domain 42)"
 sensor="$build/services/sensor/astrodeck-sensor"

@@ -431,8 +431,8 @@ std::string InstallationCalibration::Check() const {
   return "";
 }
 
-InstallationCalibration MakeCalibration(SensorId sensor, const CalibrationResult& result,
-                                        const ShipAttitudeAngles& reference, RefractionModel refraction_model) {
+InstallationCalibration MakeCalibration(SensorId sensor, const CalibrationResult& result, const DockReference& reference,
+                                        RefractionModel refraction_model) {
   InstallationCalibration calibration;
   calibration.sensor = sensor;
   calibration.R_deck_from_sensor = result.R_deck_from_sensor;
@@ -444,7 +444,9 @@ InstallationCalibration MakeCalibration(SensorId sensor, const CalibrationResult
   calibration.frames_rejected = result.frames_rejected;
   calibration.stars_used = result.stars_used;
   calibration.effective_frames = result.effective_frames;
-  calibration.reference_attitude = reference;
+  calibration.reference_attitude = reference.attitude;
+  calibration.reference_sigma_heading_arcsec = reference.sigma_heading_arcsec;
+  calibration.reference_sigma_level_arcsec = reference.sigma_level_arcsec;
   calibration.refraction_model = refraction_model;
   bool first = true;
   for (const CalibrationFrameReport& report : result.frames) {

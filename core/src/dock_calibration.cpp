@@ -42,7 +42,7 @@ bool DockCalibration::Add(const FrameSolution& solution, const std::string& labe
   return settings_.target_solved_frames > 0 && solved_frames_ >= settings_.target_solved_frames;
 }
 
-DockCalibrationOutcome DockCalibration::Finish(const std::optional<ShipAttitudeAngles>& reference) {
+DockCalibrationOutcome DockCalibration::Finish(const std::optional<DockReference>& reference) {
   DockCalibrationOutcome outcome;
   if (!collecting_) {
     outcome.status = DockCalibrationStatus::kNotCollecting;
@@ -58,7 +58,7 @@ DockCalibrationOutcome DockCalibration::Finish(const std::optional<ShipAttitudeA
     outcome.reason = "no reference attitude (theodolite heading, level)";
     return outcome;
   }
-  outcome.result = CalibrateInstallation(frames, DpFromDeck(*reference), settings_.calibration);
+  outcome.result = CalibrateInstallation(frames, DpFromDeck(reference->attitude), settings_.calibration);
   if (!outcome.result.ok()) {
     outcome.status = DockCalibrationStatus::kSolveFailed;
     outcome.reason = std::string("calibration failed (") + CalibrationStatusName(outcome.result.status) +

@@ -149,7 +149,10 @@ int RunCalibrate(const std::vector<std::string>& argv) {
   RunFrames(runner, !args.Flag("no-tracking"), "calibrate", [&](const FrameOutcome& outcome) {
     dock.Add(outcome.solution, outcome.record->file, outcome.record->utc);
   });
-  const DockCalibrationOutcome outcome = dock.Finish(ShipAttitudeAnglesFromDeg(*reference));
+  DockReference dock_reference(ShipAttitudeAnglesFromDeg(*reference));
+  dock_reference.sigma_heading_arcsec = reference->sigma_heading_arcsec;
+  dock_reference.sigma_level_arcsec = reference->sigma_level_arcsec;
+  const DockCalibrationOutcome outcome = dock.Finish(dock_reference);
   if (!outcome.ok()) throw Failure(outcome.reason);
   const CalibrationResult& result = outcome.result;
   const InstallationCalibration& calibration = *outcome.calibration;

@@ -131,9 +131,12 @@ void SensorService::PollInputs() {
     weather_ = {weather, m.utc_unix_ns(), true};
   }
   for (const msg::ReferenceAttitude& m : references_.TakeAll()) {
-    reference_ = {dds::ShipAttitudeAnglesFromMsg(m), m.utc_unix_ns(), true};
+    DockReference reference(dds::ShipAttitudeAnglesFromMsg(m));
+    reference.sigma_heading_arcsec = m.sigma_heading_arcsec();
+    reference.sigma_level_arcsec = m.sigma_level_arcsec();
+    reference_ = {reference, m.utc_unix_ns(), true};
     // The dock reference with the installation predicts the first frame's attitude.
-    run_.SetShipAttitude(DpFromDeck(*reference_.value));
+    run_.SetShipAttitude(DpFromDeck(reference.attitude));
   }
 }
 

@@ -96,7 +96,7 @@ class SensorService {
 
   Latest<SiteConfig> position_;
   Latest<WeatherConfig> weather_;
-  Latest<ShipAttitudeAngles> reference_;
+  Latest<DockReference> reference_;
 
   SensorRun run_;  // pipeline, tracker and fallback prior (reference attitude x installation)
   std::optional<InstallationCalibration> calibration_;

@@ -220,3 +220,39 @@ TEST(Simulator, MountMotionIsAGaussMarkovRotationOfTheActualAttitude) {
 
 }  // namespace
 }  // namespace astrodeck
+
+namespace astrodeck {
+namespace {
+
+// The gyro measures the deck's body rate: integrated over a second it reproduces the ship's
+// own rotation, its noise has the configured sigma, and without a gyro there are no samples.
+TEST(Simulator, TheGyroMeasuresTheDeckRateWithItsNoise) {
+  ScenarioConfig scenario = AtSea();
+  EXPECT_TRUE(SimulateGyro(scenario, 1.0).empty());
+  scenario.gyro.enabled = true;
+  scenario.gyro.rate_hz = 100.0;
+  scenario.gyro.noise_arcsec_per_s = 0.0;
+  const std::vector<GyroSample> exact = SimulateGyro(scenario, 1.0);
+  ASSERT_EQ(exact.size(), 101u);
+  const ShipMotion motion(scenario.attitude, scenario.track);
+  Mat3 integrated = Mat3::Identity();
+  for (std::size_t k = 0; k + 1 < exact.size(); ++k) {
+    integrated = integrated * ExpRotation(0.5 * (exact[k].omega_deck + exact[k + 1].omega_deck) * 0.01);
+  }
+  const Mat3 truth = motion.DpFromDeckAt(0.0).transpose() * motion.DpFromDeckAt(1.0);
+  EXPECT_GT(RotationAngleBetween(truth, Mat3::Identity()) * kRadToArcsec, 1000.0);  // the ship turned
+  EXPECT_LT(RotationAngleBetween(integrated, truth) * kRadToArcsec, 0.5);
+  scenario.gyro.noise_arcsec_per_s = 2.0;
+  const std::vector<GyroSample> noisy = SimulateGyro(scenario, 10.0);
+  double sum2 = 0.0;
+  scenario.gyro.noise_arcsec_per_s = 0.0;
+  const std::vector<GyroSample> clean = SimulateGyro(scenario, 10.0);
+  ASSERT_EQ(clean.size(), noisy.size());
+  for (std::size_t k = 0; k < noisy.size(); ++k) sum2 += (noisy[k].omega_deck - clean[k].omega_deck).squaredNorm();
+  const double rms_per_axis_arcsec = std::sqrt(sum2 / (3.0 * noisy.size())) * kRadToArcsec;
+  EXPECT_NEAR(rms_per_axis_arcsec, 2.0, 0.1);
+  EXPECT_NEAR(noisy[0].sigma_rad_per_s * kRadToArcsec, 2.0, 1e-9);
+}
+
+}  // namespace
+}  // namespace astrodeck

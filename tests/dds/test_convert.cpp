@@ -206,6 +206,8 @@ TEST(CalibrationConversion, RoundTripKeepsTheMatrixSigmasAndEffectiveFrames) {
   c.frames_rejected = 1;
   c.stars_used = 5580;
   c.effective_frames = {2.9, 3.0, 3.05};
+  c.reference_sigma_heading_arcsec = 2.5;
+  c.reference_sigma_level_arcsec = 0.8;
   c.reference_attitude = {46.474586111 * kDegToRad, 0.0, 0.0};
   c.refraction_model = RefractionModel::kPaper;
   const InstallationCalibration back = CalibrationFromMsg(CalibrationMsg(c, 1363352400000000000LL));
@@ -216,6 +218,8 @@ TEST(CalibrationConversion, RoundTripKeepsTheMatrixSigmasAndEffectiveFrames) {
   EXPECT_EQ(back.stars_used, 5580);
   EXPECT_EQ(back.effective_frames.azimuth, 2.9);
   EXPECT_EQ(back.effective_frames.roll, 3.05);
+  EXPECT_EQ(back.reference_sigma_heading_arcsec, 2.5);
+  EXPECT_EQ(back.reference_sigma_level_arcsec, 0.8);
   EXPECT_EQ(back.refraction_model, RefractionModel::kPaper);
 }
 

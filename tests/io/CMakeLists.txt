@@ -3,5 +3,6 @@ astrodeck_add_gtest(astrodeck_io_tests
           test_catalog_file.cpp
           test_frame_folder.cpp
           test_pipeline_files.cpp
+          test_rate_file.cpp
   LIBS astrodeck::io
   LABELS io)

@@ -36,6 +36,24 @@ cv::Mat TestImage(int seed) {
   return image;
 }
 
+TEST(FrameFolder, TheReferenceSigmasAreOptionalAndReadBack) {
+  const std::string dir = TempDir("refsigma");
+  SessionInfo session = DockSession();
+  session.reference_attitude->sigma_heading_arcsec = 2.0;
+  session.reference_attitude->sigma_level_arcsec = 0.5;
+  FrameFolderWriter writer;
+  std::string error;
+  ASSERT_TRUE(writer.Open(dir, session, false, &error)) << error;
+  ASSERT_TRUE(writer.WriteFrame("frame_000000.png", {2013, 3, 15, 13, 0, 0.0}, 0.1, nullptr, TestImage(1), &error)) << error;
+  ASSERT_TRUE(writer.Close(&error)) << error;
+  const Loaded<FrameFolder> folder = ReadFrameFolder(dir);
+  ASSERT_TRUE(folder.ok()) << folder.ErrorText();
+  EXPECT_EQ(folder.value.session.reference_attitude->sigma_heading_arcsec, 2.0);
+  EXPECT_EQ(folder.value.session.reference_attitude->sigma_level_arcsec, 0.5);
+  // Without them: 0, not given.
+  EXPECT_THAT(FormatSessionYaml(DockSession()), ::testing::Not(HasSubstr("sigma_heading_arcsec")));
+}
+
 TEST(FrameFolder, WrittenDockFolderReadsBackExactly) {
   const std::string dir = TempDir("dock");
   FrameFolderWriter writer;

@@ -164,6 +164,8 @@ InstallationCalibration SampleCalibration() {
   c.frames_rejected = 2;
   c.stars_used = 2400;
   c.reference_attitude = {46.474586111 * kDegToRad, 0.0, 0.0};
+  c.reference_sigma_heading_arcsec = 1.5;
+  c.reference_sigma_level_arcsec = 0.7;
   c.refraction_model = RefractionModel::kPaper;
   c.first_utc = ParseIso8601Utc("2013-03-15T13:00:00.000Z").utc;
   c.last_utc = ParseIso8601Utc("2013-03-15T13:00:11.900Z").utc;
@@ -179,6 +181,8 @@ TEST(CalibrationFile, RoundTripsEveryField) {
   ASSERT_TRUE(read.ok()) << read.ErrorText();
   EXPECT_EQ(read.value.sensor, SensorId::kA2);
   EXPECT_LT(RotationAngleBetween(read.value.R_deck_from_sensor, c.R_deck_from_sensor), 1e-15);
+  EXPECT_EQ(read.value.reference_sigma_heading_arcsec, 1.5);
+  EXPECT_EQ(read.value.reference_sigma_level_arcsec, 0.7);
   EXPECT_NEAR(read.value.angles.azimuth_rad, c.angles.azimuth_rad, 1e-13);
   EXPECT_DOUBLE_EQ(read.value.std_arcsec.roll, 20.5);
   EXPECT_DOUBLE_EQ(read.value.sigma_arcsec.elevation, 0.25);

@@ -337,6 +337,8 @@ msg::InstallationCalibration CalibrationMsg(const InstallationCalibration& c, st
   m.computed_utc_unix_ns(computed_utc_unix_ns);
   m.refraction_model(RefractionModelMsg(c.refraction_model));
   SetReferenceAngles(c.reference_attitude, &m);
+  m.reference_sigma_heading_arcsec(c.reference_sigma_heading_arcsec);
+  m.reference_sigma_level_arcsec(c.reference_sigma_level_arcsec);
   return m;
 }
 
@@ -356,6 +358,8 @@ InstallationCalibration CalibrationFromMsg(const msg::InstallationCalibration& m
   c.last_utc = UtcFromUnixNs(m.span_end_utc_unix_ns());
   c.refraction_model = RefractionModelFromMsg(m.refraction_model());
   c.reference_attitude = ReferenceAnglesFromMsg(m);
+  c.reference_sigma_heading_arcsec = m.reference_sigma_heading_arcsec();
+  c.reference_sigma_level_arcsec = m.reference_sigma_level_arcsec();
   return c;
 }
 

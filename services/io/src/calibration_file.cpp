@@ -75,6 +75,9 @@ void ReadCalibration(MapReader root, InstallationCalibration* out) {
   if (reference.Read("heading_deg", &degrees, true)) out->reference_attitude.heading_rad = degrees * kDegToRad;
   if (reference.Read("pitch_deg", &degrees, true)) out->reference_attitude.pitch_rad = degrees * kDegToRad;
   if (reference.Read("roll_deg", &degrees, true)) out->reference_attitude.roll_rad = degrees * kDegToRad;
+  // Files written before fusion have none: 0, not given.
+  reference.Read("sigma_heading_arcsec", &out->reference_sigma_heading_arcsec, false);
+  reference.Read("sigma_level_arcsec", &out->reference_sigma_level_arcsec, false);
   reference.Finish();
   if (root.Read("refraction_model", &text, true) && !ParseRefractionModel(text, &out->refraction_model)) {
     root.context()->AddError(root.MarkOf("refraction_model"), "refraction_model", text, "unknown refraction model",
@@ -135,7 +138,10 @@ std::string FormatCalibrationYaml(const InstallationCalibration& c) {
   }
   out << "reference_attitude: {heading_deg: " << FormatSignificant(c.reference_attitude.heading_rad * kRadToDeg, 14)
       << ", pitch_deg: " << FormatSignificant(c.reference_attitude.pitch_rad * kRadToDeg, 14)
-      << ", roll_deg: " << FormatSignificant(c.reference_attitude.roll_rad * kRadToDeg, 14) << "}\n";
+      << ", roll_deg: " << FormatSignificant(c.reference_attitude.roll_rad * kRadToDeg, 14)
+      << ", sigma_heading_arcsec: " << FormatSignificant(c.reference_sigma_heading_arcsec, 6)
+      << ", sigma_level_arcsec: " << FormatSignificant(c.reference_sigma_level_arcsec, 6)
+      << "}   # the dock reference and its 1 sigma (0: not given)\n";
   out << "refraction_model: " << RefractionModelName(c.refraction_model) << "\n";
   out << "time_span: {first_utc: " << FormatIso8601Utc(c.first_utc, 3) << ", last_utc: " << FormatIso8601Utc(c.last_utc, 3)
       << "}\n";

@@ -44,6 +44,8 @@ void ReadSession(YamlContext* context, const YAML::Node& root, SessionInfo* out)
     reference.Read("heading_deg", &angles.heading_deg, true);
     reference.Read("pitch_deg", &angles.pitch_deg, true);
     reference.Read("roll_deg", &angles.roll_deg, true);
+    reference.Read("sigma_heading_arcsec", &angles.sigma_heading_arcsec, false);
+    reference.Read("sigma_level_arcsec", &angles.sigma_level_arcsec, false);
     reference.Finish();
     out->reference_attitude = angles;
   } else {
@@ -59,6 +61,12 @@ void ReadSession(YamlContext* context, const YAML::Node& root, SessionInfo* out)
     if (!(r.heading_deg >= 0.0 && r.heading_deg < 360.0)) issues.push_back({"heading_deg", FormatSignificant(r.heading_deg, 10), "[0, 360) deg"});
     if (!(r.pitch_deg >= -90.0 && r.pitch_deg <= 90.0)) issues.push_back({"pitch_deg", FormatSignificant(r.pitch_deg, 10), "[-90, 90] deg"});
     if (!(r.roll_deg > -180.0 && r.roll_deg <= 180.0)) issues.push_back({"roll_deg", FormatSignificant(r.roll_deg, 10), "(-180, 180] deg"});
+    if (!(r.sigma_heading_arcsec >= 0.0 && r.sigma_heading_arcsec <= 3600.0)) {
+      issues.push_back({"sigma_heading_arcsec", FormatSignificant(r.sigma_heading_arcsec, 10), "[0, 3600] arcsec"});
+    }
+    if (!(r.sigma_level_arcsec >= 0.0 && r.sigma_level_arcsec <= 3600.0)) {
+      issues.push_back({"sigma_level_arcsec", FormatSignificant(r.sigma_level_arcsec, 10), "[0, 3600] arcsec"});
+    }
     context->AddValidationIssues(issues, "reference_attitude");
   }
 }
@@ -180,7 +188,11 @@ std::string FormatSessionYaml(const SessionInfo& session) {
   if (session.reference_attitude) {
     const ReferenceAttitudeDeg& r = *session.reference_attitude;
     out << "reference_attitude: {heading_deg: " << r.heading_deg << ", pitch_deg: " << r.pitch_deg
-        << ", roll_deg: " << r.roll_deg << "}\n";
+        << ", roll_deg: " << r.roll_deg;
+    if (r.sigma_heading_arcsec > 0.0 || r.sigma_level_arcsec > 0.0) {
+      out << ", sigma_heading_arcsec: " << r.sigma_heading_arcsec << ", sigma_level_arcsec: " << r.sigma_level_arcsec;
+    }
+    out << "}\n";
   }
   return out.str();
 }

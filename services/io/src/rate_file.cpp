@@ -81,8 +81,8 @@ bool WriteRateFile(const std::string& path, const std::vector<AngularRateSample>
   std::ostringstream csv;
   csv << kHeader << "\n";
   for (const AngularRateSample& s : samples) {
-    csv << FormatIso8601Utc(UtcFromUnixNs(s.utc_unix_ns), 3) << "," << FormatSignificant(s.omega_deck.x() * kRadToDeg, 10) << ","
-        << FormatSignificant(s.omega_deck.y() * kRadToDeg, 10) << "," << FormatSignificant(s.omega_deck.z() * kRadToDeg, 10) << ","
+    csv << FormatIso8601Utc(UtcFromUnixNs(s.utc_unix_ns), 3) << "," << FormatSignificant(s.omega_deck.x() * kRadToDeg, 12) << ","
+        << FormatSignificant(s.omega_deck.y() * kRadToDeg, 12) << "," << FormatSignificant(s.omega_deck.z() * kRadToDeg, 12) << ","
         << FormatSignificant(std::sqrt(s.covariance_deck(0, 0)) * kRadToDeg, 6) << "\n";
   }
   return WriteFileAtomic(path, csv.str(), error);

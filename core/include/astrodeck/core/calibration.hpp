@@ -190,7 +190,17 @@ struct InstallationCalibration {
   std::string Check() const;
 };
 
-InstallationCalibration MakeCalibration(SensorId sensor, const CalibrationResult& result,
-                                        const ShipAttitudeAngles& reference, RefractionModel refraction_model);
+// The dock reference a calibration is solved against: the theodolite heading and the level's
+// pitch and roll, with their 1 sigma (0: not given).
+struct DockReference {
+  DockReference() = default;
+  DockReference(const ShipAttitudeAngles& attitude_in) : attitude(attitude_in) {}  // NOLINT: sigmas unknown
+  ShipAttitudeAngles attitude;
+  double sigma_heading_arcsec = 0.0;
+  double sigma_level_arcsec = 0.0;
+};
+
+InstallationCalibration MakeCalibration(SensorId sensor, const CalibrationResult& result, const DockReference& reference,
+                                        RefractionModel refraction_model);
 
 }  // namespace astrodeck

@@ -65,7 +65,7 @@ class DockCalibration {
   bool Add(const FrameSolution& solution, const std::string& label, const UtcTime& utc);
 
   // Ends the session: the joint solve against the dock reference attitude.
-  DockCalibrationOutcome Finish(const std::optional<ShipAttitudeAngles>& reference);
+  DockCalibrationOutcome Finish(const std::optional<DockReference>& reference);
 
   int frames() const { return static_cast<int>(frames_.size()); }
   int solved_frames() const { return solved_frames_; }

@@ -25,6 +25,9 @@ struct ReferenceAttitudeDeg {
   double heading_deg = 0.0;
   double pitch_deg = 0.0;
   double roll_deg = 0.0;
+  // 1 sigma of the theodolite heading and of the level (pitch, roll), arcsec; 0: not given.
+  double sigma_heading_arcsec = 0.0;
+  double sigma_level_arcsec = 0.0;
 };
 
 struct SessionInfo {
