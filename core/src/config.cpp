@@ -173,6 +173,12 @@ ConfigIssues AlignmentMonitorConfig::Validate() const {
   return issues;
 }
 
+std::vector<SensorId> FusionConfig::HeadIds() const {
+  std::vector<SensorId> ids;
+  for (const FusionHeadConfig& head : heads) ids.push_back(head.id);
+  return ids;
+}
+
 ConfigIssues FusionConfig::Validate() const {
   ConfigIssues issues;
   if (heads.empty() || heads.size() > kMaxSensorHeads) {

@@ -8,12 +8,6 @@
 namespace astrodeck {
 namespace {
 
-std::vector<SensorId> HeadIds(const FusionConfig& config) {
-  std::vector<SensorId> ids;
-  for (const FusionHeadConfig& head : config.heads) ids.push_back(head.id);
-  return ids;
-}
-
 const HeadFrame* FrameOf(const std::vector<HeadFrame>& frames, SensorId head) {
   for (const HeadFrame& frame : frames) {
     if (frame.head == head) return &frame;
@@ -24,7 +18,7 @@ const HeadFrame* FrameOf(const std::vector<HeadFrame>& frames, SensorId head) {
 }  // namespace
 
 FusionEngine::FusionEngine(const FusionConfig& config)
-    : config_(config), motion_(config.motion), monitor_(config.alignment, HeadIds(config)) {
+    : config_(config), motion_(config.motion), monitor_(config.alignment, config.HeadIds()) {
   assert(config_.Validate().empty());
 }
 
@@ -137,12 +131,16 @@ FusionEpoch FusionEngine::Fuse(const std::vector<HeadFrame>& frames) {
     }
   }
   ship.heads = contributions;
+  // Say why a head is not in the solution (its own reason names inconsistency already).
+  std::string unused;
+  for (const HeadContribution& c : contributions) {
+    if (c.used || c.reason.find("inconsistent") != std::string::npos) continue;
+    unused += (unused.empty() ? "" : "; ") + std::string(SensorIdName(c.head)) + " " + c.reason;
+  }
   if (!ship.valid()) {
-    std::string missing;
-    for (const HeadContribution& c : contributions) {
-      missing += (missing.empty() ? "" : "; ") + std::string(SensorIdName(c.head)) + " " + c.reason;
-    }
-    ship.reason = (fused.reason == "no head to fuse" ? "no usable head: " : fused.reason + ": ") + missing;
+    ship.reason = (fused.reason == "no head to fuse" ? "no usable head: " : fused.reason + ": ") + unused;
+  } else if (!unused.empty()) {
+    ship.reason = fused.reason == "ok" ? unused : fused.reason + "; " + unused;
   }
 
   // 5. The alignment monitor, 6. the mounts.

@@ -6,6 +6,7 @@
 #include <map>
 #include <sstream>
 
+#include "astrodeck/app/head_values.hpp"
 #include "astrodeck/core/format.hpp"
 #include "astrodeck/core/fusion_engine.hpp"
 #include "astrodeck/io/atomic_file.hpp"
@@ -33,27 +34,6 @@ std::vector<OptionSpec> Options() {
   options.push_back({"out", "FILE", "write the CSV here (atomically) instead of stdout"});
   options.push_back({"plot", "FILE.svg", "the fused ship attitude over time beside each single head's"});
   return options;
-}
-
-// HEAD=VALUE options into a map, each head at most once and configured.
-std::map<SensorId, std::string> HeadValues(const ParsedArgs& args, const std::string& option, const FusionConfig& config) {
-  std::map<SensorId, std::string> out;
-  for (const std::string& text : args.Values(option)) {
-    const std::size_t equals = text.find('=');
-    SensorId head{};
-    if (equals == std::string::npos || !ParseSensorId(text.substr(0, equals), &head) || equals + 1 == text.size()) {
-      throw UsageError("fuse: --" + option + " '" + text + "': expected HEAD=VALUE with HEAD " + kSensorIdAllowed);
-    }
-    bool configured = false;
-    for (const FusionHeadConfig& h : config.heads) configured |= h.id == head;
-    if (!configured) {
-      throw UsageError("fuse: --" + option + " " + SensorIdName(head) + ": not a head of the fusion file");
-    }
-    if (!out.emplace(head, text.substr(equals + 1)).second) {
-      throw UsageError("fuse: --" + option + " " + SensorIdName(head) + " given twice");
-    }
-  }
-  return out;
 }
 
 // One head's frames after its pipeline: the fusion input and the single-head ship attitude.
@@ -135,9 +115,10 @@ int RunFuse(const std::vector<std::string>& argv) {
   const std::string config_path = args.Required("config");
   const io::Loaded<FusionConfig> config = io::LoadFusionConfig(config_path);
   if (!config.ok()) throw Failure(config.ErrorText());
-  const std::map<SensorId, std::string> inputs = HeadValues(args, "input", config.value);
-  const std::map<SensorId, std::string> calibrations = HeadValues(args, "calibration", config.value);
-  const std::map<SensorId, std::string> sensors = HeadValues(args, "sensor", config.value);
+  const std::vector<SensorId> heads = config.value.HeadIds();
+  const std::map<SensorId, std::string> inputs = app::HeadValues(args, "input", heads, "fuse");
+  const std::map<SensorId, std::string> calibrations = app::HeadValues(args, "calibration", heads, "fuse");
+  const std::map<SensorId, std::string> sensors = app::HeadValues(args, "sensor", heads, "fuse");
   if (inputs.empty()) throw UsageError("fuse: no --input HEAD=DIR given");
   for (const auto& [head, dir] : inputs) {
     if (calibrations.count(head) == 0) {

@@ -139,6 +139,7 @@ int Publish(const ScenarioConfig& scenario, const StarCatalog& catalog, double r
   dds::Writer<msg::ShipPosition> positions(participant, dds::topics::kShipPosition);
   dds::Writer<msg::Weather> weather(participant, dds::topics::kWeather);
   dds::Writer<msg::ReferenceAttitude> reference(participant, dds::topics::kReferenceAttitude);
+  dds::Writer<msg::AngularRate> rates(participant, dds::topics::kAngularRate);
 
   std::vector<SensorSimulator> simulators;
   for (std::size_t i = 0; i < scenario.sensors.size(); ++i) simulators.emplace_back(scenario, i, catalog);
@@ -159,6 +160,9 @@ int Publish(const ScenarioConfig& scenario, const StarCatalog& catalog, double r
   }
   std::stable_sort(events.begin(), events.end(), [](const Event& a, const Event& b) { return a.t_s < b.t_s; });
   if (events.empty()) return 0;
+  // The ship's INS, when the scenario has one: its samples up to each frame go before it.
+  std::vector<GyroSample> gyro = SimulateGyro(scenario, events.back().t_s + 0.5);
+  std::size_t next_gyro = 0;
 
   const auto wall_start = std::chrono::steady_clock::now();
   const double t_first = events.front().t_s;
@@ -190,6 +194,10 @@ int Publish(const ScenarioConfig& scenario, const StarCatalog& catalog, double r
       const Vec3 velocity_neu_mps(scenario.track.speed_mps * std::cos(course),
                                   scenario.track.speed_mps * std::sin(course), 0.0);
       (void)positions.Write(dds::ShipPositionMsg(1, frame.utc_unix_ns, frame.position, velocity_neu_mps));
+    }
+    for (; next_gyro < gyro.size() && gyro[next_gyro].t_s <= event.t_s; ++next_gyro) {
+      const GyroSample& g = gyro[next_gyro];
+      (void)rates.Write(dds::AngularRateMsg(1, {g.utc_unix_ns, g.omega_deck, g.sigma_rad_per_s * g.sigma_rad_per_s * Mat3::Identity()}));
     }
     msg::RawImage image;
     image.sensor_id(static_cast<std::uint32_t>(scenario.sensors[event.sensor].sensor.id));

@@ -196,7 +196,7 @@ void SensorService::HandleImage(const msg::RawImage& image) {
 
   if (!attitudes_.Write(dds::SensorAttitudeMsg(sensor_id_, seq, frame_ns, solution))) SetError("sensor attitude not written");
   if (solution.ok()) {
-    if (!observations_.Write(dds::StarObservationsMsg(sensor_id_, seq, frame_ns, solution))) {
+    if (!observations_.Write(dds::StarObservationsMsg(sensor_id_, seq, frame_ns, image.exposure_s(), solution))) {
       SetError("star observations not written");
     }
     PublishShipAttitude(frame_ns, solution);

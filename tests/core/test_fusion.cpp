@@ -375,6 +375,7 @@ TEST(FusionEngine, DegradesToOneHeadThenNoneAndRecovers) {
   EXPECT_EQ(epoch.ship.status, FusionStatus::kSingle);
   EXPECT_EQ(epoch.ship.HeadsUsedText(), "A1");
   EXPECT_EQ(epoch.ship.heads[1].reason, "missing");
+  EXPECT_EQ(epoch.ship.reason, "A2 missing");  // the epoch's reason says why it is single
   // A1 missing: the epochs come from A2.
   epoch = engine.Fuse(run.Frames(12, false, true));
   EXPECT_EQ(epoch.ship.status, FusionStatus::kSingle);

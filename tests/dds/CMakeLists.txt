@@ -55,3 +55,15 @@ target_compile_definitions(test_dds_sensor_service PRIVATE
   ASTRODECK_SENSOR_EXE="$<TARGET_FILE:astrodeck-sensor>"
   ASTRODECK_TEST_CACHE_DIR="${CMAKE_BINARY_DIR}/test-data/cache")
 add_dependencies(test_dds_sensor_service astrodeck astrodeck-sensor)
+
+# The fusion service: simulator, two astrodeck-sensor processes, astrodeck-fusion and this
+# subscriber; A2 killed and restarted.
+astrodeck_add_gtest(test_dds_fusion_service
+  SOURCES test_fusion_service.cpp
+  LIBS astrodeck::dds astrodeck::io
+  LABELS dds)
+target_compile_definitions(test_dds_fusion_service PRIVATE
+  ASTRODECK_TEST_QOS_FILE="${_qos_file}" ASTRODECK_EXE="$<TARGET_FILE:astrodeck>"
+  ASTRODECK_SENSOR_EXE="$<TARGET_FILE:astrodeck-sensor>" ASTRODECK_FUSION_EXE="$<TARGET_FILE:astrodeck-fusion>"
+  ASTRODECK_TEST_CACHE_DIR="${CMAKE_BINARY_DIR}/test-data/cache")
+add_dependencies(test_dds_fusion_service astrodeck astrodeck-sensor astrodeck-fusion)

@@ -268,3 +268,63 @@ TEST(TimeConversion, NowMatchesSystemClock) {
 
 }  // namespace
 }  // namespace astrodeck::dds
+
+namespace astrodeck::dds {
+namespace {
+
+TEST(FusionConversion, StarObservationsBecomeAHeadFrameAndBadStarsAreLeftOut) {
+  msg::StarObservations m;
+  m.sensor_id(2);
+  m.utc_unix_ns(1732111200000000000LL);
+  m.exposure_s(0.05);
+  msg::StarObservation good;
+  good.catalog_id(32349);
+  good.w_sensor({1.0, 0.0, 0.0});
+  good.v_dp({0.0, 1.0, 0.0});
+  good.weight(1.0 / (2e-5 * 2e-5));
+  msg::StarObservation no_weight = good;
+  no_weight.weight(0.0);
+  msg::StarObservation not_unit = good;
+  not_unit.w_sensor({2.0, 0.0, 0.0});
+  m.stars({good, no_weight, not_unit});
+  const HeadFrame frame = HeadFrameFromMsg(m);
+  EXPECT_EQ(frame.head, SensorId::kA2);
+  EXPECT_EQ(frame.exposure_s, 0.05);
+  ASSERT_EQ(frame.stars.size(), 1u);
+  EXPECT_EQ(frame.stars[0].hip, 32349u);
+  EXPECT_NEAR(frame.stars[0].sigma_rad, 2e-5, 1e-15);
+}
+
+TEST(FusionConversion, AnInvalidFusedAttitudeCarriesNoAttitudeAndTheHeadsAreAMask) {
+  FusedAttitude fused;
+  fused.epoch_unix_ns = 5;
+  msg::ShipAttitude m = FusedShipAttitudeMsg(fused);
+  EXPECT_EQ(m.source_id(), msg::SOURCE_ID_FUSED);
+  EXPECT_EQ(m.status(), msg::SOLUTION_NO_SOLUTION);
+  EXPECT_EQ(m.q_dp_from_deck().w(), 1.0);
+  EXPECT_EQ(m.heading_deg(), 0.0);
+  fused.status = FusionStatus::kFused;
+  fused.R_dp_from_deck = DpFromDeck({1.0, 0.01, -0.02});
+  fused.heads = {{SensorId::kA1, true, "used", 0.0, 30, 0.0}, {SensorId::kA3, true, "used", 0.0, 20, 0.0},
+                 {SensorId::kA2, false, "missing", 0.0, 0, 0.0}};
+  fused.stars_used = 50;
+  m = FusedShipAttitudeMsg(fused);
+  EXPECT_EQ(m.status(), msg::SOLUTION_OK);
+  EXPECT_EQ(m.heads_used_mask(), 0b101u);
+  EXPECT_EQ(m.stars_used(), 50u);
+  EXPECT_NEAR(m.heading_deg(), 1.0 * kRadToDeg, 1e-9);
+}
+
+TEST(FusionConversion, AngularRateRoundTrip) {
+  AngularRateSample rate;
+  rate.utc_unix_ns = 123456789;
+  rate.omega_deck = Vec3(0.01, -0.02, 0.03);
+  rate.covariance_deck = 4e-12 * Mat3::Identity();
+  const AngularRateSample back = AngularRateFromMsg(AngularRateMsg(1, rate));
+  EXPECT_EQ(back.utc_unix_ns, rate.utc_unix_ns);
+  EXPECT_EQ(back.omega_deck, rate.omega_deck);
+  EXPECT_NEAR(back.covariance_deck(1, 1), 4e-12, 1e-24);
+}
+
+}  // namespace
+}  // namespace astrodeck::dds

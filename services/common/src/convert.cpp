@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include <cassert>
+#include <cmath>
 #include <cstring>
 
 namespace astrodeck::dds {
@@ -267,11 +268,12 @@ msg::SensorAttitude SensorAttitudeMsg(SensorId sensor, std::uint64_t frame_seq, 
 }
 
 msg::StarObservations StarObservationsMsg(SensorId sensor, std::uint64_t frame_seq, std::int64_t utc_unix_ns,
-                                          const FrameSolution& solution) {
+                                          double exposure_s, const FrameSolution& solution) {
   msg::StarObservations m;
   m.sensor_id(static_cast<std::uint32_t>(sensor));
   m.frame_seq(frame_seq);
   m.utc_unix_ns(utc_unix_ns);
+  m.exposure_s(exposure_s);
   for (const ObservedStar& star : solution.stars) {
     if (star.rejected) continue;
     msg::StarObservation o;
@@ -361,6 +363,95 @@ InstallationCalibration CalibrationFromMsg(const msg::InstallationCalibration& m
   c.reference_sigma_heading_arcsec = m.reference_sigma_heading_arcsec();
   c.reference_sigma_level_arcsec = m.reference_sigma_level_arcsec();
   return c;
+}
+
+// --- fusion ------------------------------------------------------------------------------
+
+HeadFrame HeadFrameFromMsg(const msg::StarObservations& m) {
+  HeadFrame frame;
+  frame.head = static_cast<SensorId>(m.sensor_id());
+  frame.utc_unix_ns = m.utc_unix_ns();
+  frame.exposure_s = std::isfinite(m.exposure_s()) && m.exposure_s() > 0.0 ? m.exposure_s() : 0.0;
+  for (const msg::StarObservation& o : m.stars()) {
+    if (!(o.weight() > 0.0) || !std::isfinite(o.weight())) continue;
+    const Vec3 w = Vec3FromArray(o.w_sensor());
+    const Vec3 v = Vec3FromArray(o.v_dp());
+    if (!(std::fabs(w.norm() - 1.0) < 1e-6 && std::fabs(v.norm() - 1.0) < 1e-6)) continue;  // not unit vectors
+    frame.stars.push_back({o.catalog_id(), w, v, 1.0 / std::sqrt(o.weight())});
+  }
+  return frame;
+}
+
+msg::SolutionStatus SolutionStatusFromFusion(FusionStatus status) {
+  switch (status) {
+    case FusionStatus::kFused: return msg::SOLUTION_OK;
+    case FusionStatus::kSingle: return msg::SOLUTION_DEGRADED;
+    case FusionStatus::kInvalid: return msg::SOLUTION_NO_SOLUTION;
+  }
+  return msg::SOLUTION_NO_SOLUTION;
+}
+
+msg::ShipAttitude FusedShipAttitudeMsg(const FusedAttitude& fused) {
+  const bool valid = fused.valid();
+  msg::ShipAttitude m = ShipAttitudeMsg(msg::SOURCE_ID_FUSED, fused.epoch_unix_ns,
+                                        valid ? fused.R_dp_from_deck : Mat3::Identity(),
+                                        valid ? fused.covariance_deck : Mat3::Zero(), SolutionStatusFromFusion(fused.status));
+  if (!valid) SetAngles(ShipAttitudeAngles{}, &m);
+  std::uint32_t mask = 0;
+  for (const HeadContribution& head : fused.heads) {
+    if (head.used) mask |= 1u << (static_cast<std::uint32_t>(head.head) - 1);
+  }
+  m.heads_used_mask(mask);
+  m.stars_used(static_cast<std::uint32_t>(std::max(fused.stars_used, 0)));
+  return m;
+}
+
+msg::RadarMountAttitude RadarMountAttitudeMsg(const MountAttitude& mount, std::int64_t utc_unix_ns,
+                                              msg::SolutionStatus status) {
+  msg::RadarMountAttitude m;
+  m.mount_id(mount.mount_id);
+  m.utc_unix_ns(utc_unix_ns);
+  m.q_dp_from_mount(MsgFromQuat(mount.q_dp_from_mount));
+  SetAngles(mount.angles, &m);
+  m.covariance_mount(RowMajorFromMat3(mount.covariance_mount));
+  m.status(status);
+  return m;
+}
+
+msg::RadarMountAttitude InvalidRadarMountAttitudeMsg(std::uint32_t mount_id, std::int64_t utc_unix_ns) {
+  MountAttitude mount;
+  mount.mount_id = mount_id;
+  return RadarMountAttitudeMsg(mount, utc_unix_ns, msg::SOLUTION_NO_SOLUTION);
+}
+
+msg::HeadAlignment HeadAlignmentMsg(const HeadPairAlignment& pair) {
+  msg::HeadAlignment m;
+  m.first_sensor_id(static_cast<std::uint32_t>(pair.first));
+  m.second_sensor_id(static_cast<std::uint32_t>(pair.second));
+  m.utc_unix_ns(pair.updated_unix_ns);
+  m.epochs(static_cast<std::uint32_t>(std::max(pair.epochs, 0)));
+  m.misalignment_arcsec(ArrayFromVec3(pair.mean_rad * kRadToArcsec));
+  m.sigma_arcsec(ArrayFromVec3(pair.sigma_rad * kRadToArcsec));
+  m.angle_arcsec(pair.angle_arcsec);
+  m.alarm(pair.alarm);
+  return m;
+}
+
+AngularRateSample AngularRateFromMsg(const msg::AngularRate& m) {
+  AngularRateSample rate;
+  rate.utc_unix_ns = m.utc_unix_ns();
+  rate.omega_deck = Vec3FromArray(m.omega_deck_rad_s());
+  rate.covariance_deck = m.sigma_rad_s() * m.sigma_rad_s() * Mat3::Identity();
+  return rate;
+}
+
+msg::AngularRate AngularRateMsg(std::uint32_t source_id, const AngularRateSample& rate) {
+  msg::AngularRate m;
+  m.source_id(source_id);
+  m.utc_unix_ns(rate.utc_unix_ns);
+  m.omega_deck_rad_s(ArrayFromVec3(rate.omega_deck));
+  m.sigma_rad_s(std::sqrt(std::max(rate.covariance_deck(0, 0), 0.0)));
+  return m;
 }
 
 }  // namespace astrodeck::dds

@@ -123,8 +123,10 @@ const std::vector<TopicType>& TopicRegistry() {
       Entry<msg::ReferenceAttitude>(topics::kReferenceAttitude),
       Entry<msg::ServiceStatus>(topics::kServiceStatus),
       Entry<msg::CalibrationCommand>(topics::kCalibrationCommand),
+      Entry<msg::HeadAlignment>(topics::kHeadAlignment),
+      Entry<msg::AngularRate>(topics::kAngularRate),
   };
-  static_assert(std::size(topics::kAll) == 11, "a topic was added to kAll: register its type here");
+  static_assert(std::size(topics::kAll) == 13, "a topic was added to kAll: register its type here");
   return registry;
 }
 

@@ -181,6 +181,7 @@ struct FusionConfig {
   MotionModelConfig motion;
   AlignmentMonitorConfig alignment;
   std::vector<RadarMountConfig> radar_mounts = {RadarMountConfig{}};
+  std::vector<SensorId> HeadIds() const;  // the heads' ids, in order
   ConfigIssues Validate() const;
 };
 

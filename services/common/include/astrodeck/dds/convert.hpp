@@ -16,6 +16,8 @@
 #include "astrodeck/core/calibration.hpp"
 #include "astrodeck/core/config.hpp"
 #include "astrodeck/core/frames.hpp"
+#include "astrodeck/core/fusion.hpp"
+#include "astrodeck/core/head_alignment.hpp"
 #include "astrodeck/core/pipeline.hpp"
 #include "astrodeck/dds/types.hpp"
 
@@ -78,10 +80,26 @@ msg::SensorAttitude SensorAttitudeMsg(SensorId sensor, std::uint64_t frame_seq, 
                                       const FrameSolution& solution);
 // The identified stars the attitude used (rejected ones left out); weight = 1 / sigma^2.
 msg::StarObservations StarObservationsMsg(SensorId sensor, std::uint64_t frame_seq, std::int64_t utc_unix_ns,
-                                          const FrameSolution& solution);
+                                          double exposure_s, const FrameSolution& solution);
 // A ship attitude (R_dp_from_deck and its covariance in deck axes, rad^2).
 msg::ShipAttitude ShipAttitudeMsg(std::uint32_t source_id, std::int64_t utc_unix_ns, const Mat3& R_dp_from_deck,
                                   const Mat3& covariance_deck, msg::SolutionStatus status);
+
+// --- fusion ------------------------------------------------------------------------------
+// The fusion input of one head's frame: sigma_rad = 1 / sqrt(weight) (a weight <= 0 or not
+// finite: that star is left out).
+HeadFrame HeadFrameFromMsg(const msg::StarObservations& m);
+// fused -> SOLUTION_OK, single -> SOLUTION_DEGRADED, invalid -> SOLUTION_NO_SOLUTION.
+msg::SolutionStatus SolutionStatusFromFusion(FusionStatus status);
+// SOURCE_ID_FUSED, at the epoch; an invalid one has the identity attitude and zeros.
+msg::ShipAttitude FusedShipAttitudeMsg(const FusedAttitude& fused);
+msg::RadarMountAttitude RadarMountAttitudeMsg(const MountAttitude& mount, std::int64_t utc_unix_ns,
+                                              msg::SolutionStatus status);
+// An invalid fused attitude's mounts: identity and zeros, SOLUTION_NO_SOLUTION.
+msg::RadarMountAttitude InvalidRadarMountAttitudeMsg(std::uint32_t mount_id, std::int64_t utc_unix_ns);
+msg::HeadAlignment HeadAlignmentMsg(const HeadPairAlignment& pair);
+AngularRateSample AngularRateFromMsg(const msg::AngularRate& m);
+msg::AngularRate AngularRateMsg(std::uint32_t source_id, const AngularRateSample& rate);
 
 // --- installation calibration ------------------------------------------------------------
 msg::RefractionModel RefractionModelMsg(RefractionModel model);

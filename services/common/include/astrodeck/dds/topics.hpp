@@ -81,11 +81,18 @@ inline constexpr TopicSpec kCalibrationCommand{"astrodeck/calibration_command",
                                                kCommandWriterProfile, kCommandReaderProfile,
     "astrodeck::msg::CalibrationCommand"};
 
+// msg::HeadAlignment
+inline constexpr TopicSpec kHeadAlignment{"astrodeck/head_alignment", kStreamWriterProfile, kStreamReaderProfile,
+                                          "astrodeck::msg::HeadAlignment"};
+// msg::AngularRate
+inline constexpr TopicSpec kAngularRate{"astrodeck/angular_rate", kStreamWriterProfile, kStreamReaderProfile,
+                                        "astrodeck::msg::AngularRate"};
 // Every topic above, for tools that handle all of them (recorders, monitors, tests).
 inline constexpr TopicSpec kAll[] = {
     kRawImage,          kStarObservations,   kSensorAttitude, kInstallationCalibration,
     kShipAttitude,      kRadarMountAttitude, kShipPosition,   kWeather,
-    kReferenceAttitude, kServiceStatus,      kCalibrationCommand,
+    kReferenceAttitude, kServiceStatus,      kCalibrationCommand, kHeadAlignment,
+    kAngularRate,
 };
 
 }  // namespace topics

@@ -1,0 +1,229 @@
+#include "fusion_service.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <stdexcept>
+
+#include "astrodeck/dds/convert.hpp"
+#include "astrodeck/io/calibration_file.hpp"
+#include "astrodeck/io/config_loader.hpp"
+
+namespace astrodeck::fusion {
+namespace {
+
+constexpr std::size_t kMaxErrorLength = 256;  // ServiceStatus.last_error is string<256>
+using Clock = std::chrono::steady_clock;
+
+FusionConfig LoadConfig(const std::string& path) {
+  io::Loaded<FusionConfig> loaded = io::LoadFusionConfig(path);
+  if (!loaded.ok()) throw std::runtime_error(loaded.ErrorText());
+  return loaded.value;
+}
+
+void Log(const std::string& text) { std::fprintf(stderr, "astrodeck-fusion: %s\n", text.c_str()); }
+
+Clock::duration Seconds(double s) {
+  return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
+}
+
+}  // namespace
+
+FusionService::FusionService(const ServiceOptions& options)
+    : options_(options),
+      config_(LoadConfig(options.fusion_file)),
+      engine_(config_),
+      participant_(options.participant),
+      observations_(participant_, dds::topics::kStarObservations),
+      calibrations_(participant_, dds::topics::kInstallationCalibration),
+      rates_(participant_, dds::topics::kAngularRate),
+      ship_(participant_, dds::topics::kShipAttitude),
+      mounts_(participant_, dds::topics::kRadarMountAttitude),
+      alignment_(participant_, dds::topics::kHeadAlignment),
+      status_(participant_, dds::topics::kServiceStatus) {
+  for (const auto& [head, path] : options.calibration_files) {
+    io::Loaded<InstallationCalibration> loaded = io::ReadCalibrationFile(path);
+    if (!loaded.ok()) throw std::runtime_error("calibration " + path + ":\n" + loaded.ErrorText());
+    if (loaded.value.sensor != head) {
+      throw std::runtime_error(path + ": calibration of " + std::string(SensorIdName(loaded.value.sensor)) + ", given for " +
+                               SensorIdName(head));
+    }
+    if (!engine_.SetCalibration(loaded.value)) throw std::runtime_error(path + ": " + loaded.value.Check());
+    Log("calibration of " + std::string(SensorIdName(head)) + " from " + path + " (until one arrives on DDS)");
+  }
+  last_output_ = Clock::now();
+}
+
+void FusionService::SetError(const std::string& error) {
+  last_error_ = error.size() > kMaxErrorLength ? error.substr(0, kMaxErrorLength) : error;
+  Log(error);
+}
+
+void FusionService::PollCalibrations() {
+  for (const msg::InstallationCalibration& m : calibrations_.TakeAll()) {
+    const InstallationCalibration calibration = dds::CalibrationFromMsg(m);
+    bool configured = false;
+    for (const FusionHeadConfig& head : config_.heads) configured |= head.id == calibration.sensor;
+    if (!configured) continue;  // another fusion's head
+    if (!engine_.SetCalibration(calibration)) {
+      SetError(std::string("calibration of ") + SensorIdName(calibration.sensor) + " rejected: " + calibration.Check());
+      continue;
+    }
+    Log(std::string("calibration of ") + SensorIdName(calibration.sensor) + " received");
+  }
+}
+
+void FusionService::PollRates() {
+  for (const msg::AngularRate& m : rates_.TakeAll()) {
+    const AngularRateSample rate = dds::AngularRateFromMsg(m);
+    if (!rate.omega_deck.allFinite() || !(rate.covariance_deck(0, 0) > 0.0) || !std::isfinite(rate.covariance_deck(0, 0))) {
+      ++rejected_;
+      SetError("angular rate rejected: not finite, or sigma <= 0");
+      continue;
+    }
+    engine_.AddAngularRate(rate);
+  }
+}
+
+std::optional<SensorId> FusionService::EpochHead() const {
+  std::int64_t newest = 0;
+  for (const auto& [head, frame] : latest_) newest = std::max(newest, frame.utc_unix_ns);
+  const auto max_age_ns = static_cast<std::int64_t>(config_.max_sensor_age_s * 1e9);
+  for (const FusionHeadConfig& head : config_.heads) {
+    const auto found = latest_.find(head.id);
+    if (found != latest_.end() && newest - found->second.utc_unix_ns <= max_age_ns) return head.id;
+  }
+  return std::nullopt;
+}
+
+bool FusionService::EpochReady(const HeadFrame& epoch_frame) const {
+  std::int64_t newest = 0;
+  for (const auto& [head, frame] : latest_) newest = std::max(newest, frame.utc_unix_ns);
+  const auto max_age_ns = static_cast<std::int64_t>(config_.max_sensor_age_s * 1e9);
+  const auto skew_ns = static_cast<std::int64_t>(config_.max_skew_s * 1e9);
+  for (const auto& [head, frame] : latest_) {
+    if (head == epoch_frame.head || newest - frame.utc_unix_ns > max_age_ns) continue;  // missing heads are not awaited
+    if (frame.utc_unix_ns < epoch_frame.utc_unix_ns - skew_ns) return false;
+  }
+  return true;
+}
+
+void FusionService::TakeObservations() {
+  for (const msg::StarObservations& m : observations_.TakeAll()) {
+    HeadFrame frame = dds::HeadFrameFromMsg(m);
+    bool configured = false;
+    for (const FusionHeadConfig& head : config_.heads) configured |= head.id == frame.head;
+    if (!configured) continue;
+    const auto previous = latest_.find(frame.head);
+    if (previous != latest_.end() && frame.utc_unix_ns <= previous->second.utc_unix_ns) {
+      ++rejected_;
+      SetError(std::string(SensorIdName(frame.head)) + " frame not after its previous one: left out");
+      continue;
+    }
+    latest_[frame.head] = frame;
+    if (EpochHead() == frame.head && frame.utc_unix_ns > last_epoch_unix_ns_) {
+      if (pending_) FuseAndPublish(*pending_);  // a newer epoch: the waiting one goes now
+      pending_ = frame;
+      pending_since_ = Clock::now();
+    }
+  }
+  if (pending_ && (EpochReady(*pending_) || Clock::now() - pending_since_ >= Seconds(config_.max_skew_s))) {
+    FuseAndPublish(*pending_);
+    pending_.reset();
+  }
+}
+
+void FusionService::FuseAndPublish(const HeadFrame& epoch_frame) {
+  std::vector<HeadFrame> frames{epoch_frame};
+  for (const auto& [head, frame] : latest_) {
+    if (head != epoch_frame.head) frames.push_back(frame);
+  }
+  const FusionEpoch epoch = engine_.Fuse(frames);
+  const FusedAttitude& ship = epoch.ship;
+  if (!ship_.Write(dds::FusedShipAttitudeMsg(ship))) SetError("ship attitude not written");
+  const msg::SolutionStatus status = dds::SolutionStatusFromFusion(ship.status);
+  if (ship.valid()) {
+    for (const MountAttitude& mount : epoch.mounts) {
+      if (!mounts_.Write(dds::RadarMountAttitudeMsg(mount, ship.epoch_unix_ns, status))) SetError("mount attitude not written");
+    }
+  } else {
+    for (const RadarMountConfig& mount : config_.radar_mounts) {
+      (void)mounts_.Write(dds::InvalidRadarMountAttitudeMsg(mount.id, ship.epoch_unix_ns));
+    }
+  }
+  for (const HeadPairAlignment& pair : epoch.alignment) {
+    if (pair.updated_unix_ns == ship.epoch_unix_ns && !alignment_.Write(dds::HeadAlignmentMsg(pair))) {
+      SetError("head alignment not written");
+    }
+  }
+  if (ship.status != last_status_) {
+    Log(std::string("now ") + FusionStatusName(ship.status) + " (" + ship.HeadsUsedText() + "): " + ship.reason);
+  }
+  last_status_ = ship.status;
+  last_reason_ = ship.reason;
+  last_epoch_unix_ns_ = epoch_frame.utc_unix_ns;
+  last_output_ = Clock::now();
+  invalid_published_ = false;
+  ++epochs_;
+}
+
+void FusionService::PublishInvalid(std::int64_t now_ns, const std::string& why) {
+  FusedAttitude invalid;
+  invalid.epoch_unix_ns = now_ns;
+  invalid.reason = why;
+  (void)ship_.Write(dds::FusedShipAttitudeMsg(invalid));
+  for (const RadarMountConfig& mount : config_.radar_mounts) (void)mounts_.Write(dds::InvalidRadarMountAttitudeMsg(mount.id, now_ns));
+  if (last_status_ != FusionStatus::kInvalid) Log("now invalid: " + why);
+  last_status_ = FusionStatus::kInvalid;
+  last_reason_ = why;
+}
+
+void FusionService::PublishStatus(std::int64_t now_ns) {
+  msg::ServiceStatus m;
+  m.service_id(options_.service_id);
+  m.kind(msg::SERVICE_KIND_FUSION);
+  m.sensor_id(0);
+  m.mode(msg::SERVICE_MODE_MEASURING);
+  m.state(last_status_ == FusionStatus::kFused    ? msg::SERVICE_STATE_OK
+          : last_status_ == FusionStatus::kSingle ? msg::SERVICE_STATE_DEGRADED
+                                                  : msg::SERVICE_STATE_ERROR);
+  m.frames_processed(epochs_);
+  m.frames_rejected(rejected_);
+  m.utc_unix_ns(now_ns);
+  std::string text = last_status_ == FusionStatus::kFused ? last_error_ : last_reason_;
+  if (text.size() > kMaxErrorLength) text.resize(kMaxErrorLength);
+  m.last_error(text);
+  if (!status_.Write(m)) Log("status not written");
+}
+
+void FusionService::Run(const std::atomic<bool>& stop) {
+  Log("running on domain " + std::to_string(participant_.domain_id()) + ", " + std::to_string(config_.heads.size()) +
+      " heads, reference " + SensorIdName(config_.heads.front().id));
+  const Clock::duration period = Seconds(options_.status_period_s);
+  Clock::time_point next_status = Clock::now();
+  while (!stop.load()) {
+    try {
+      const bool data = observations_.WaitForData(std::chrono::milliseconds(10));
+      PollCalibrations();
+      PollRates();
+      if (data || pending_) TakeObservations();
+      const Clock::time_point now = Clock::now();
+      // No epoch for longer than a head may be old: say so; never repeat an old attitude.
+      if (now - last_output_ > Seconds(config_.max_sensor_age_s) && (!invalid_published_ || now >= next_status)) {
+        PublishInvalid(dds::NowUtcUnixNs(), "no head for " + std::to_string(config_.max_sensor_age_s) + " s");
+        invalid_published_ = true;
+      }
+      if (now >= next_status) {
+        PublishStatus(dds::NowUtcUnixNs());
+        next_status += period;
+        if (next_status < now) next_status = now + period;
+      }
+    } catch (const std::exception& e) {
+      ++rejected_;
+      SetError(std::string("internal error: ") + e.what());
+    }
+  }
+  PublishStatus(dds::NowUtcUnixNs());
+}
+
+}  // namespace astrodeck::fusion
