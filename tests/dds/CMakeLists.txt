@@ -46,10 +46,13 @@ target_compile_definitions(test_dds_simulate_live PRIVATE
 add_dependencies(test_dds_simulate_live astrodeck)
 
 # The per-sensor services: simulator, two astrodeck-sensor processes and this subscriber.
+# The live-service tests run three to four busy processes each and count the frames they
+# keep up with: never two of them at once (ctest -j2 on 2 cores).
 astrodeck_add_gtest(test_dds_sensor_service
   SOURCES test_sensor_service.cpp
   LIBS astrodeck::dds astrodeck::io
-  LABELS dds)
+  LABELS dds
+  RESOURCE_LOCK live_services)
 target_compile_definitions(test_dds_sensor_service PRIVATE
   ASTRODECK_TEST_QOS_FILE="${_qos_file}" ASTRODECK_EXE="$<TARGET_FILE:astrodeck>"
   ASTRODECK_SENSOR_EXE="$<TARGET_FILE:astrodeck-sensor>"
@@ -61,7 +64,8 @@ add_dependencies(test_dds_sensor_service astrodeck astrodeck-sensor)
 astrodeck_add_gtest(test_dds_fusion_service
   SOURCES test_fusion_service.cpp
   LIBS astrodeck::dds astrodeck::io
-  LABELS dds)
+  LABELS dds
+  RESOURCE_LOCK live_services)
 target_compile_definitions(test_dds_fusion_service PRIVATE
   ASTRODECK_TEST_QOS_FILE="${_qos_file}" ASTRODECK_EXE="$<TARGET_FILE:astrodeck>"
   ASTRODECK_SENSOR_EXE="$<TARGET_FILE:astrodeck-sensor>" ASTRODECK_FUSION_EXE="$<TARGET_FILE:astrodeck-fusion>"
