@@ -167,6 +167,44 @@
       </qos>
     </data_reader>
 
+    <!-- Star observations (StarObservations, fusion's per-frame input): the stream QoS, and the
+         writer offers a 1 s deadline so that fusion's deadline reader can match (cameras run
+         at >= 1 Hz). Other readers (recorders, `astrodeck topics`) use stream_reader. -->
+    <data_writer profile_name="observation_writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>10</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+          <max_blocking_time><sec>0</sec><nanosec>100000000</nanosec></max_blocking_time>
+        </reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration><sec>3</sec></lease_duration>
+          <announcement_period><sec>1</sec></announcement_period>
+        </liveliness>
+        <deadline><period><sec>1</sec></period></deadline>
+      </qos>
+    </data_writer>
+    <!-- Fusion: a head whose observations stop for 1 s is reported (missed-deadline count per
+         head instance), and a sensor service that dies or hangs within the 5 s lease. -->
+    <data_reader profile_name="observation_reader_deadline">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>10</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration><sec>5</sec></lease_duration>
+        </liveliness>
+        <deadline><period><sec>1</sec></period></deadline>
+      </qos>
+    </data_reader>
+
     <!-- Commands (CalibrationCommand): reliable and volatile, so a restarted sensor service
          never replays an old START. -->
     <data_writer profile_name="command_writer">

@@ -52,6 +52,7 @@ ConfigIssues SimulatedSensorConfig::Validate() const {
   }
   CheckClosed(issues, "time_offset_s", time_offset_s, -10.0, 10.0, " s");
   AppendIssues(issues, mount_motion.Validate(), "mount_motion");
+  AppendIssues(issues, flexure.Validate(), "flexure");
   return issues;
 }
 
@@ -75,6 +76,17 @@ ConfigIssues MountMotionConfig::Validate() const {
   CheckClosed(issues, "sigma_y_arcsec", sigma_y_arcsec, 0.0, 3600.0, " arcsec");
   CheckClosed(issues, "sigma_z_arcsec", sigma_z_arcsec, 0.0, 3600.0, " arcsec");
   CheckClosed(issues, "correlation_time_s", correlation_time_s, 0.01, 86400.0, " s");
+  return issues;
+}
+
+ConfigIssues FlexureConfig::Validate() const {
+  ConfigIssues issues;
+  // Hull flexure is arcseconds to arcminutes; a degree is a mis-entered installation.
+  CheckClosed(issues, "offset_bow_arcsec", offset_bow_arcsec, -3600.0, 3600.0, " arcsec");
+  CheckClosed(issues, "offset_up_arcsec", offset_up_arcsec, -3600.0, 3600.0, " arcsec");
+  CheckClosed(issues, "offset_starboard_arcsec", offset_starboard_arcsec, -3600.0, 3600.0, " arcsec");
+  CheckClosed(issues, "wander_sigma_arcsec", wander_sigma_arcsec, 0.0, 3600.0, " arcsec");
+  CheckClosed(issues, "wander_correlation_time_s", wander_correlation_time_s, 0.01, 1.0e6, " s");
   return issues;
 }
 

@@ -75,30 +75,53 @@ SensorSimulator::SensorSimulator(const ScenarioConfig& scenario, std::size_t sen
     if (star.v_mag > scenario.magnitude_limit) continue;
     if (sky.Topocentric(star).v_dp.dot(boresight_dp) >= cos_reach) candidates_.push_back(star);
   }
-  // The mount motion's path at the frame times (its own random stream, so a scenario without
-  // it renders exactly as before).
+  // The mount motion's and the flexure's paths at the frame times (each with its own random
+  // stream, so a scenario without them renders exactly as before).
   const MountMotionConfig& mount = sensor_.mount_motion;
   if (mount.enabled()) {
     std::mt19937_64 rng = Rng(0, 3);
-    std::normal_distribution<double> normal(0.0, 1.0);
-    const Vec3 sigma_rad =
-        Vec3(mount.sigma_roll_arcsec, mount.sigma_y_arcsec, mount.sigma_z_arcsec) * kArcsecToRad;
-    Vec3 m(normal(rng), normal(rng), normal(rng));
-    m = m.cwiseProduct(sigma_rad);  // stationary start
-    for (int k = 0; k < sensor_.frames; ++k) {
-      if (k > 0) {
-        const double a = std::exp(-(FrameTime(k) - FrameTime(k - 1)) / mount.correlation_time_s);
-        const Vec3 n(normal(rng), normal(rng), normal(rng));
-        m = a * m + std::sqrt(1.0 - a * a) * n.cwiseProduct(sigma_rad);
-      }
-      mount_offsets_rad_.push_back(m);
-    }
+    mount_offsets_rad_ = GaussMarkovPath(
+        Vec3(mount.sigma_roll_arcsec, mount.sigma_y_arcsec, mount.sigma_z_arcsec) * kArcsecToRad,
+        mount.correlation_time_s, rng);
   }
+  const FlexureConfig& flexure = sensor_.flexure;
+  if (flexure.enabled()) {
+    std::mt19937_64 rng = Rng(0, 4);
+    const Vec3 offset_rad =
+        Vec3(flexure.offset_bow_arcsec, flexure.offset_up_arcsec, flexure.offset_starboard_arcsec) * kArcsecToRad;
+    flexure_deck_rad_ = GaussMarkovPath(Vec3::Constant(flexure.wander_sigma_arcsec * kArcsecToRad),
+                                        flexure.wander_correlation_time_s, rng);
+    for (Vec3& f : flexure_deck_rad_) f += offset_rad;
+  }
+}
+
+std::vector<Vec3> SensorSimulator::GaussMarkovPath(const Vec3& sigma_rad, double correlation_time_s,
+                                                   std::mt19937_64& rng) const {
+  // First-order Gauss-Markov per axis, started from its stationary distribution:
+  // x(t + dt) = a x(t) + sqrt(1 - a^2) sigma n,  a = exp(-dt / tau).
+  std::normal_distribution<double> normal(0.0, 1.0);
+  std::vector<Vec3> path;
+  path.reserve(static_cast<std::size_t>(sensor_.frames));
+  Vec3 x = Vec3(normal(rng), normal(rng), normal(rng)).cwiseProduct(sigma_rad);
+  for (int k = 0; k < sensor_.frames; ++k) {
+    if (k > 0) {
+      const double a = std::exp(-(FrameTime(k) - FrameTime(k - 1)) / correlation_time_s);
+      const Vec3 n(normal(rng), normal(rng), normal(rng));
+      x = a * x + std::sqrt(1.0 - a * a) * n.cwiseProduct(sigma_rad);
+    }
+    path.push_back(x);
+  }
+  return path;
 }
 
 Vec3 SensorSimulator::MountOffset(int index) const {
   if (index < 0 || static_cast<std::size_t>(index) >= mount_offsets_rad_.size()) return Vec3::Zero();
   return mount_offsets_rad_[static_cast<std::size_t>(index)];
+}
+
+Vec3 SensorSimulator::Flexure(int index) const {
+  if (index < 0 || static_cast<std::size_t>(index) >= flexure_deck_rad_.size()) return Vec3::Zero();
+  return flexure_deck_rad_[static_cast<std::size_t>(index)];
 }
 
 double SensorSimulator::FrameTime(int index) const {
@@ -125,7 +148,9 @@ SimulatedFrame SensorSimulator::Frame(int index) const {
   frame.ship_attitude = motion_.AttitudeAt(frame.t_s);
   frame.R_dp_from_deck = DpFromDeck(frame.ship_attitude);
   frame.mount_offset_rad = MountOffset(index);
-  const Mat3 R_deck_from_sensor = R_deck_from_sensor_ * ExpRotation(frame.mount_offset_rad);
+  frame.flexure_deck_rad = Flexure(index);
+  const Mat3 R_deck_from_sensor =
+      ExpRotation(frame.flexure_deck_rad) * R_deck_from_sensor_ * ExpRotation(frame.mount_offset_rad);
   frame.R_dp_from_sensor = frame.R_dp_from_deck * R_deck_from_sensor;
 
   const Mat3 R_sensor_from_dp_mid = frame.R_dp_from_sensor.transpose();

@@ -33,6 +33,7 @@ std::vector<OptionSpec> Options() {
   }
   options.push_back({"out", "FILE", "write the CSV here (atomically) instead of stdout"});
   options.push_back({"plot", "FILE.svg", "the fused ship attitude over time beside each single head's"});
+  options.push_back({"alignment", "FILE", "the head-alignment monitor per epoch and pair of heads, as CSV"});
   return options;
 }
 
@@ -157,6 +158,12 @@ int RunFuse(const std::vector<std::string>& argv) {
     csv << ",mount" << mount.id << "_heading_deg,mount" << mount.id << "_pitch_deg,mount" << mount.id << "_roll_deg";
   }
   csv << ",reason\n";
+  // The head-alignment monitor (core/head_alignment.hpp): one row per epoch and pair updated.
+  // delta: this epoch's misalignment; mean, sigma: the windowed estimate; sensor axes of the
+  // pair's second head (roll about its boresight, y, z), arcsec.
+  std::ostringstream alignment_csv;
+  alignment_csv << "utc,pair,epochs,delta_roll_arcsec,delta_y_arcsec,delta_z_arcsec,mean_roll_arcsec,mean_y_arcsec,"
+                   "mean_z_arcsec,sigma_roll_arcsec,sigma_y_arcsec,sigma_z_arcsec,angle_arcsec,chi2,alarm,reason\n";
 
   // The epochs: the reference head's frames (the first head with a folder).
   const HeadRun& reference = runs.front();
@@ -221,6 +228,20 @@ int RunFuse(const std::vector<std::string>& argv) {
       for (std::size_t m = 0; m < config.value.radar_mounts.size(); ++m) csv << ",,,";
     }
     csv << "," << CsvField(ship.reason) << "\n";
+    for (const HeadPairAlignment& pair : last.alignment) {
+      if (pair.updated_unix_ns != epoch) continue;
+      alignment_csv << FormatIso8601Utc(UtcFromUnixNs(epoch), 3) << "," << SensorIdName(pair.first) << "-"
+                    << SensorIdName(pair.second) << "," << pair.epochs;
+      for (const Vec3* v : {&pair.latest_rad, &pair.mean_rad, &pair.sigma_rad}) {
+        for (int k = 0; k < 3; ++k) alignment_csv << "," << Arcsec((*v)[k]);
+      }
+      alignment_csv << "," << Arcsec(pair.angle_arcsec * kArcsecToRad) << "," << pair.chi2 << ","
+                    << (pair.alarm ? "true" : "false") << "," << CsvField(pair.reason) << "\n";
+    }
+  }
+  if (const auto path = args.Value("alignment")) {
+    std::string error;
+    if (!io::WriteFileAtomic(*path, alignment_csv.str(), &error)) throw Failure(error);
   }
 
   if (const auto out = args.Value("out")) {

@@ -64,6 +64,7 @@ io::TruthFrameRecord TruthOf(const SimulatedFrame& frame, const std::string& fil
                           frame.ship_attitude.roll_rad * kRadToDeg};
   record.position = frame.position;
   record.mount_offset_arcsec = frame.mount_offset_rad / kArcsecToRad;
+  record.flexure_arcsec = frame.flexure_deck_rad / kArcsecToRad;
   record.clouded = frame.clouded;
   record.false_objects = static_cast<int>(frame.render.false_objects.size());
   for (const TruthStar& star : frame.stars) {

@@ -34,7 +34,7 @@ FusionService::FusionService(const ServiceOptions& options)
       config_(LoadConfig(options.fusion_file)),
       engine_(config_),
       participant_(options.participant),
-      observations_(participant_, dds::topics::kStarObservations),
+      observations_(participant_, dds::topics::kStarObservations.name, dds::kObservationDeadlineReaderProfile),
       calibrations_(participant_, dds::topics::kInstallationCalibration),
       rates_(participant_, dds::topics::kAngularRate),
       ship_(participant_, dds::topics::kShipAttitude),
@@ -121,6 +121,7 @@ void FusionService::TakeObservations() {
       continue;
     }
     latest_[frame.head] = frame;
+    received_at_[frame.head] = Clock::now();
     if (EpochHead() == frame.head && frame.utc_unix_ns > last_epoch_unix_ns_) {
       if (pending_) FuseAndPublish(*pending_);  // a newer epoch: the waiting one goes now
       pending_ = frame;
@@ -190,10 +191,45 @@ void FusionService::PublishStatus(std::int64_t now_ns) {
   m.frames_processed(epochs_);
   m.frames_rejected(rejected_);
   m.utc_unix_ns(now_ns);
-  std::string text = last_status_ == FusionStatus::kFused ? last_error_ : last_reason_;
+  std::string text = last_status_ == FusionStatus::kFused ? last_error_
+                     : last_error_.empty()                  ? last_reason_
+                                                            : last_reason_ + " | last error: " + last_error_;
   if (text.size() > kMaxErrorLength) text.resize(kMaxErrorLength);
   m.last_error(text);
   if (!status_.Write(m)) Log("status not written");
+}
+
+void FusionService::CheckInputHealth() {
+  // Deadline (QoS observation_reader_deadline): a head whose observations stopped. The event
+  // is per instance; the heads silent for longer than the deadline are named from their
+  // arrival times.
+  const std::uint64_t missed = observations_.DeadlineMissedCount();
+  if (missed != deadline_missed_seen_) {
+    deadline_missed_seen_ = missed;
+    const double deadline_s = observations_.DeadlinePeriodSeconds().value_or(0.0);
+    std::string silent;
+    for (const FusionHeadConfig& head : config_.heads) {
+      const auto found = received_at_.find(head.id);
+      if (found != received_at_.end() && Clock::now() - found->second > Seconds(deadline_s)) {
+        silent += std::string(silent.empty() ? "" : ", ") + SensorIdName(head.id);
+      }
+    }
+    if (!silent.empty()) {
+      char text[64];
+      std::snprintf(text, sizeof text, " stopped (star-observation deadline of %g s missed)", deadline_s);
+      SetError(silent + text);
+    }
+  }
+  // Liveliness (5 s lease): a sensor service that died or hangs. A writer whose lease runs
+  // out, or whose participant is gone, is no longer counted alive.
+  const std::uint64_t lost = observations_.LivelinessLostCount();
+  const int alive = observations_.AliveWriterCount();
+  if (lost != liveliness_lost_seen_ || alive < alive_writers_seen_) {
+    SetError("a star-observation writer lost liveliness: " + std::to_string(alive) + " alive for " +
+             std::to_string(config_.heads.size()) + " heads");
+  }
+  liveliness_lost_seen_ = lost;
+  alive_writers_seen_ = alive;
 }
 
 void FusionService::Run(const std::atomic<bool>& stop) {
@@ -207,6 +243,7 @@ void FusionService::Run(const std::atomic<bool>& stop) {
       PollCalibrations();
       PollRates();
       if (data || pending_) TakeObservations();
+      CheckInputHealth();
       const Clock::time_point now = Clock::now();
       // No epoch for longer than a head may be old: say so; never repeat an old attitude.
       if (now - last_output_ > Seconds(config_.max_sensor_age_s) && (!invalid_published_ || now >= next_status)) {

@@ -10,6 +10,12 @@
 // after max_skew_s of waiting (wall clock) at most, so simultaneous exposures are fused
 // together and a late head never holds the output back for longer.
 //
+// INPUT HEALTH. StarObservations are read with a 1 s deadline and a 5 s liveliness lease
+// (QoS profile observation_reader_deadline): a head that stops, and a sensor service that
+// dies or hangs, are named in the status's last_error. Fusion does not wait for these events
+// to degrade: a head older than max_sensor_age_s is left out of the next epoch anyway.
+// SensorAttitude is not read: the joint solve uses the stars themselves.
+//
 // Never throws out of Run(): a bad input becomes a status and a last_error.
 #pragma once
 
@@ -55,6 +61,8 @@ class FusionService {
   void FuseAndPublish(const HeadFrame& epoch_frame);
   void PublishInvalid(std::int64_t now_ns, const std::string& why);
   void PublishStatus(std::int64_t now_ns);
+  // Reports the inputs' deadline misses and liveliness losses (QoS events) in the status.
+  void CheckInputHealth();
   void SetError(const std::string& error);
 
   ServiceOptions options_;
@@ -71,6 +79,10 @@ class FusionService {
   dds::Writer<msg::ServiceStatus> status_;
 
   std::map<SensorId, HeadFrame> latest_;             // each head's latest frame
+  std::map<SensorId, std::chrono::steady_clock::time_point> received_at_;  // when it arrived
+  std::uint64_t deadline_missed_seen_ = 0;
+  std::uint64_t liveliness_lost_seen_ = 0;
+  int alive_writers_seen_ = 0;
   std::optional<HeadFrame> pending_;                 // an epoch waiting for the other heads
   std::chrono::steady_clock::time_point pending_since_;
   std::int64_t last_epoch_unix_ns_ = 0;              // last fused epoch (never fused twice)

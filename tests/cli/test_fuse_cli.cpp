@@ -51,8 +51,14 @@ TEST(FuseCli, TheAtSeaFoldersFuseToArcsecondsWithHonestSigmasAndTheMounts) {
   ASSERT_TRUE(truth.ok()) << truth.ErrorText();
   const io::TruthSensorRecord& a1 = TruthSensor(truth.value, SensorId::kA1);
   const std::string plot = CalibrationDir() + "/fused.svg";
-  const RunResult run = RunAstrodeck(FuseArgs() + " --plot " + plot);
+  const std::string alignment = CalibrationDir() + "/alignment.csv";
+  const RunResult run = RunAstrodeck(FuseArgs() + " --plot " + plot + " --alignment " + alignment);
   ASSERT_EQ(run.exit_code, 0) << run.err;
+  // No flexure in at-sea.yaml: the monitor stays quiet.
+  const std::vector<CsvRow> pairs = ParseCsv(Slurp(alignment));
+  ASSERT_FALSE(pairs.empty());
+  EXPECT_EQ(pairs.back().at("alarm"), "false");
+  EXPECT_LT(Num(pairs.back(), "angle_arcsec"), 5.0);
   const std::string header = run.out.substr(0, run.out.find('\n'));
   EXPECT_EQ(header,
             "utc,status,sources,stars,heading_deg,pitch_deg,roll_deg,sigma_heading_arcsec,sigma_pitch_arcsec,"
@@ -109,6 +115,54 @@ TEST(FuseCli, AHeadCalibratedOneArcminuteOffIsLeftOutAndAlarmed) {
   int inconsistent = 0;
   for (const CsvRow& row : rows) inconsistent += row.at("reason").find("inconsistent") != std::string::npos;
   EXPECT_GE(inconsistent, static_cast<int>(rows.size()) / 2);
+  EXPECT_THAT(run.err, HasSubstr("alarm: A2 turned"));
+}
+
+std::string FlexureFuseArgs() {
+  const std::string& cal = CalibrationDir();
+  const std::string run = SolveDataDir() + "/sea-flexure";
+  return "fuse --config config/fusion.yaml --input A1=" + run + "/A1 --input A2=" + run + "/A2 --calibration A1=" + cal +
+         "/cal-A1.yaml --calibration A2=" + cal + "/cal-A2.yaml --rates " + run + "/rates.csv" + CacheOption();
+}
+
+TEST(FuseCli, DeckFlexureIsMeasuredByTheAlignmentMonitorAgainstTruthAndTheTurnedHeadLeftOut) {
+  // at-sea-flexure.yaml: since the dock calibration the hull has turned A1 by ~5" and A2 by
+  // ~1' in deck axes. The monitor sees only the difference, in A2's sensor axes:
+  //   delta = R_deck_from_A2^T (f_A2 - f_A1)   (small angles).
+  const auto truth = io::ReadTruthFile(SolveDataDir() + "/sea-flexure/truth.yaml");
+  ASSERT_TRUE(truth.ok()) << truth.ErrorText();
+  const io::TruthSensorRecord& a1 = TruthSensor(truth.value, SensorId::kA1);
+  const io::TruthSensorRecord& a2 = TruthSensor(truth.value, SensorId::kA2);
+  Vec3 f_difference_arcsec = Vec3::Zero();
+  for (std::size_t k = 0; k < a2.frames.size(); ++k) f_difference_arcsec += a2.frames[k].flexure_arcsec - a1.frames[k].flexure_arcsec;
+  f_difference_arcsec /= static_cast<double>(a2.frames.size());
+  const Vec3 expected_arcsec = a2.R_deck_from_sensor.transpose() * f_difference_arcsec;
+  ASSERT_GT(expected_arcsec.norm(), 50.0);  // the scenario is what this test says it is
+
+  const std::string alignment = CalibrationDir() + "/alignment-flexure.csv";
+  const RunResult run = RunAstrodeck(FlexureFuseArgs() + " --alignment " + alignment);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const std::vector<CsvRow> pairs = ParseCsv(Slurp(alignment));
+  ASSERT_GT(pairs.size(), 40u);
+  const CsvRow& last = pairs.back();
+  EXPECT_EQ(last.at("pair"), "A1-A2");
+  EXPECT_EQ(last.at("alarm"), "true");
+  const char* axes[3] = {"roll", "y", "z"};
+  for (int k = 0; k < 3; ++k) {
+    const double mean = Num(last, std::string("mean_") + axes[k] + "_arcsec");
+    const double sigma = Num(last, std::string("sigma_") + axes[k] + "_arcsec");
+    // The window's sigma treats epochs as independent and is optimistic under correlated frame
+    // errors (head_alignment.hpp); 2" covers that on the cross axes.
+    EXPECT_NEAR(mean, expected_arcsec[k], 4.0 * sigma + 2.0) << axes[k] << " sigma " << sigma;
+  }
+  EXPECT_NEAR(Num(last, "angle_arcsec"), expected_arcsec.norm(), 10.0);
+  // The fused output: A2 disagrees with A1 far beyond its covariance and is left out.
+  const std::vector<CsvRow> rows = ParseCsv(run.out);
+  int single_inconsistent = 0;
+  for (const CsvRow& row : rows) {
+    single_inconsistent += row.at("status") == "single" && row.at("reason").find("A2 inconsistent") != std::string::npos;
+  }
+  EXPECT_GE(single_inconsistent, static_cast<int>(rows.size()) * 3 / 4);
   EXPECT_THAT(run.err, HasSubstr("alarm: A2 turned"));
 }
 

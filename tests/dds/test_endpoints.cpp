@@ -158,6 +158,14 @@ TEST(QosProfiles, EveryTopicsWriterAndReaderProfilesMatch) {
             ReturnCode_t::RETCODE_OK);
   EXPECT_TRUE(w.deadline().period <= r.deadline().period);
   EXPECT_FALSE(r.deadline().period == eprosima::fastrtps::c_TimeInfinite);
+  // So does fusion's deadline reader with the star-observation writer.
+  ASSERT_EQ(publisher->get_datawriter_qos_from_profile(topics::kStarObservations.writer_profile, w),
+            ReturnCode_t::RETCODE_OK);
+  ASSERT_EQ(subscriber->get_datareader_qos_from_profile(kObservationDeadlineReaderProfile, r),
+            ReturnCode_t::RETCODE_OK);
+  EXPECT_TRUE(w.deadline().period <= r.deadline().period);
+  EXPECT_FALSE(r.deadline().period == eprosima::fastrtps::c_TimeInfinite);
+  EXPECT_TRUE(w.liveliness().lease_duration <= r.liveliness().lease_duration);
   p.native()->delete_publisher(publisher);
   p.native()->delete_subscriber(subscriber);
 }

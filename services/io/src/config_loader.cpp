@@ -396,6 +396,13 @@ void ReadScenario(MapReader root, ScenarioConfig* out, const std::string& scenar
     mount.Read("sigma_z_arcsec", &sensor.mount_motion.sigma_z_arcsec, false);
     mount.Read("correlation_time_s", &sensor.mount_motion.correlation_time_s, false);
     mount.Finish();
+    MapReader flexure = entry.Map("flexure", false);
+    flexure.Read("offset_bow_arcsec", &sensor.flexure.offset_bow_arcsec, false);
+    flexure.Read("offset_up_arcsec", &sensor.flexure.offset_up_arcsec, false);
+    flexure.Read("offset_starboard_arcsec", &sensor.flexure.offset_starboard_arcsec, false);
+    flexure.Read("wander_sigma_arcsec", &sensor.flexure.wander_sigma_arcsec, false);
+    flexure.Read("wander_correlation_time_s", &sensor.flexure.wander_correlation_time_s, false);
+    flexure.Finish();
     entry.Finish();
     out->sensors.push_back(sensor);
   }

@@ -9,7 +9,8 @@ namespace astrodeck::io {
 
 Mat3 ActualDpFromSensor(const TruthSensorRecord& sensor, const TruthFrameRecord& frame) {
   const Mat3 R_dp_from_deck = DpFromDeck(ShipAttitudeAnglesFromDeg(frame.ship_attitude));
-  return R_dp_from_deck * sensor.R_deck_from_sensor * ExpRotation(frame.mount_offset_arcsec * kArcsecToRad);
+  return R_dp_from_deck * ExpRotation(frame.flexure_arcsec * kArcsecToRad) * sensor.R_deck_from_sensor *
+         ExpRotation(frame.mount_offset_arcsec * kArcsecToRad);
 }
 
 std::string FormatTruthYaml(const TruthRun& run) {
@@ -42,6 +43,8 @@ std::string FormatTruthYaml(const TruthRun& run) {
           << f.position.longitude_deg << ", height_m: " << f.position.height_m << "}\n";
       out << "        mount_offset_arcsec: [" << f.mount_offset_arcsec.x() << ", " << f.mount_offset_arcsec.y() << ", "
           << f.mount_offset_arcsec.z() << "]  # roll, cross Y, cross Z (sensor axes)\n";
+      out << "        flexure_arcsec: [" << f.flexure_arcsec.x() << ", " << f.flexure_arcsec.y() << ", "
+          << f.flexure_arcsec.z() << "]  # bow, up, starboard (deck axes)\n";
       out << "        clouded: " << (f.clouded ? "true" : "false") << "\n";
       out << "        false_objects: " << f.false_objects << "\n";
       out << "        stars:  # [hip, col_px, row_px, v_mag]\n";
@@ -92,6 +95,9 @@ Loaded<TruthRun> ReadTruthFile(const std::string& path) {
                           f["position"]["height_m"].as<double>()};
         if (const YAML::Node m = f["mount_offset_arcsec"]) {
           frame.mount_offset_arcsec = Vec3(m[0].as<double>(), m[1].as<double>(), m[2].as<double>());
+        }
+        if (const YAML::Node m = f["flexure_arcsec"]) {
+          frame.flexure_arcsec = Vec3(m[0].as<double>(), m[1].as<double>(), m[2].as<double>());
         }
         frame.clouded = f["clouded"].as<bool>();
         frame.false_objects = f["false_objects"].as<int>();

@@ -59,6 +59,27 @@ struct MountMotionConfig {
   ConfigIssues Validate() const;
 };
 
+// Deck flexure at sea: the hull bends with sea state, temperature and load, and that moves a
+// head relative to the deck frame it was calibrated in (the installation truth stays the dock
+// one). A rotation f(t) in DECK axes (bow, up, starboard), outside the installation:
+//   R_deck_from_sensor(t) = exp([f(t)]x) R_deck_from_sensor_true exp([m(t)]x),
+//   f(t) = offset + w(t),
+// w a first-order Gauss-Markov process (the same model as MountMotionConfig) with sigma
+// wander_sigma_arcsec per axis and correlation time wander_correlation_time_s: a slow wander
+// about the static offset. Each head draws its own path.
+struct FlexureConfig {
+  double offset_bow_arcsec = 0.0;        // about the deck X axis (bow)
+  double offset_up_arcsec = 0.0;         // about the deck Y axis (up): a change of azimuth
+  double offset_starboard_arcsec = 0.0;  // about the deck Z axis (starboard)
+  double wander_sigma_arcsec = 0.0;
+  double wander_correlation_time_s = 600.0;
+  bool enabled() const {
+    return offset_bow_arcsec != 0.0 || offset_up_arcsec != 0.0 || offset_starboard_arcsec != 0.0 ||
+           wander_sigma_arcsec > 0.0;
+  }
+  ConfigIssues Validate() const;
+};
+
 // A gyro (or INS) on the deck: its angular rate omega_deck (dR_dp_from_deck/dt =
 // R_dp_from_deck [omega_deck]x) sampled at rate_hz with white noise, written as rates.csv
 // (docs/simulator.md) and read by `astrodeck fuse --rates`.
@@ -76,6 +97,7 @@ struct SimulatedSensorConfig {
   int frames = 100;            // number of frames
   double time_offset_s = 0.0;  // exposure offset relative to the scenario clock
   MountMotionConfig mount_motion;  // none by default
+  FlexureConfig flexure;           // none by default
   ConfigIssues Validate() const;
 };
 

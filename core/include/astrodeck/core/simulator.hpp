@@ -37,10 +37,12 @@ struct SimulatedFrame {
   SiteConfig position;
   ShipAttitudeAngles ship_attitude;  // at mid-exposure
   Mat3 R_dp_from_deck = Mat3::Identity();
-  // The sensor's actual attitude at mid-exposure: the true installation moved by the mount
-  // motion (scenario.hpp MountMotionConfig), R_dp_from_deck R_deck_from_sensor exp([m]x).
+  // The sensor's actual attitude at mid-exposure: the true installation moved by the deck
+  // flexure and the mount motion (scenario.hpp FlexureConfig, MountMotionConfig),
+  // R_dp_from_deck exp([f]x) R_deck_from_sensor exp([m]x).
   Mat3 R_dp_from_sensor = Mat3::Identity();
   Vec3 mount_offset_rad = Vec3::Zero();  // m, sensor axes (roll, cross Y, cross Z)
+  Vec3 flexure_deck_rad = Vec3::Zero();  // f, deck axes (bow, up, starboard)
   std::vector<TruthStar> stars;  // mid-exposure position inside the image
   bool clouded = false;
   RenderInput render;
@@ -59,12 +61,16 @@ class SensorSimulator {
   const Mat3& R_deck_from_sensor() const { return R_deck_from_sensor_; }
   // The mount-motion rotation m of frame `index` (zero without mount motion).
   Vec3 MountOffset(int index) const;
+  // The deck-flexure rotation f of frame `index` (zero without flexure).
+  Vec3 Flexure(int index) const;
   const SimulatedSensorConfig& sensor() const { return sensor_; }
   std::size_t candidate_count() const { return candidates_.size(); }
   double FrameTime(int index) const;
 
  private:
   std::mt19937_64 Rng(int index, std::uint64_t stream) const;
+  // A first-order Gauss-Markov rotation vector at the frame times (scenario.hpp).
+  std::vector<Vec3> GaussMarkovPath(const Vec3& sigma_rad, double correlation_time_s, std::mt19937_64& rng) const;
 
   ScenarioConfig scenario_;
   SimulatedSensorConfig sensor_;
@@ -75,6 +81,7 @@ class SensorSimulator {
   Mat3 R_deck_from_sensor_;
   std::vector<CatalogStar> candidates_;  // stars that can enter the field during the run
   std::vector<Vec3> mount_offsets_rad_;  // m per frame, drawn once for the whole run
+  std::vector<Vec3> flexure_deck_rad_;   // f per frame, drawn once for the whole run
 };
 
 // The scenario's gyro (GyroConfig) over [0, duration_s] of the scenario clock: its samples in

@@ -24,6 +24,10 @@ inline constexpr const char* kRawImageReaderProfile = "raw_image_reader";
 // For sensor services: reports a camera that stays silent longer than the deadline.
 inline constexpr const char* kRawImageDeadlineReaderProfile = "raw_image_reader_deadline";
 inline constexpr const char* kStreamWriterProfile = "stream_writer";
+// StarObservations: the stream QoS plus an offered 1 s deadline.
+inline constexpr const char* kObservationWriterProfile = "observation_writer";
+// For fusion: reports a head whose observations stay silent longer than the deadline.
+inline constexpr const char* kObservationDeadlineReaderProfile = "observation_reader_deadline";
 inline constexpr const char* kStreamReaderProfile = "stream_reader";
 inline constexpr const char* kCalibrationWriterProfile = "calibration_writer";
 inline constexpr const char* kCalibrationReaderProfile = "calibration_reader";
@@ -40,7 +44,7 @@ inline constexpr TopicSpec kRawImage{"astrodeck/raw_image", kRawImageWriterProfi
     "astrodeck::msg::RawImage"};
 // msg::StarObservations
 inline constexpr TopicSpec kStarObservations{"astrodeck/star_observations",
-                                             kStreamWriterProfile, kStreamReaderProfile,
+                                             kObservationWriterProfile, kStreamReaderProfile,
     "astrodeck::msg::StarObservations"};
 // msg::SensorAttitude
 inline constexpr TopicSpec kSensorAttitude{"astrodeck/sensor_attitude", kStreamWriterProfile,

@@ -30,6 +30,9 @@ struct TruthFrameRecord {
   // The mount-motion rotation m of the frame, sensor axes (roll, cross Y, cross Z), arcsec:
   // the sensor's actual attitude is R_dp_from_deck R_deck_from_sensor exp([m]x).
   Vec3 mount_offset_arcsec = Vec3::Zero();
+  // The deck-flexure rotation f, deck axes (bow, up, starboard), arcsec: with it the actual
+  // attitude is R_dp_from_deck exp([f]x) R_deck_from_sensor exp([m]x).
+  Vec3 flexure_arcsec = Vec3::Zero();
   bool clouded = false;
   int false_objects = 0;
   std::vector<TruthStarRecord> stars;
