@@ -36,3 +36,12 @@ target_compile_definitions(astrodeck_bench_calibration_mc PRIVATE ASTRODECK_SOUR
 add_executable(astrodeck_bench_fusion bench_fusion.cpp)
 target_link_libraries(astrodeck_bench_fusion PRIVATE astrodeck::core astrodeck::io astrodeck::warnings)
 target_compile_definitions(astrodeck_bench_fusion PRIVATE ASTRODECK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Real processes over DDS: the executables it runs are its dependencies.
+add_executable(astrodeck_bench_e2e_latency bench_e2e_latency.cpp)
+target_link_libraries(astrodeck_bench_e2e_latency PRIVATE astrodeck::dds astrodeck::warnings)
+target_include_directories(astrodeck_bench_e2e_latency PRIVATE ${PROJECT_SOURCE_DIR}/tests/support/include)
+target_compile_definitions(astrodeck_bench_e2e_latency PRIVATE ASTRODECK_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  ASTRODECK_EXE="$<TARGET_FILE:astrodeck>" ASTRODECK_SENSOR_EXE="$<TARGET_FILE:astrodeck-sensor>"
+  ASTRODECK_FUSION_EXE="$<TARGET_FILE:astrodeck-fusion>")
+add_dependencies(astrodeck_bench_e2e_latency astrodeck astrodeck-sensor astrodeck-fusion)

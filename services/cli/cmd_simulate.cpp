@@ -32,6 +32,8 @@ const std::vector<OptionSpec> kOptions = {
     {"domain", "N", "with --publish: DDS domain id (0..232), default 0"},
     {"dds-profile", "NAME", "participant profile, default astrodeck_participant"},
     {"wait-for-readers", "N", "with --publish: wait up to 30 s for N raw-image readers first"},
+    {"prerender", "", "with --publish: render every frame before publishing (at most 4 GiB), so the\n"
+                      "simulator costs no CPU while the system under test runs (latency benchmarks)"},
     {"frames", "N", "limit every sensor to its first N frames"},
     {"catalog", "FILE", "catalog file, default $ASTRODECK_CATALOG or the bundled one"},
 };
@@ -130,7 +132,7 @@ int WriteFolders(const ScenarioConfig& scenario, const StarCatalog& catalog, con
 }
 
 int Publish(const ScenarioConfig& scenario, const StarCatalog& catalog, double rate, std::uint32_t domain,
-            const std::string& profile, int wait_for_readers) {
+            const std::string& profile, int wait_for_readers, bool prerender) {
   dds::ParticipantOptions options;
   options.domain_id = domain;
   options.profile = profile;
@@ -161,6 +163,46 @@ int Publish(const ScenarioConfig& scenario, const StarCatalog& catalog, double r
   }
   std::stable_sort(events.begin(), events.end(), [](const Event& a, const Event& b) { return a.t_s < b.t_s; });
   if (events.empty()) return 0;
+  // One frame ready to go: its image and what the other topics need of it.
+  struct Prepared {
+    msg::RawImage image;
+    std::int64_t utc_unix_ns = 0;
+    SiteConfig position;
+  };
+  auto prepare = [&](const Event& event) {
+    const SensorSimulator& simulator = simulators[event.sensor];
+    const SimulatedFrame frame = simulator.Frame(event.index);
+    std::mt19937_64 rng = simulator.ImageRng(event.index);
+    const RenderedFrame rendered = RenderFrame(frame.render, scenario.imaging, rng);
+    Prepared p;
+    p.utc_unix_ns = frame.utc_unix_ns;
+    p.position = frame.position;
+    p.image.sensor_id(static_cast<std::uint32_t>(scenario.sensors[event.sensor].sensor.id));
+    p.image.frame_seq(static_cast<std::uint64_t>(event.index));
+    p.image.utc_unix_ns(frame.utc_unix_ns);
+    p.image.exposure_s(scenario.exposure_s);
+    dds::SetImage(rendered.image, &p.image);
+    return p;
+  };
+  std::vector<Prepared> prepared;
+  if (prerender) {
+    double bytes = 0.0;
+    for (const Event& event : events) {
+      const CameraConfig& camera = scenario.sensors[event.sensor].sensor.camera;
+      bytes += static_cast<double>(camera.width_px) * camera.height_px * (camera.bit_depth > 8 ? 2 : 1);
+    }
+    constexpr double kMaxPrerenderBytes = 4.0 * 1024 * 1024 * 1024;
+    if (bytes > kMaxPrerenderBytes) {
+      throw Failure("--prerender: " + std::to_string(events.size()) + " frames need " +
+                    std::to_string(static_cast<long>(bytes / (1024 * 1024))) + " MiB, more than 4096 MiB; use --frames");
+    }
+    ProgressBar render_progress("render", static_cast<long>(events.size()));
+    for (const Event& event : events) {
+      prepared.push_back(prepare(event));
+      render_progress.Update(static_cast<long>(prepared.size()));
+    }
+    render_progress.Finish();
+  }
   // The ship's INS, when the scenario has one: its samples up to each frame go before it.
   std::vector<GyroSample> gyro = SimulateGyro(scenario, events.back().t_s + 0.5);
   std::size_t next_gyro = 0;
@@ -172,10 +214,9 @@ int Publish(const ScenarioConfig& scenario, const StarCatalog& catalog, double r
   ProgressBar progress("publish", static_cast<long>(events.size()));
   for (std::size_t e = 0; e < events.size(); ++e) {
     const Event& event = events[e];
-    const SensorSimulator& simulator = simulators[event.sensor];
-    const SimulatedFrame frame = simulator.Frame(event.index);
-    std::mt19937_64 rng = simulator.ImageRng(event.index);
-    const RenderedFrame rendered = RenderFrame(frame.render, scenario.imaging, rng);
+    Prepared just_in_time;
+    if (!prerender) just_in_time = prepare(event);
+    Prepared& frame = prerender ? prepared[e] : just_in_time;
 
     const auto due = wall_start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                       std::chrono::duration<double>((event.t_s - t_first) / rate));
@@ -200,13 +241,8 @@ int Publish(const ScenarioConfig& scenario, const StarCatalog& catalog, double r
       const GyroSample& g = gyro[next_gyro];
       (void)rates.Write(dds::AngularRateMsg(1, {g.utc_unix_ns, g.omega_deck, g.sigma_rad_per_s * g.sigma_rad_per_s * Mat3::Identity()}));
     }
-    msg::RawImage image;
-    image.sensor_id(static_cast<std::uint32_t>(scenario.sensors[event.sensor].sensor.id));
-    image.frame_seq(static_cast<std::uint64_t>(event.index));
-    image.utc_unix_ns(frame.utc_unix_ns);
-    image.exposure_s(scenario.exposure_s);
-    dds::SetImage(rendered.image, &image);
-    if (!images.Write(image)) std::fprintf(stderr, "astrodeck simulate: warning: frame %d not sent\n", event.index);
+    if (!images.Write(frame.image)) std::fprintf(stderr, "astrodeck simulate: warning: frame %d not sent\n", event.index);
+    if (prerender) frame.image.data(std::vector<std::uint8_t>{});  // sent: free it
     progress.Update(static_cast<long>(e + 1));
   }
   progress.Finish();
@@ -258,7 +294,7 @@ int RunSimulate(const std::vector<std::string>& argv) {
   if (publish) {
     return Publish(scenario.value, catalog.value, rate, domain,
                    args.Value("dds-profile").value_or(dds::kParticipantProfile),
-                   static_cast<int>(args.Integer("wait-for-readers", 0, 100).value_or(0)));
+                   static_cast<int>(args.Integer("wait-for-readers", 0, 100).value_or(0)), args.Flag("prerender"));
   }
   return WriteFolders(scenario.value, catalog.value, *out_dir);
 }

@@ -6,6 +6,8 @@
 
 set(_qos_file "${CMAKE_CURRENT_SOURCE_DIR}/../../config/qos/astrodeck_qos.xml")
 get_filename_component(_qos_file "${_qos_file}" ABSOLUTE)
+# test_support.hpp and the echo tool use the shared child-process helper (tests/support).
+include_directories(${PROJECT_SOURCE_DIR}/tests/support/include)
 
 # astrodeck_add_gtest (tests/support): one ctest test per TEST.
 astrodeck_add_gtest(test_dds_convert

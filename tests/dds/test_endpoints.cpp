@@ -20,6 +20,7 @@
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 
+#include "astrodeck/dds/convert.hpp"
 #include "astrodeck/dds/participant.hpp"
 #include "astrodeck/dds/reader.hpp"
 #include "astrodeck/dds/topic_registry.hpp"
@@ -257,6 +258,38 @@ TEST(Reader, TakeAllReturnsSamplesInOrderThenNothing) {
   for (std::size_t i = 0; i < got.size(); ++i) EXPECT_EQ(got[i].frame_seq(), i + 1);
   EXPECT_TRUE(reader.TakeAll().empty());
   EXPECT_EQ(reader.UnreadCount(), 0U);
+}
+
+TEST(Reader, StampedSamplesCarryTheWritersSourceTimeInOrder) {
+  Participant a(LocalOptions("a"));
+  Participant b(LocalOptions("b"));
+  Writer<msg::SensorAttitude> writer(a, TestTopic(), kStreamWriterProfile);
+  Reader<msg::SensorAttitude> reader(b, TestTopic(), kStreamReaderProfile);
+  ASSERT_TRUE(writer.WaitForMatched(seconds(5)));
+  const std::int64_t before_ns = NowUtcUnixNs();
+  for (std::uint64_t seq = 1; seq <= 3; ++seq) {
+    msg::SensorAttitude s;
+    s.frame_seq(seq);
+    ASSERT_TRUE(writer.Write(s));
+  }
+  const std::int64_t after_ns = NowUtcUnixNs();
+  std::vector<Reader<msg::SensorAttitude>::Stamped> got;
+  const auto deadline = steady_clock::now() + seconds(5);
+  while (got.size() < 3 && steady_clock::now() < deadline) {
+    if (reader.WaitForData(milliseconds(100))) {
+      for (auto& s : reader.TakeAllStamped()) got.push_back(std::move(s));
+    }
+  }
+  ASSERT_EQ(got.size(), 3U);
+  for (std::size_t i = 0; i < got.size(); ++i) {
+    EXPECT_EQ(got[i].sample.frame_seq(), i + 1);
+    // The writer's system clock at write(), one host: between the two readings of it here.
+    EXPECT_GE(got[i].source_unix_ns, before_ns);
+    EXPECT_LE(got[i].source_unix_ns, after_ns);
+    if (i > 0) {
+      EXPECT_GE(got[i].source_unix_ns, got[i - 1].source_unix_ns);
+    }
+  }
 }
 
 TEST(CalibrationTopic, LateReaderGetsLatestCalibrationOfEachSensor) {

@@ -296,10 +296,14 @@ ReaderCore::~ReaderCore() {
   if (reader_ != nullptr) participant_->subscriber()->delete_datareader(reader_);
 }
 
-bool ReaderCore::TakeNext(void* sample) {
+bool ReaderCore::TakeNext(void* sample, std::int64_t* source_unix_ns) {
   fdds::SampleInfo info;
   while (Ok(reader_->take_next_sample(sample, &info))) {
-    if (info.valid_data) return true;
+    if (!info.valid_data) continue;
+    if (source_unix_ns != nullptr) {
+      *source_unix_ns = info.source_timestamp.to_ns();
+    }
+    return true;
   }
   return false;
 }

@@ -39,6 +39,18 @@ class Reader {
     while (core_->TakeNext(&sample)) samples.push_back(std::move(sample));
     return samples;
   }
+  // A sample with the writer's source timestamp (its system clock at write(), ns since 1970):
+  // for latency measurements between processes on one host.
+  struct Stamped {
+    T sample;
+    std::int64_t source_unix_ns = 0;
+  };
+  std::vector<Stamped> TakeAllStamped() {
+    std::vector<Stamped> samples;
+    Stamped next;
+    while (core_->TakeNext(&next.sample, &next.source_unix_ns)) samples.push_back(std::move(next));
+    return samples;
+  }
   // Takes one sample, if any.
   std::optional<T> TakeOne() {
     T sample;

@@ -62,8 +62,9 @@ class ReaderCore {
   ReaderCore& operator=(const ReaderCore&) = delete;
 
   // Takes the next sample with valid data into `sample` (of the reader's type); false when
-  // none is left. Dispose/unregister notifications are skipped.
-  bool TakeNext(void* sample);
+  // none is left. Dispose/unregister notifications are skipped. `source_unix_ns`, when given,
+  // receives the writer's source timestamp (its system clock at write(), ns since 1970).
+  bool TakeNext(void* sample, std::int64_t* source_unix_ns = nullptr);
   bool WaitForData(std::chrono::milliseconds timeout) const;
   bool WaitForMatched(std::chrono::milliseconds timeout, int count) const;
   std::uint64_t UnreadCount() const;

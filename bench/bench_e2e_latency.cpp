@@ -1,0 +1,182 @@
+// End-to-end latency over DDS, real processes on this host: from a raw image published to the
+// fused ShipAttitude published (issue 11's target: median <= 15 ms, p99 <= 40 ms with two
+// heads at 10 Hz).
+//
+//   astrodeck_bench_e2e_latency [frames] [scenario]     defaults: 300, config/scenarios/at-sea.yaml
+//
+// Both heads are calibrated from a simulated dock night first (`astrodeck calibrate`), then
+// `astrodeck simulate --publish` plays the scenario at real time into two astrodeck-sensor
+// processes and astrodeck-fusion, all on shared memory. This probe subscribes to the raw
+// images, the star observations and the ship attitude, and compares the writers' source
+// timestamps (one host, one clock).
+//
+// LATENCY of a fused epoch E (the reference head's mid-exposure):
+//   t(ShipAttitude of E published) - t(the newest raw image that can be in it published),
+// where "can be in it" means: exposed within max_skew (0.06 s) of E and published before the
+// ShipAttitude. With A2 exposing 50 ms after A1 (at-sea.yaml) that is A1's image of E; with
+// simultaneous exposures, the later of the two. The sensor stage (raw image -> that head's
+// StarObservations published) is reported beside it.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <map>
+#include <string>
+#include <thread>
+#include <utility>
+#include <vector>
+
+#include "astrodeck/dds/convert.hpp"
+#include "astrodeck/dds/participant.hpp"
+#include "astrodeck/dds/reader.hpp"
+#include "astrodeck/dds/topics.hpp"
+#include "astrodeck/testing/child_process.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using astrodeck::testing::ChildProcess;
+using Clock = std::chrono::steady_clock;
+namespace dds = astrodeck::dds;
+namespace msg = astrodeck::msg;
+
+constexpr std::int64_t kMaxSkewNs = 60'000'000;  // config/fusion.yaml max_skew_s
+
+int RunToEnd(const std::vector<std::string>& argv) {
+  ChildProcess process(argv);
+  while (process.Running()) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  const int status = process.Stop(std::chrono::seconds(1));
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+double Percentile(std::vector<double> values, double p) {
+  if (values.empty()) return 0.0;
+  std::sort(values.begin(), values.end());
+  const auto index = static_cast<std::size_t>(p * static_cast<double>(values.size() - 1) + 0.5);
+  return values[std::min(index, values.size() - 1)];
+}
+
+void Print(const char* what, const std::vector<double>& ms) {
+  std::printf("  %-44s %6zu  median %6.2f  p90 %6.2f  p99 %6.2f  max %7.2f ms\n", what, ms.size(), Percentile(ms, 0.5),
+              Percentile(ms, 0.9), Percentile(ms, 0.99), ms.empty() ? 0.0 : *std::max_element(ms.begin(), ms.end()));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::string frames = argc > 1 ? argv[1] : "300";
+  const std::string scenario = argc > 2 ? argv[2] : "config/scenarios/at-sea.yaml";
+  if (chdir(ASTRODECK_SOURCE_DIR) != 0) return 1;
+  const std::string cache = std::getenv("ASTRODECK_CACHE_DIR") ? std::getenv("ASTRODECK_CACHE_DIR") : "";
+  std::vector<std::string> cache_args;
+  if (!cache.empty()) cache_args = {"--cache-dir", cache};
+
+  const std::string dir = fs::temp_directory_path().string() + "/astrodeck_e2e_" + std::to_string(::getpid());
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::fprintf(stderr, "calibrating A1 and A2 from a simulated dock night in %s ...\n", dir.c_str());
+  if (RunToEnd({ASTRODECK_EXE, "simulate", "config/scenarios/paper-dock.yaml", "--frames", "20", "--out", dir + "/dock"}) != 0) {
+    return 1;
+  }
+  for (const char* head : {"1", "2"}) {
+    std::vector<std::string> args{ASTRODECK_EXE, "calibrate", dir + "/dock/A" + std::string(head), "--sensor",
+                                  std::string("config/sensors/a") + head + ".yaml", "--summary-only", "--out",
+                                  dir + "/cal-a" + head + ".yaml"};
+    args.insert(args.end(), cache_args.begin(), cache_args.end());
+    if (RunToEnd(args) != 0) return 1;
+  }
+
+  const std::uint32_t domain = 200 + static_cast<std::uint32_t>(::getpid()) % 30;
+  dds::ParticipantOptions options;
+  options.domain_id = domain;
+  options.profile = dds::kParticipantProfileLocal;
+  options.name = "astrodeck-bench-e2e";
+  const dds::Participant participant(options);
+  dds::Reader<msg::RawImage> images(participant, dds::topics::kRawImage);
+  dds::Reader<msg::StarObservations> observations(participant, dds::topics::kStarObservations);
+  dds::Reader<msg::ShipAttitude> ships(participant, dds::topics::kShipAttitude);
+
+  const std::string d = std::to_string(domain);
+  ChildProcess fusion({ASTRODECK_FUSION_EXE, "--config", "config/fusion.yaml", "--domain", d, "--dds-profile",
+                       dds::kParticipantProfileLocal});
+  std::vector<std::unique_ptr<ChildProcess>> sensors;
+  for (const char* head : {"1", "2"}) {
+    std::vector<std::string> args{ASTRODECK_SENSOR_EXE, "--config", std::string("config/sensors/a") + head + ".yaml",
+                                  "--environment", "config/site.yaml", "--mode", "measure", "--calibration-file",
+                                  dir + "/cal-a" + head + ".yaml", "--domain", d, "--dds-profile",
+                                  dds::kParticipantProfileLocal};
+    args.insert(args.end(), cache_args.begin(), cache_args.end());
+    sensors.push_back(std::make_unique<ChildProcess>(args));
+  }
+  if (!ships.WaitForMatched(std::chrono::seconds(60), 3)) {
+    std::fprintf(stderr, "the services did not come up\n");
+    return 1;
+  }
+  std::this_thread::sleep_for(std::chrono::seconds(2));  // calibrations delivered, databases loaded
+  std::fprintf(stderr, "publishing %s frames per head of %s at real time ...\n", frames.c_str(), scenario.c_str());
+  ChildProcess simulate({ASTRODECK_EXE, "simulate", scenario, "--publish", "--frames", frames, "--domain", d,
+                         "--dds-profile", dds::kParticipantProfileLocal, "--rate", "1", "--wait-for-readers", "3", "--prerender"});
+
+  // Source times by (sensor, exposure utc).
+  std::map<std::pair<std::uint32_t, std::int64_t>, std::int64_t> image_ns, observation_ns;
+  std::vector<std::pair<std::int64_t, std::int64_t>> fused;  // (epoch utc, ShipAttitude source time)
+  std::map<msg::SolutionStatus, int> statuses;
+  std::vector<double> transport_ms;  // raw image written -> taken here (at most 5 ms of polling)
+  while (simulate.Running()) {
+    (void)images.WaitForData(std::chrono::milliseconds(5));
+    for (const auto& s : images.TakeAllStamped()) {
+      image_ns[{s.sample.sensor_id(), s.sample.utc_unix_ns()}] = s.source_unix_ns;
+      transport_ms.push_back(static_cast<double>(dds::NowUtcUnixNs() - s.source_unix_ns) * 1e-6);
+    }
+    for (const auto& s : observations.TakeAllStamped()) {
+      observation_ns[{s.sample.sensor_id(), s.sample.utc_unix_ns()}] = s.source_unix_ns;
+    }
+    for (const auto& s : ships.TakeAllStamped()) {
+      if (s.sample.source_id() != msg::SOURCE_ID_FUSED) continue;
+      ++statuses[s.sample.status()];
+      if (s.sample.status() == msg::SOLUTION_OK || s.sample.status() == msg::SOLUTION_DEGRADED) {
+        fused.emplace_back(s.sample.utc_unix_ns(), s.source_unix_ns);
+      }
+    }
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  for (const auto& s : ships.TakeAllStamped()) {
+    if (s.sample.source_id() == msg::SOURCE_ID_FUSED && s.sample.status() != msg::SOLUTION_NO_SOLUTION) {
+      fused.emplace_back(s.sample.utc_unix_ns(), s.source_unix_ns);
+    }
+  }
+
+  std::vector<double> end_to_end_ms, sensor_ms[2];
+  int unmatched = 0;
+  for (const auto& [epoch, ship_ns] : fused) {
+    std::int64_t newest = 0;
+    for (auto it = image_ns.begin(); it != image_ns.end(); ++it) {
+      const std::int64_t utc = it->first.second;
+      if (utc >= epoch - kMaxSkewNs && utc <= epoch + kMaxSkewNs && it->second <= ship_ns) newest = std::max(newest, it->second);
+    }
+    if (newest == 0) {
+      ++unmatched;  // the probe missed that image (keep-last 2)
+      continue;
+    }
+    end_to_end_ms.push_back(static_cast<double>(ship_ns - newest) * 1e-6);
+  }
+  for (const auto& [key, obs_ns] : observation_ns) {
+    const auto image = image_ns.find(key);
+    if (image != image_ns.end() && key.first >= 1 && key.first <= 2) {
+      sensor_ms[key.first - 1].push_back(static_cast<double>(obs_ns - image->second) * 1e-6);
+    }
+  }
+  std::printf("end-to-end latency, %s, %s frames per head at real time (2 cores, shared memory):\n", scenario.c_str(),
+              frames.c_str());
+  Print("raw image -> fused ShipAttitude", end_to_end_ms);
+  Print("raw image -> this probe (transport, 2 MiB)", transport_ms);
+  Print("raw image -> StarObservations, A1 (sensor)", sensor_ms[0]);
+  Print("raw image -> StarObservations, A2 (sensor)", sensor_ms[1]);
+  std::printf("  fused ShipAttitude samples: fused %d, single %d, invalid %d; %d epochs without a probe image\n",
+              statuses[msg::SOLUTION_OK], statuses[msg::SOLUTION_DEGRADED], statuses[msg::SOLUTION_NO_SOLUTION], unmatched);
+  fusion.Stop(std::chrono::seconds(3));
+  for (auto& s : sensors) s->Stop(std::chrono::seconds(3));
+  fs::remove_all(dir);
+  return end_to_end_ms.empty() ? 1 : 0;
+}
