@@ -84,5 +84,32 @@ void BM_ExtractStarsOneShot1024(benchmark::State& state) {
 }
 BENCHMARK(BM_ExtractStarsOneShot1024)->Unit(benchmark::kMillisecond);
 
+// Tracking mode: the same frame searched only in windows around its stars (truth pixels
+// here, the predictions in the pipeline), state.range(0) px half-size.
+void BM_ExtractWindows1024(benchmark::State& state) {
+  const OpenCvThreads scoped(0);
+  const ImagingConfig imaging;
+  const RenderInput input = bench::ThirtyStarFrame(imaging, false, 5);
+  std::mt19937_64 rng(1);
+  const cv::Mat image = RenderFrame(input, imaging, rng).image;
+  const int h = static_cast<int>(state.range(0));
+  std::vector<cv::Rect> windows;
+  for (const StarTrack& star : input.stars) {
+    const int col = static_cast<int>(0.5 * (star.start.col_px + star.end.col_px));
+    const int row = static_cast<int>(0.5 * (star.start.row_px + star.end.row_px));
+    windows.emplace_back(col - h, row - h, 2 * h + 1, 2 * h + 1);
+  }
+  StarExtractor extractor(BenchConfig(imaging));
+  std::size_t stars = 0;
+  for (auto _ : state) {
+    ExtractionResult result = extractor.ExtractWindows(image, windows);
+    stars = result.stars.size();
+    benchmark::DoNotOptimize(result.stars.data());
+  }
+  state.counters["stars"] = static_cast<double>(stars);
+  state.counters["windows"] = static_cast<double>(windows.size());
+}
+BENCHMARK(BM_ExtractWindows1024)->Arg(12)->Arg(19)->Arg(32)->Unit(benchmark::kMillisecond);
+
 }  // namespace
 }  // namespace astrodeck

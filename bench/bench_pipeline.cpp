@@ -15,6 +15,8 @@
 #include <string>
 #include <vector>
 
+#include <opencv2/core/utility.hpp>
+
 #include "astrodeck/io/catalog_file.hpp"
 #include "scenario_run.hpp"
 
@@ -39,11 +41,23 @@ void RunScenario(const std::string& path, const StarCatalog& catalog, int frames
     std::vector<double> extraction_ms, track_ms, lis_ms, boresight, roll, variance_factor;
     std::vector<double> axis_error[3], axis_sigma[3];
     int n = 0, ok = 0, tracked = 0, failed = 0, clouded = 0, stars_identified = 0, stars_rejected = 0;
+    int windowed = 0, window_fallbacks = 0;
+    std::vector<double> windowed_ms, whole_ms, window_share, frame_ms;
     const io::SensorSetup setup =
         bench::RunSensorFrames(scenario, s, catalog, frames, [&](const SimulatedFrame& truth, const FrameSolution& solution) {
           ++n;
           clouded += truth.clouded ? 1 : 0;
           extraction_ms.push_back(solution.extraction_ms);
+          frame_ms.push_back(solution.extraction_ms + solution.identification_ms + solution.attitude_ms);
+          window_fallbacks += solution.window_fallback ? 1 : 0;
+          if (solution.windowed) {
+            ++windowed;
+            windowed_ms.push_back(solution.extraction_ms);
+            window_share.push_back(static_cast<double>(solution.extraction.windows_px) /
+                                   (static_cast<double>(solution.extraction.width_px) * solution.extraction.height_px));
+          } else {
+            whole_ms.push_back(solution.extraction_ms);
+          }
           if (!solution.ok()) {
             ++failed;
             return;
@@ -79,6 +93,12 @@ void RunScenario(const std::string& path, const StarCatalog& catalog, int frames
                 scenario.name.c_str(), SensorIdName(setup.sensor.id), n, ok, tracked, lis_ms.size(), failed, clouded);
     std::printf("    extraction           median %6.2f ms   p99 %6.2f ms\n", Percentile(extraction_ms, 0.5),
                 Percentile(extraction_ms, 0.99));
+    std::printf("    windowed frames %d (median %.1f %% of the image searched), extraction median %6.2f ms; whole "
+                "frames %zu, median %6.2f ms; window fallbacks %d\n",
+                windowed, 100.0 * Percentile(window_share, 0.5), Percentile(windowed_ms, 0.5), whole_ms.size(),
+                Percentile(whole_ms, 0.5), window_fallbacks);
+    std::printf("    whole frame (extraction + identification + attitude) median %6.2f ms   p99 %6.2f ms\n",
+                Percentile(frame_ms, 0.5), Percentile(frame_ms, 0.99));
     std::printf("    tracking id+attitude median %6.3f ms   p99 %6.3f ms\n", Percentile(track_ms, 0.5),
                 Percentile(track_ms, 0.99));
     std::printf("    lost-in-space id+att median %6.3f ms   p99 %6.3f ms\n", Percentile(lis_ms, 0.5), Percentile(lis_ms, 0.99));
@@ -99,7 +119,21 @@ void RunScenario(const std::string& path, const StarCatalog& catalog, int frames
 }  // namespace astrodeck
 
 int main(int argc, char** argv) {
+  if (argc > 1 && (std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h")) {
+    std::printf("usage: astrodeck_bench_pipeline [FRAMES] [SCENARIO.yaml ...]\n"
+                "  FRAMES     frames per sensor, default 200\n"
+                "  SCENARIO   default: the bundled paper-dock, at-sea, paper-dock-real and at-sea-real\n"
+                "Per sensor: tracking / lost-in-space shares, extraction times (windowed and whole frames),\n"
+                "identification times, errors against truth and RMS(error) / RMS(sigma) per axis.\n");
+    return 0;
+  }
+  // One thread per sensor, as the services run it (app/opencv_threads.hpp).
+  if (const char* threads = std::getenv("ASTRODECK_BENCH_CV_THREADS")) cv::setNumThreads(std::atoi(threads));
   const int frames = argc > 1 ? std::atoi(argv[1]) : 200;
+  if (frames <= 0) {
+    std::fprintf(stderr, "astrodeck_bench_pipeline: FRAMES must be a positive integer, not '%s' (see --help)\n", argv[1]);
+    return 2;
+  }
   const astrodeck::io::Loaded<astrodeck::StarCatalog> catalog =
       astrodeck::io::LoadCatalog(std::string(ASTRODECK_SOURCE_DIR) + "/data/hipparcos_nav_v75.csv");
   if (!catalog.ok()) {

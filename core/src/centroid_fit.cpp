@@ -83,32 +83,40 @@ std::vector<StreakSample> StreakSamples(const cv::Mat& residual, const cv::Mat& 
   return samples;
 }
 
-// The blurred-segment model (see centroid_fit.hpp) and its analytic Jacobian.
+// The blurred-segment model (see centroid_fit.hpp) and its analytic Jacobian. Set() takes the
+// parameters once per evaluation of all samples (the angle's sine and cosine, the flux per
+// unit length); the per-sample call evaluates only what it needs (the end-point Gaussians
+// only for the Jacobian).
 class StreakModel {
  public:
   explicit StreakModel(double s) : s2_(s * s), inv_sqrt2_s_(kSqrtHalf / s), norm_(kInvSqrtTwoPi / s) {}
 
-  double operator()(const Vec6& q, const StreakSample& x, Vec6* jacobian) const {
-    const double cphi = std::cos(q[3]), sphi = std::sin(q[3]);
-    const double dx = x.c - q[0], dy = x.r - q[1];
-    const double a = dx * cphi + dy * sphi;
-    const double t = -dx * sphi + dy * cphi;
-    const double h = q[2];
+  void Set(const Vec6& q) {
+    q_ = q;
+    cphi_ = std::cos(q[3]);
+    sphi_ = std::sin(q[3]);
+    k_ = q[4] / (2.0 * q[2]);
+  }
+
+  double operator()(const StreakSample& x, Vec6* jacobian) const {
+    const double dx = x.c - q_[0], dy = x.r - q_[1];
+    const double a = dx * cphi_ + dy * sphi_;
+    const double t = -dx * sphi_ + dy * cphi_;
+    const double h = q_[2];
     const double g = norm_ * std::exp(-0.5 * t * t / s2_);
     const double e = 0.5 * (std::erf((a + h) * inv_sqrt2_s_) - std::erf((a - h) * inv_sqrt2_s_));
-    const double n_plus = norm_ * std::exp(-0.5 * (a + h) * (a + h) / s2_);
-    const double n_minus = norm_ * std::exp(-0.5 * (a - h) * (a - h) / s2_);
-    const double k = q[4] / (2.0 * h);
-    const double model = q[5] + k * g * e;
+    const double model = q_[5] + k_ * g * e;
     if (jacobian != nullptr) {
+      const double n_plus = norm_ * std::exp(-0.5 * (a + h) * (a + h) / s2_);
+      const double n_minus = norm_ * std::exp(-0.5 * (a - h) * (a - h) / s2_);
       const double de_da = n_plus - n_minus;
       const double de_dh = n_plus + n_minus;
       const double dg_dt = -t / s2_ * g;
       // da/dcol = -cos, da/drow = -sin, dt/dcol = sin, dt/drow = -cos, da/dphi = t, dt/dphi = -a
-      (*jacobian)[0] = k * (dg_dt * sphi * e + g * de_da * -cphi);
-      (*jacobian)[1] = k * (dg_dt * -cphi * e + g * de_da * -sphi);
-      (*jacobian)[2] = q[4] * g * (de_dh / (2.0 * h) - e / (2.0 * h * h));
-      (*jacobian)[3] = k * (dg_dt * -a * e + g * de_da * t);
+      (*jacobian)[0] = k_ * (dg_dt * sphi_ * e + g * de_da * -cphi_);
+      (*jacobian)[1] = k_ * (dg_dt * -cphi_ * e + g * de_da * -sphi_);
+      (*jacobian)[2] = q_[4] * g * (de_dh / (2.0 * h) - e / (2.0 * h * h));
+      (*jacobian)[3] = k_ * (dg_dt * -a * e + g * de_da * t);
       (*jacobian)[4] = g * e / (2.0 * h);
       (*jacobian)[5] = 1.0;
     }
@@ -117,6 +125,8 @@ class StreakModel {
 
  private:
   double s2_, inv_sqrt2_s_, norm_;
+  Vec6 q_ = Vec6::Zero();
+  double cphi_ = 1.0, sphi_ = 0.0, k_ = 0.0;
 };
 
 // ---- round spot ------------------------------------------------------------------------------
@@ -247,21 +257,24 @@ bool StreakFit(const cv::Mat& residual, const cv::Mat& labels, int label, double
   const std::vector<StreakSample> samples = StreakSamples(residual, labels, label, s, h0, start, noise);
   if (samples.size() < 20) return false;
 
-  const StreakModel model(s);
+  StreakModel model(s);
   auto normal_equations = [&](const Vec6& q, Mat6* normal, Vec6* gradient) {
+    model.Set(q);
     normal->setZero();
     if (gradient != nullptr) gradient->setZero();
     for (const StreakSample& x : samples) {
       Vec6 j;
-      const double d = x.value - model(q, x, &j);
-      normal->noalias() += x.weight * j * j.transpose();
+      const double d = x.value - model(x, &j);
+      normal->selfadjointView<Eigen::Lower>().rankUpdate(j, x.weight);
       if (gradient != nullptr) gradient->noalias() += x.weight * d * j;
     }
+    *normal = normal->selfadjointView<Eigen::Lower>();  // the upper triangle from the lower
   };
   auto chi2_at = [&](const Vec6& q) {
+    model.Set(q);
     double chi2 = 0.0;
     for (const StreakSample& x : samples) {
-      const double d = x.value - model(q, x, nullptr);
+      const double d = x.value - model(x, nullptr);
       chi2 += x.weight * d * d;
     }
     return chi2;

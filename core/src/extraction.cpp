@@ -833,34 +833,128 @@ StarExtractor::~StarExtractor() = default;
 StarExtractor::StarExtractor(StarExtractor&&) noexcept = default;
 StarExtractor& StarExtractor::operator=(StarExtractor&&) noexcept = default;
 
-ExtractionResult StarExtractor::Extract(const cv::Mat& image, const std::vector<cv::Point>& hot_pixels) {
-  ExtractionResult result;
+bool StarExtractor::Accept(const cv::Mat& image, ExtractionResult* result) const {
   if (!config_valid_) {
-    result.status = ExtractionStatus::kInvalidConfig;
-    return result;
+    result->status = ExtractionStatus::kInvalidConfig;
+    return false;
   }
-  auto bad = [&result](BadImageReason reason) {
-    result.status = ExtractionStatus::kBadImage;
-    result.reason = reason;
-    return result;
+  auto bad = [result](BadImageReason reason) {
+    result->status = ExtractionStatus::kBadImage;
+    result->reason = reason;
+    return false;
   };
   if (image.empty() || image.rows <= 0 || image.cols <= 0) return bad(BadImageReason::kEmpty);
   if (image.dims != 2 || (image.type() != CV_16UC1 && image.type() != CV_8UC1)) {
     return bad(BadImageReason::kWrongType);
   }
-  result.width_px = image.cols;
-  result.height_px = image.rows;
+  result->width_px = image.cols;
+  result->height_px = image.rows;
   if ((config_.expected_width_px > 0 && image.cols != config_.expected_width_px) ||
       (config_.expected_height_px > 0 && image.rows != config_.expected_height_px)) {
     return bad(BadImageReason::kWrongSize);
   }
-  const bool eight_bit = image.type() == CV_8UC1;
-  const double saturation =
-      config_.saturation_adu > 0.0 ? config_.saturation_adu : (eight_bit ? 255.0 : 65535.0);
-  if (eight_bit) {
-    ExtractTyped<std::uint8_t>(image, hot_pixels, config_, saturation, *work_, result);
+  return true;
+}
+
+double StarExtractor::Saturation(const cv::Mat& image) const {
+  if (config_.saturation_adu > 0.0) return config_.saturation_adu;
+  return image.type() == CV_8UC1 ? 255.0 : 65535.0;
+}
+
+namespace {
+
+void ExtractAny(const cv::Mat& image, const std::vector<cv::Point>& hot_pixels, const ExtractionConfig& config,
+                double saturation, detail::ExtractionWorkspace& work, ExtractionResult& result) {
+  if (image.type() == CV_8UC1) {
+    ExtractTyped<std::uint8_t>(image, hot_pixels, config, saturation, work, result);
   } else {
-    ExtractTyped<std::uint16_t>(image, hot_pixels, config_, saturation, *work_, result);
+    ExtractTyped<std::uint16_t>(image, hot_pixels, config, saturation, work, result);
+  }
+}
+
+// Clipped to [0, width) x [0, height); overlapping ones merged into their bounding box until
+// none overlap. Empty windows are dropped.
+std::vector<cv::Rect> MergeWindows(const std::vector<cv::Rect>& windows, int width, int height) {
+  const cv::Rect image(0, 0, width, height);
+  std::vector<cv::Rect> merged;
+  for (const cv::Rect& w : windows) {
+    const cv::Rect clipped = w & image;
+    if (!clipped.empty()) merged.push_back(clipped);
+  }
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (std::size_t a = 0; a < merged.size() && !changed; ++a) {
+      for (std::size_t b = a + 1; b < merged.size(); ++b) {
+        if ((merged[a] & merged[b]).empty()) continue;
+        merged[a] |= merged[b];
+        merged.erase(merged.begin() + static_cast<std::ptrdiff_t>(b));
+        changed = true;
+        break;
+      }
+    }
+  }
+  return merged;
+}
+
+}  // namespace
+
+ExtractionResult StarExtractor::Extract(const cv::Mat& image, const std::vector<cv::Point>& hot_pixels) {
+  ExtractionResult result;
+  if (!Accept(image, &result)) return result;
+  ExtractAny(image, hot_pixels, config_, Saturation(image), *work_, result);
+  return result;
+}
+
+ExtractionResult StarExtractor::ExtractWindows(const cv::Mat& image, const std::vector<cv::Rect>& windows,
+                                               const std::vector<cv::Point>& hot_pixels) {
+  ExtractionResult result;
+  if (!Accept(image, &result)) return result;
+  // Each window is judged for saturation with the others, below; its size is its own.
+  ExtractionConfig window_config = config_;
+  window_config.max_saturated_fraction = 1.0;
+  window_config.expected_width_px = 0;
+  window_config.expected_height_px = 0;
+  const double saturation = Saturation(image);
+  std::vector<double> levels, noises;
+  std::vector<cv::Point> window_hot;
+  for (const cv::Rect& window : MergeWindows(windows, image.cols, image.rows)) {
+    window_hot.clear();
+    for (const cv::Point& p : hot_pixels) {
+      if (window.contains(p)) window_hot.push_back(p - window.tl());
+    }
+    ExtractionResult part;
+    ExtractAny(image(window), window_hot, window_config, saturation, *work_, part);
+    ++result.windows;
+    result.windows_px += static_cast<long>(window.area());
+    for (DetectedStar& star : part.stars) {
+      star.centroid.col_px += window.x;
+      star.centroid.row_px += window.y;
+      result.stars.push_back(star);
+    }
+    for (const cv::Point& p : part.single_pixel_events) result.single_pixel_events.push_back(p + window.tl());
+    result.rejected.too_small += part.rejected.too_small;
+    result.rejected.too_large += part.rejected.too_large;
+    result.rejected.single_pixel += part.rejected.single_pixel;
+    result.rejected.cosmic_ray += part.rejected.cosmic_ray;
+    result.hot_pixels_masked += part.hot_pixels_masked;
+    result.saturated_pixels += part.saturated_pixels;
+    result.candidates += part.candidates;
+    levels.push_back(part.background_level_adu);
+    noises.push_back(part.background_noise_adu);
+  }
+  std::sort(result.stars.begin(), result.stars.end(),
+            [](const DetectedStar& a, const DetectedStar& b) { return a.flux_adu > b.flux_adu; });
+  auto median = [](std::vector<double>& v) {
+    if (v.empty()) return 0.0;
+    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+    return v[v.size() / 2];
+  };
+  result.background_level_adu = median(levels);
+  result.background_noise_adu = median(noises);
+  if (static_cast<double>(result.saturated_pixels) > config_.max_saturated_fraction * static_cast<double>(result.windows_px)) {
+    result.status = ExtractionStatus::kBadImage;
+    result.reason = BadImageReason::kSaturated;
+    result.stars.clear();
   }
   return result;
 }

@@ -46,6 +46,8 @@ ConfigIssues TrackingConfig::Validate() const {
   CheckClosed(issues, "extra_magnitudes", extra_magnitudes, 0.0, 5.0, " mag");
   CheckPositive(issues, "max_prior_age_s", max_prior_age_s, 86400.0, " s");
   CheckPositive(issues, "max_rate_baseline_s", max_rate_baseline_s, 60.0, " s");
+  CheckPositive(issues, "window_margin_px", window_margin_px, 200.0, " px");
+  CheckInt(issues, "full_frame_every", full_frame_every, 1, 10000);
   return issues;
 }
 
@@ -298,13 +300,15 @@ void SensorPipeline::ProjectCandidates(const Mat3& R_sensor_from_dp, std::vector
 }
 
 bool SensorPipeline::Track(const SkyFrame& sky, const Refraction& refraction,
-                           const Mat3& R_dp_from_sensor_prior, FrameSolution* solution) const {
+                           const Mat3& R_dp_from_sensor_prior, FrameSolution* solution,
+                           std::vector<Candidate> predicted) const {
   const std::vector<DetectedStar>& detections = solution->extraction.stars;
   const int min_stars = config_.tracking.min_tracked_stars;
   if (static_cast<int>(detections.size()) < min_stars) return false;
 
   // 1. Navigation stars near the predicted boresight, observed and projected.
-  std::vector<Candidate> candidates = PredictTrackingStars(sky, refraction, R_dp_from_sensor_prior);
+  std::vector<Candidate> candidates =
+      predicted.empty() ? PredictTrackingStars(sky, refraction, R_dp_from_sensor_prior) : std::move(predicted);
   if (static_cast<int>(candidates.size()) < min_stars) return false;
 
   // 2. Coarse: the median image-plane offset of the prior.
@@ -312,6 +316,10 @@ bool SensorPipeline::Track(const SkyFrame& sky, const Refraction& refraction,
       MutualNearest(candidates, detections, 0.0, 0.0, config_.tracking.coarse_gate_px);
   if (static_cast<int>(coarse.size()) < min_stars) return false;
   const PixelCoord offset = MedianOffset(candidates, detections, coarse);
+  solution->tracking_offset_px = std::hypot(offset.col_px, offset.row_px);
+  // Windows placed by a prior that is off by more than half their margin may hold the wrong
+  // stars, or parts of them: the whole frame decides instead.
+  if (solution->windowed && solution->tracking_offset_px > 0.5 * config_.tracking.window_margin_px) return false;
 
   // 3. Fine: shifted match, attitude, then re-prediction with it and the final match.
   const double fine_gate_px = config_.tracking.fine_gate_arcsec * kArcsecToRad / plate_scale_rad_per_px_;
@@ -453,8 +461,51 @@ void SensorPipeline::SolveAttitude(FrameSolution* solution) const {
 
 FrameSolution SensorPipeline::Process(const cv::Mat& image, const FrameConditions& conditions,
                                       const std::optional<Mat3>& R_dp_from_sensor_prior) {
+  const TrackingConfig& tracking = config_.tracking;
+  // Windows only right after a solved frame: a prior from elsewhere (the design installation)
+  // can be arcminutes off, more than the windows allow for.
+  const bool try_windows = R_dp_from_sensor_prior && tracking.enabled && tracking.windowed && last_solved_ &&
+                           windowed_since_whole_ + 1 < tracking.full_frame_every;
+  FrameSolution solution;
+  double spent_extraction_ms = 0.0, spent_identification_ms = 0.0;
+  if (try_windows) {
+    solution = ProcessPass(image, conditions, R_dp_from_sensor_prior, true);
+    if (solution.ok()) {
+      ++windowed_since_whole_;
+      last_trail_px_ = solution.median_trail_px;
+      return solution;  // last_solved_ stays true
+    }
+    spent_extraction_ms = solution.extraction_ms;
+    spent_identification_ms = solution.identification_ms;
+  }
+  solution = ProcessPass(image, conditions, R_dp_from_sensor_prior, false);
+  solution.window_fallback = try_windows;
+  solution.extraction_ms += spent_extraction_ms;  // the time the windows cost counts too
+  solution.identification_ms += spent_identification_ms;
+  if (R_dp_from_sensor_prior) windowed_since_whole_ = 0;
+  last_solved_ = solution.ok();
+  if (solution.ok()) last_trail_px_ = solution.median_trail_px;
+  return solution;
+}
+
+std::vector<cv::Rect> SensorPipeline::WindowsAround(const std::vector<Candidate>& candidates) const {
+  const double half = config_.tracking.window_margin_px + 0.75 * last_trail_px_ + config_.extraction.window_margin_px;
+  const int h = static_cast<int>(std::ceil(half));
+  std::vector<cv::Rect> windows;
+  windows.reserve(candidates.size());
+  for (const Candidate& c : candidates) {
+    const int col = static_cast<int>(std::lround(c.pixel.col_px));
+    const int row = static_cast<int>(std::lround(c.pixel.row_px));
+    windows.emplace_back(col - h, row - h, 2 * h + 1, 2 * h + 1);  // clipped by the extractor
+  }
+  return windows;
+}
+
+FrameSolution SensorPipeline::ProcessPass(const cv::Mat& image, const FrameConditions& conditions,
+                                          const std::optional<Mat3>& R_dp_from_sensor_prior, bool windowed) {
   FrameSolution solution;
   solution.had_prior = R_dp_from_sensor_prior.has_value();
+  solution.windowed = windowed;
 
   // A frame of the other depth would be measured against the wrong saturation level.
   const int expected_type = sensor_.camera.bit_depth == 8 ? CV_8UC1 : CV_16UC1;
@@ -468,7 +519,18 @@ FrameSolution SensorPipeline::Process(const cv::Mat& image, const FrameCondition
   }
   auto start = std::chrono::steady_clock::now();
   const std::vector<cv::Point> hot_pixels = HotPixels();
-  solution.extraction = extractor_.Extract(image, hot_pixels);
+  std::vector<Candidate> predicted;
+  if (windowed) {
+    // The tracking stars first: their predictions place the windows (WINDOWS).
+    if (!conditions.weather.Validate().empty()) return solution;
+    const SkyFrame sky = PrepareSkyFrame({conditions.utc, conditions.site, conditions.earth_orientation});
+    if (!sky.usable()) return solution;
+    predicted = PredictTrackingStars(sky, RefractionFor(sensor_, conditions.weather), *R_dp_from_sensor_prior);
+    if (static_cast<int>(predicted.size()) < config_.tracking.min_tracked_stars) return solution;
+    solution.extraction = extractor_.ExtractWindows(image, WindowsAround(predicted), hot_pixels);
+  } else {
+    solution.extraction = extractor_.Extract(image, hot_pixels);
+  }
   solution.extraction_ms = MillisecondsSince(start);
   if (!solution.extraction.Ok()) {
     solution.status = FrameStatus::kBadImage;
@@ -479,7 +541,7 @@ FrameSolution SensorPipeline::Process(const cv::Mat& image, const FrameCondition
     }
     return solution;
   }
-  if (config_.learn_hot_pixels) learner_.AddFrame(solution.extraction);
+  if (config_.learn_hot_pixels && !windowed) learner_.AddFrame(solution.extraction);  // whole frames only
   solution.detected = static_cast<int>(solution.extraction.stars.size());
 
   const ConfigIssues weather_issues = conditions.weather.Validate();
@@ -498,7 +560,7 @@ FrameSolution SensorPipeline::Process(const cv::Mat& image, const FrameCondition
 
   start = std::chrono::steady_clock::now();
   if (R_dp_from_sensor_prior && config_.tracking.enabled) {
-    if (Track(sky, refraction, *R_dp_from_sensor_prior, &solution)) {
+    if (Track(sky, refraction, *R_dp_from_sensor_prior, &solution, std::move(predicted))) {
       solution.mode = IdentificationMode::kTracking;
       solution.identification_ms = MillisecondsSince(start);
       SolveAttitude(&solution);
@@ -506,6 +568,11 @@ FrameSolution SensorPipeline::Process(const cv::Mat& image, const FrameCondition
       solution.stars.clear();
     }
     solution.fell_back = true;
+  }
+  if (windowed) {  // windows serve tracking only; the caller extracts the whole frame
+    solution.identification_ms = MillisecondsSince(start);
+    solution.reason = "windows: tracking did not hold";
+    return solution;
   }
   solution.mode = IdentificationMode::kLostInSpace;
   const bool identified = LostInSpace(sky, refraction, &solution);

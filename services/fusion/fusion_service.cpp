@@ -122,6 +122,7 @@ void FusionService::TakeObservations() {
     }
     latest_[frame.head] = frame;
     received_at_[frame.head] = Clock::now();
+    reported_silent_.erase(frame.head);  // back: its next stop is reported again
     if (EpochHead() == frame.head && frame.utc_unix_ns > last_epoch_unix_ns_) {
       if (pending_) FuseAndPublish(*pending_);  // a newer epoch: the waiting one goes now
       pending_ = frame;
@@ -207,10 +208,11 @@ void FusionService::CheckInputHealth() {
   if (missed != deadline_missed_seen_) {
     deadline_missed_seen_ = missed;
     const double deadline_s = observations_.DeadlinePeriodSeconds().value_or(0.0);
-    std::string silent;
+    std::string silent;  // the heads newly silent: each stop is reported once, not every period
     for (const FusionHeadConfig& head : config_.heads) {
       const auto found = received_at_.find(head.id);
-      if (found != received_at_.end() && Clock::now() - found->second > Seconds(deadline_s)) {
+      if (found != received_at_.end() && Clock::now() - found->second > Seconds(deadline_s) &&
+          reported_silent_.insert(head.id).second) {
         silent += std::string(silent.empty() ? "" : ", ") + SensorIdName(head.id);
       }
     }

@@ -24,6 +24,7 @@
 #include <cstdint>
 #include <map>
 #include <optional>
+#include <set>
 #include <string>
 
 #include "astrodeck/core/fusion_engine.hpp"
@@ -81,6 +82,7 @@ class FusionService {
   std::map<SensorId, HeadFrame> latest_;             // each head's latest frame
   std::map<SensorId, std::chrono::steady_clock::time_point> received_at_;  // when it arrived
   std::uint64_t deadline_missed_seen_ = 0;
+  std::set<SensorId> reported_silent_;  // heads reported stopped, until their next frame
   std::uint64_t liveliness_lost_seen_ = 0;
   int alive_writers_seen_ = 0;
   std::optional<HeadFrame> pending_;                 // an epoch waiting for the other heads

@@ -820,5 +820,95 @@ TEST(ExtractionCompleteness, PureNoiseFramesHaveAtMostOneFalseDetection) {
   EXPECT_LE(total, 2);
 }
 
+// ---- windowed extraction (tracking mode) -------------------------------------------------------
+
+namespace windows_test {
+
+std::vector<cv::Rect> WindowsAround(const std::vector<StarTrack>& stars, int half) {
+  std::vector<cv::Rect> windows;
+  for (const StarTrack& s : stars) {
+    const PixelCoord m = Midpoint(s);
+    windows.emplace_back(static_cast<int>(std::lround(m.col_px)) - half, static_cast<int>(std::lround(m.row_px)) - half,
+                         2 * half + 1, 2 * half + 1);
+  }
+  return windows;
+}
+
+}  // namespace windows_test
+
+TEST(ExtractionWindows, SameStarsAndCentroidsAsTheWholeFrameIncludingTrailsAndHotPixels) {
+  // The hot-pixel scene (a star beside a hot pixel) plus trails: windows around every star
+  // find each one, at the whole-frame centroid, with the same method (same functions).
+  HotPixelScene scene = MakeHotPixelScene();
+  scene.stars.push_back({{300.0, 700.0}, {314.0, 706.0}, ElectronsForSnr(scene.imaging, 60.0)});
+  scene.stars.push_back({{800.0, 200.0}, {791.0, 215.0}, ElectronsForSnr(scene.imaging, 40.0)});
+  std::mt19937_64 rng(43);
+  const RenderedFrame frame = RenderFrame(Input(1024, 1024, scene.stars), scene.imaging, rng);
+  StarExtractor extractor(ConfigFor(scene.imaging));
+  const ExtractionResult whole = extractor.Extract(frame.image, scene.hot);
+  const ExtractionResult windowed =
+      extractor.ExtractWindows(frame.image, windows_test::WindowsAround(scene.stars, 20), scene.hot);
+  ASSERT_TRUE(whole.Ok());
+  ASSERT_TRUE(windowed.Ok());
+  EXPECT_GT(windowed.windows, 0);
+  EXPECT_LT(windowed.windows_px, 1024L * 1024L / 10);  // a small part of the frame
+  const Matching w = Match(windowed.stars, TruthPositions(scene.stars), 1.0);
+  EXPECT_EQ(w.matched, static_cast<int>(scene.stars.size()));
+  for (std::size_t t = 0; t < scene.stars.size(); ++t) {
+    const int iw = w.detection_of_truth[t];
+    ASSERT_GE(iw, 0);
+    const DetectedStar& a = windowed.stars[static_cast<std::size_t>(iw)];
+    // The same star in the whole frame: the nearest detection.
+    const DetectedStar* b = nullptr;
+    for (const DetectedStar& s : whole.stars) {
+      if (b == nullptr || Distance(s.centroid, a.centroid) < Distance(b->centroid, a.centroid)) b = &s;
+    }
+    ASSERT_NE(b, nullptr);
+    // The window's background comes from its own tile, the frame's from a bicubic grid of
+    // them: levels differ by a fraction of an ADU, which moves the centroid by little and the
+    // window-sum flux by that times its ~150 pixels (a few per cent).
+    EXPECT_LT(Distance(a.centroid, b->centroid), 0.02) << "star " << t;
+    EXPECT_EQ(a.method, b->method) << "star " << t;
+    EXPECT_NEAR(a.flux_adu, b->flux_adu, 0.08 * b->flux_adu) << "star " << t;
+  }
+  // The hot pixels inside the windows were patched, as in the whole frame.
+  EXPECT_GT(windowed.hot_pixels_masked, 0);
+  EXPECT_EQ(windowed.rejected.single_pixel, 0);
+}
+
+TEST(ExtractionWindows, OverlappingWindowsAreMergedAndAStarIsFoundOnce) {
+  const ImagingConfig imaging;
+  const std::vector<StarTrack> stars{StillStar(500.2, 500.7, ElectronsForSnr(imaging, 50.0)),
+                                     StillStar(512.6, 505.1, ElectronsForSnr(imaging, 50.0))};
+  std::mt19937_64 rng(7);
+  const RenderedFrame frame = RenderFrame(Input(1024, 1024, stars), imaging, rng);
+  StarExtractor extractor(ConfigFor(imaging));
+  // Three windows over the same two stars, one of them off the image edge as well.
+  const std::vector<cv::Rect> windows{{480, 480, 30, 30}, {495, 490, 30, 30}, {505, 495, 20, 20}, {1010, 1010, 40, 40}};
+  const ExtractionResult result = extractor.ExtractWindows(frame.image, windows);
+  ASSERT_TRUE(result.Ok());
+  EXPECT_EQ(result.windows, 2);  // the three merged; the corner one clipped
+  const Matching m = Match(result.stars, TruthPositions(stars), 0.5);
+  EXPECT_EQ(m.matched, 2);
+  EXPECT_EQ(m.unmatched_detections, 0);
+}
+
+TEST(ExtractionWindows, BadImagesAndSaturatedWindowsAreRefusedLikeWholeFrames) {
+  StarExtractor extractor{ExtractionConfig{}};
+  EXPECT_EQ(extractor.ExtractWindows(cv::Mat(), {{0, 0, 10, 10}}).reason, BadImageReason::kEmpty);
+  EXPECT_EQ(extractor.ExtractWindows(cv::Mat(64, 64, CV_32FC1, cv::Scalar(0)), {{0, 0, 10, 10}}).reason,
+            BadImageReason::kWrongType);
+  // Blinded: every window saturated.
+  const cv::Mat blinded(256, 256, CV_16UC1, cv::Scalar(65535));
+  const ExtractionResult result = extractor.ExtractWindows(blinded, {{10, 10, 40, 40}, {100, 100, 40, 40}});
+  EXPECT_EQ(result.status, ExtractionStatus::kBadImage);
+  EXPECT_EQ(result.reason, BadImageReason::kSaturated);
+  // No windows: nothing searched, nothing found, not an error.
+  const ExtractionResult none = extractor.ExtractWindows(cv::Mat(64, 64, CV_16UC1, cv::Scalar(100)), {});
+  EXPECT_TRUE(none.Ok());
+  EXPECT_EQ(none.windows, 0);
+  EXPECT_TRUE(none.stars.empty());
+}
+
 }  // namespace
 }  // namespace astrodeck

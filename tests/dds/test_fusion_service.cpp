@@ -139,7 +139,7 @@ TEST(FusionService, FusesTwoLiveHeadsDegradesWhenOneDiesAndRecovers) {
     alignment_samples += static_cast<int>(alignment.TakeAll().size());
     for (const msg::ServiceStatus& m : status.TakeAll()) {
       // Fusion's QoS events on its inputs name the dead head: the 1 s deadline first, the
-      // 5 s liveliness lease later (both before the restart at 11 s).
+      // 5 s liveliness lease later (both before the restart at 15 s).
       if (m.kind() != msg::SERVICE_KIND_FUSION || phase != Phase::kKilled) continue;
       const std::string text = m.last_error().to_string();
       saw_deadline_report |= text.find("A2 stopped (star-observation deadline") != std::string::npos;
@@ -150,8 +150,8 @@ TEST(FusionService, FusesTwoLiveHeadsDegradesWhenOneDiesAndRecovers) {
       killed_at = Clock::now();
       phase = Phase::kKilled;
     } else if (phase == Phase::kKilled && during[msg::SOLUTION_DEGRADED] >= 10 &&
-               Clock::now() - killed_at > std::chrono::seconds(11)) {
-      // Restart only after the dead participant's lease (10 s, config/qos) has expired: a
+               Clock::now() - killed_at > std::chrono::seconds(15)) {
+      // Restart only well after the dead participant's lease (10 s, config/qos) has expired: a
       // process started sooner on this host can take over the dead one's shared-memory port
       // while the simulator still writes to the old segment, and then gets no images (seen
       // under load with Fast DDS 2.9). A real restart by systemd comes after seconds too.

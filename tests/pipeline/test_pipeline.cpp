@@ -340,5 +340,71 @@ TEST(SensorPipeline, SigmasFollowTheFramesOwnResiduals) {
   EXPECT_GT(scaled.attitude.estimate->sigma_roll_arcsec, 1.5 * model.attitude.estimate->sigma_roll_arcsec);
 }
 
+// ---- windowed tracking (pipeline.hpp WINDOWS) ---------------------------------------------------
+
+TEST(SensorPipelineWindows, TrackingFramesAreSearchedInWindowsAsAccuratelyAsWhole) {
+  // Ten frames in time order through two runs of the same pipeline, windows on and off: the
+  // first frame is whole (no solved frame before it), the next ones windowed, each within a
+  // small fraction of an arcsecond of the whole-frame solution (centroids within ~0.02 px).
+  const Shared& s = Get();
+  PipelineConfig whole_config = s.setup.pipeline;
+  whole_config.tracking.windowed = false;
+  SensorPipeline windowed(s.setup.sensor, s.setup.pipeline, s.catalog, s.db);
+  SensorPipeline whole(s.setup.sensor, whole_config, s.catalog, s.db);
+  const Mat3 R_deck_from_sensor = DeckFromSensor(InstallationAnglesFromDeg(s.setup.sensor.design_installation));
+  SensorRun run_windowed(windowed, R_deck_from_sensor);
+  SensorRun run_whole(whole, R_deck_from_sensor);
+  int windowed_frames = 0;
+  for (int k = 0; k < 10; ++k) {
+    const Frame frame = MakeFrame(k);
+    const FrameSolution a = run_windowed.Process(frame.image, frame.conditions);
+    const FrameSolution b = run_whole.Process(frame.image, frame.conditions);
+    ASSERT_TRUE(a.ok()) << "frame " << k << ": " << a.reason;
+    ASSERT_TRUE(b.ok()) << "frame " << k << ": " << b.reason;
+    EXPECT_FALSE(b.windowed);
+    EXPECT_EQ(a.windowed, k > 0) << "frame " << k;  // frame 0 has no solved frame before it
+    if (!a.windowed) continue;
+    ++windowed_frames;
+    EXPECT_EQ(a.mode, IdentificationMode::kTracking);
+    EXPECT_FALSE(a.window_fallback);
+    EXPECT_LT(a.extraction.windows_px, a.extraction.width_px * a.extraction.height_px / 5);
+    EXPECT_GE(a.used, b.used - 2) << "frame " << k;
+    const double boresight_arcsec = AngleBetween(a.R_dp_from_sensor()->col(0), b.R_dp_from_sensor()->col(0)) / kArcsecToRad;
+    EXPECT_LT(boresight_arcsec, 0.1) << "frame " << k;
+    EXPECT_LT(ErrorArcsec(a, frame.truth.R_dp_from_sensor), ErrorArcsec(b, frame.truth.R_dp_from_sensor) + 1.0);
+  }
+  EXPECT_EQ(windowed_frames, 9);
+}
+
+TEST(SensorPipelineWindows, EveryNthFrameIsWholeAndAPriorOffByMoreThanTheWindowsFallsBack) {
+  const Shared& s = Get();
+  PipelineConfig config = s.setup.pipeline;
+  config.tracking.full_frame_every = 3;
+  SensorPipeline pipeline(s.setup.sensor, config, s.catalog, s.db);
+  // Frame 0 without a prior (lost-in-space, whole); then priors from the truth.
+  const Frame first = MakeFrame(0);
+  ASSERT_TRUE(pipeline.Process(first.image, first.conditions, std::nullopt).ok());
+  std::vector<bool> windowed;
+  for (int k = 1; k <= 6; ++k) {
+    const Frame frame = MakeFrame(k);
+    const FrameSolution solution = pipeline.Process(frame.image, frame.conditions, frame.truth.R_dp_from_sensor);
+    ASSERT_TRUE(solution.ok()) << solution.reason;
+    windowed.push_back(solution.windowed);
+  }
+  // Two windowed frames, then a whole one (full_frame_every 3), and again.
+  EXPECT_EQ(windowed, (std::vector<bool>{true, true, false, true, true, false}));
+
+  // A prior 10 px off (more than half the 8 px window margin): the windows do not decide;
+  // the frame is extracted whole and tracks.
+  const Frame frame = MakeFrame(7);
+  const Mat3 prior = frame.truth.R_dp_from_sensor * Rz(280.0 * kArcsecToRad);
+  const FrameSolution solution = pipeline.Process(frame.image, frame.conditions, prior);
+  ASSERT_TRUE(solution.ok()) << solution.reason;
+  EXPECT_TRUE(solution.window_fallback);
+  EXPECT_FALSE(solution.windowed);
+  EXPECT_EQ(solution.mode, IdentificationMode::kTracking);
+  EXPECT_LT(AngleBetween(solution.R_dp_from_sensor()->col(0), frame.truth.R_dp_from_sensor.col(0)) / kArcsecToRad, 2.0);
+}
+
 }  // namespace
 }  // namespace astrodeck

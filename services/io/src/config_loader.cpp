@@ -102,6 +102,9 @@ void ReadPipeline(MapReader map, PipelineConfig* out) {
   tracking.Read("min_tracked_stars", &t.min_tracked_stars, false);
   tracking.Read("max_prior_age_s", &t.max_prior_age_s, false);
   tracking.Read("extra_magnitudes", &t.extra_magnitudes, false);
+  tracking.Read("windowed", &t.windowed, false);
+  tracking.Read("window_margin_px", &t.window_margin_px, false);
+  tracking.Read("full_frame_every", &t.full_frame_every, false);
   tracking.Finish();
 
   MapReader attitude = map.Map("attitude", false);

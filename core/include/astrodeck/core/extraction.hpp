@@ -206,6 +206,9 @@ struct ExtractionResult {
   double background_noise_adu = 0.0;
   int width_px = 0;
   int height_px = 0;
+  // ExtractWindows: the merged windows searched and their pixels; 0 for a whole frame.
+  int windows = 0;
+  long windows_px = 0;
   bool Ok() const { return status == ExtractionStatus::kOk; }
 };
 
@@ -224,9 +227,24 @@ class StarExtractor {
   // ignored. Returns kInvalidConfig if the config does not validate.
   ExtractionResult Extract(const cv::Mat& image, const std::vector<cv::Point>& hot_pixels = {});
 
+  // Windowed extraction (tracking mode): only inside `windows` (image coordinates; clipped to
+  // the image, and windows that overlap merged into their bounding box until none do). Each
+  // merged window goes through the same steps as a whole frame (Extract), as a sub-image with
+  // its own background tiles (a window smaller than two tiles has one level and noise);
+  // centroids and events come back in image coordinates. at_edge marks a source clipped by
+  // its window's border. The frame is kSaturated when more than max_saturated_fraction of the
+  // windows' pixels are saturated. The result's background level and noise are the medians
+  // over the windows; `windows_px` counts the pixels searched.
+  ExtractionResult ExtractWindows(const cv::Mat& image, const std::vector<cv::Rect>& windows,
+                                  const std::vector<cv::Point>& hot_pixels = {});
+
   const ExtractionConfig& config() const { return config_; }
 
  private:
+  // The checks both entry points make (config, type, size); false with `result` filled.
+  bool Accept(const cv::Mat& image, ExtractionResult* result) const;
+  double Saturation(const cv::Mat& image) const;
+
   ExtractionConfig config_;
   bool config_valid_ = false;
   std::unique_ptr<detail::ExtractionWorkspace> work_;

@@ -26,6 +26,21 @@
 // At least min_tracked_stars fine matches (and an attitude that passes) make a tracking
 // solution; otherwise the frame falls back to lost-in-space (FrameSolution::fell_back).
 //
+// WINDOWS. With a prior and tracking.windowed, the frame is not searched whole: the tracking
+// stars predicted in step 1 (all of them, including those up to coarse_gate_px outside the
+// image, which are about to enter it) each get a square window of half-size
+//   window_margin_px + 0.75 * (the previous frame's median trail, px) + the extractor's margin,
+// and only those are extracted (StarExtractor::ExtractWindows: the same steps as a whole
+// frame). The margin covers the prior's error in the image (at 10 Hz a few px) and the trail
+// growing between frames. Every full_frame_every-th frame with a prior is extracted whole, so
+// that stars the prior does not predict (a wrong prior, a bright new object) are found, and
+// the hot-pixel learner sees whole frames only. Windows are used only right after a solved
+// frame, and not when the prior's coarse offset (step 2) exceeds half window_margin_px. A
+// windowed frame that does not make a
+// tracking solution is extracted again whole and goes the usual way (tracking, then
+// lost-in-space): FrameSolution::window_fallback. A star entering the field is predicted, and
+// windowed, from the frame its prediction is within coarse_gate_px of the image.
+//
 // WEIGHTS. Each star's 1-sigma per-axis direction error (the Shuster measurement model):
 //   sigma_px  = sqrt((centroid_scale * size_px / snr)^2 + centroid_floor_px^2)
 //   sigma_rad = sqrt((sigma_px * plate scale)^2 + systematic_arcsec^2)
@@ -91,6 +106,10 @@ struct TrackingConfig {
   double max_prior_age_s = 2.0;
   // AttitudeTracker: solutions further apart than this give no angular rate, s.
   double max_rate_baseline_s = 1.0;
+  // Windowed extraction with a prior (WINDOWS above).
+  bool windowed = true;
+  double window_margin_px = 8.0;  // (0, 200]
+  int full_frame_every = 10;       // [1, 10000]; 1: every frame whole
   ConfigIssues Validate() const;
 };
 
@@ -197,7 +216,10 @@ struct FrameSolution {
   int identified = 0;   // stars.size()
   int used = 0;         // not rejected by the attitude solution
   int tracking_matches = 0;  // fine matches of the tracking attempt (diagnostic)
+  double tracking_offset_px = 0.0;  // the prior's coarse image-plane error (TRACKING step 2), px
   int fragments_dropped = 0;  // by StreakCheckConfig
+  bool windowed = false;         // extracted in windows only (WINDOWS); extraction.windows says how many
+  bool window_fallback = false;  // windows were tried and did not hold: extracted whole again
   double variance_factor = 1.0;  // F applied to the noise model's star variances (WEIGHTS)
   double median_trail_px = 0.0;  // median fitted trail length of the detections, 0 if < 3
   std::optional<IdentificationResult> lost_in_space;  // when it ran
@@ -231,8 +253,14 @@ class SensorPipeline {
  private:
   struct Candidate;
   using CandidateDetectionPairs = std::vector<std::pair<std::size_t, std::size_t>>;
+  // `predicted`: the candidates of step 1 when already made (the windowed path).
   bool Track(const SkyFrame& sky, const Refraction& refraction, const Mat3& R_dp_from_sensor_prior,
-             FrameSolution* solution) const;
+             FrameSolution* solution, std::vector<Candidate> predicted = {}) const;
+  // One pass over the frame: whole, or (windowed) in windows around the prior's predictions,
+  // where nothing but tracking is tried.
+  FrameSolution ProcessPass(const cv::Mat& image, const FrameConditions& conditions,
+                            const std::optional<Mat3>& R_dp_from_sensor_prior, bool windowed);
+  std::vector<cv::Rect> WindowsAround(const std::vector<Candidate>& candidates) const;
   // Tracking steps (TRACKING above): 1. the tracking stars near the prior's boresight,
   // observed and projected with the prior; the mutual nearest (candidate, detection) pairs
   // with the candidates shifted by an offset; 2. the coarse offset (median); 3. the pairs as
@@ -264,6 +292,10 @@ class SensorPipeline {
   HotPixelLearner learner_;
   double plate_scale_rad_per_px_ = 0.0;
   std::vector<IdentificationStar> tracking_stars_;
+  // WINDOWS state: frames with a prior since the last whole one; the last trail length.
+  int windowed_since_whole_ = 0;
+  double last_trail_px_ = 0.0;
+  bool last_solved_ = false;  // the last frame processed was solved
 };
 
 // Predicts the attitude for the next frame from the accepted solutions: constant angular
