@@ -1,6 +1,8 @@
 // astrodeck-sensor --config config/sensors/a1.yaml: one star sensor's DDS service.
 // Exit codes (app/program.hpp): 0 after SIGINT/SIGTERM, 1 failure at start (message on
 // stderr), 2 usage error.
+#include <opencv2/core/utility.hpp>
+
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -24,6 +26,7 @@ const std::vector<OptionSpec> kOptions = {
     {"dds-profile", "NAME", "participant profile, default astrodeck_participant"},
     {"catalog", "FILE", "catalog, default $ASTRODECK_CATALOG or the bundled one"},
     {"cache-dir", "DIR", "identification database cache, default $ASTRODECK_CACHE_DIR or ~/.cache/astrodeck"},
+    {"opencv-threads", "N", "OpenCV worker threads (0..64), default 0: sequential, one frame on one core"},
 };
 
 constexpr const char* kProgram = "astrodeck-sensor";
@@ -65,6 +68,9 @@ int Run(const std::vector<std::string>& argv) {
   options.catalog_file = args.Value("catalog").value_or(app::DefaultCatalogPath());
   options.cache_dir = args.Value("cache-dir").value_or(io::DefaultCacheDir());
   options.participant.name = kProgram;
+  // Frames are processed one at a time, and the sensors of a ship computer share its cores:
+  // OpenCV's own threads (TBB) would spin on them for a few small filters per frame.
+  cv::setNumThreads(static_cast<int>(args.Integer("opencv-threads", 0, 64).value_or(0)));
 
   const std::atomic<bool>& stop = app::StopOnSignals();
   sensor::SensorService service(options);
