@@ -39,7 +39,7 @@ void RunScenario(const std::string& path, const StarCatalog& catalog, int frames
   const ScenarioConfig scenario = bench::LoadScenarioOrDie(path);
   for (std::size_t s = 0; s < scenario.sensors.size(); ++s) {
     std::vector<double> extraction_ms, track_ms, lis_ms, boresight, roll, variance_factor;
-    std::vector<double> axis_error[3], axis_sigma[3];
+    std::vector<double> axis_error[3], axis_sigma[3], exposure_offset;
     int n = 0, ok = 0, tracked = 0, failed = 0, clouded = 0, stars_identified = 0, stars_rejected = 0;
     int windowed = 0, window_fallbacks = 0;
     std::vector<double> windowed_ms, whole_ms, window_share, frame_ms;
@@ -80,6 +80,7 @@ void RunScenario(const std::string& path, const StarCatalog& catalog, int frames
             axis_error[a].push_back(d[a] / kArcsecToRad);
             axis_sigma[a].push_back(std::sqrt(P(a, a)) / kArcsecToRad);
           }
+          exposure_offset.push_back(solution.exposure_mean_offset_rad.norm() / kArcsecToRad);
           variance_factor.push_back(solution.variance_factor);
           stars_identified += solution.identified;
           stars_rejected += solution.identified - solution.used;
@@ -110,6 +111,8 @@ void RunScenario(const std::string& path, const StarCatalog& catalog, int frames
                 Rms(axis_error[1]) / Rms(axis_sigma[1]), Rms(axis_error[1]), Rms(axis_sigma[1]),
                 Rms(axis_error[2]) / Rms(axis_sigma[2]), Rms(axis_error[2]), Rms(axis_sigma[2]),
                 Percentile(variance_factor, 0.5));
+    std::printf("    exposure-mean correction (sensor_run.hpp) median %.3f\", p99 %.3f\"\n", Percentile(exposure_offset, 0.5),
+                Percentile(exposure_offset, 0.99));
     std::printf("    stars rejected by their frame's outlier test: %d of %d (%.2f %%)\n", stars_rejected, stars_identified,
                 stars_identified > 0 ? 100.0 * stars_rejected / stars_identified : 0.0);
   }

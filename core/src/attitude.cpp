@@ -29,11 +29,60 @@ constexpr double kSequentialRotationThreshold = 0.5;
 [[maybe_unused]] bool IsUnit(const Vec3& v) { return v.allFinite() && std::abs(v.norm() - 1.0) < 1e-6; }
 
 [[maybe_unused]] bool IsValidStar(const AttitudeStar& star) {
-  return IsUnit(star.w_sensor) && IsUnit(star.v_ref) && std::isfinite(star.sigma_rad) &&
-         star.sigma_rad > 0.0;
+  const bool isotropic_ok = IsUnit(star.w_sensor) && IsUnit(star.v_ref) && std::isfinite(star.sigma_rad) &&
+                            star.sigma_rad > 0.0;
+  if (!isotropic_ok || !star.anisotropic()) return isotropic_ok;
+  return IsUnit(star.along_sensor) && std::abs(star.along_sensor.dot(star.w_sensor)) < 1e-6 &&
+         std::isfinite(star.sigma_along_rad) && star.sigma_along_rad >= star.sigma_rad;
 }
 
-double Weight(const AttitudeStar& star) { return 1.0 / (star.sigma_rad * star.sigma_rad); }
+// The Wahba weight: 1 / sigma^2, or for an anisotropic star the geometric mean of its two
+// weights (only the starting point of the refinement depends on it).
+double Weight(const AttitudeStar& star) {
+  return star.anisotropic() ? 1.0 / (star.sigma_rad * star.sigma_along_rad) : 1.0 / (star.sigma_rad * star.sigma_rad);
+}
+
+// The tangent-plane weight W (1/rad^2) of ANISOTROPIC STARS (attitude.hpp), in w's axes.
+Mat3 TangentWeight(const AttitudeStar& star) {
+  const Vec3& w = star.w_sensor;
+  const double across = 1.0 / (star.sigma_rad * star.sigma_rad);
+  Mat3 W = across * (Mat3::Identity() - w * w.transpose());
+  if (star.anisotropic()) {
+    const double along = 1.0 / (star.sigma_along_rad * star.sigma_along_rad);
+    W.noalias() += (along - across) * star.along_sensor * star.along_sensor.transpose();
+  }
+  return W;
+}
+
+// A star's residual against R_sensor_from_ref, normalised by its sigmas, and its share of
+// the loss (1/2 r^T W r). Isotropic: angle / sigma and 1/2 a |r|^2 as in Wahba's loss.
+struct NormalizedResidual {
+  double angle_rad = 0.0;
+  double normalized = 0.0;
+  double loss = 0.0;
+};
+
+NormalizedResidual Normalize(const AttitudeStar& star, const Mat3& R_sensor_from_ref) {
+  NormalizedResidual out;
+  const Vec3 predicted = R_sensor_from_ref * star.v_ref;
+  const Vec3 r = star.w_sensor - predicted;
+  out.angle_rad = AngleBetween(star.w_sensor, predicted);
+  if (star.anisotropic()) {
+    const double r_W_r = r.dot(TangentWeight(star) * r);
+    out.normalized = std::sqrt(r_W_r);
+    out.loss = 0.5 * r_W_r;
+  } else {
+    out.normalized = out.angle_rad / star.sigma_rad;
+    out.loss = 0.5 * Weight(star) * r.squaredNorm();
+  }
+  return out;
+}
+
+Mat3 Skew(const Vec3& v) {
+  Mat3 S;
+  S << 0.0, -v.z(), v.y(), v.z(), 0.0, -v.x(), -v.y(), v.x(), 0.0;
+  return S;
+}
 
 // Attitude profile matrix B = sum_i a_i w_i v_i^T with the weights normalised to sum 1.
 // R_sensor_from_ref maximises the gain tr(R B^T) = sum_i a_i w_i . (R v_i).
@@ -223,11 +272,39 @@ WahbaSolution Solve(const std::vector<AttitudeStar>& stars, const Indices& used,
 
 Mat3 InformationMatrix(const std::vector<AttitudeStar>& stars, const Indices& used) {
   Mat3 F = Mat3::Zero();
-  for (int i : used) {
-    const Vec3& w = stars[i].w_sensor;
-    F.noalias() += Weight(stars[i]) * (Mat3::Identity() - w * w.transpose());
-  }
+  for (int i : used) F.noalias() += StarInformation(stars[i]);
   return F;
+}
+
+// Gauss-Newton on the anisotropic loss from a Wahba solution. The predicted direction
+// p = R v moves, for R' = exp(-[d]x) R, by [p]x d, so each step solves
+//   (sum [p]x^T W [p]x) d = sum [p]x^T W (w - p).
+// Nothing to do when every used star is isotropic (Wahba's solution is then the minimum).
+void RefineAnisotropic(const std::vector<AttitudeStar>& stars, const Indices& used, WahbaSolution* solution) {
+  if (!solution->converged ||
+      std::none_of(used.begin(), used.end(), [&](int i) { return stars[i].anisotropic(); })) {
+    return;
+  }
+  constexpr int kMaxSteps = 5;
+  constexpr double kConvergedRad = 1e-10;  // 2e-5 arcsec
+  Mat3 R = solution->R_sensor_from_ref;
+  for (int step = 0; step < kMaxSteps; ++step) {
+    Mat3 H = Mat3::Zero();
+    Vec3 g = Vec3::Zero();
+    for (int i : used) {
+      const Vec3 p = R * stars[i].v_ref;
+      const Mat3 J = Skew(p);
+      const Mat3 W = TangentWeight(stars[i]);
+      H.noalias() += J.transpose() * W * J;
+      g.noalias() += J.transpose() * (W * (stars[i].w_sensor - p));
+    }
+    const Vec3 d = H.ldlt().solve(g);
+    if (!d.allFinite()) return;  // keep the Wahba solution
+    R = ExpRotation(-d) * R;
+    if (d.norm() < kConvergedRad) break;
+  }
+  solution->q_ref_from_sensor = CanonicalSign(Quat(Mat3(R.transpose())));
+  solution->R_sensor_from_ref = solution->q_ref_from_sensor.toRotationMatrix().transpose();
 }
 
 
@@ -279,6 +356,29 @@ WahbaSolution SolveWahba(const std::vector<AttitudeStar>& stars, WahbaMethod met
   return Solve(stars, AllIndices(stars.size()), method, max_newton_iterations);
 }
 
+WahbaSolution SolveWeighted(const std::vector<AttitudeStar>& stars, WahbaMethod method, int max_newton_iterations) {
+  assert(stars.size() >= 2);
+  assert(std::all_of(stars.begin(), stars.end(), IsValidStar));
+  const Indices all = AllIndices(stars.size());
+  WahbaSolution solution = Solve(stars, all, method, max_newton_iterations);
+  RefineAnisotropic(stars, all, &solution);
+  return solution;
+}
+
+double StarChiSquare(const AttitudeStar& star, const Mat3& R_sensor_from_ref) {
+  return 2.0 * Normalize(star, R_sensor_from_ref).loss;
+}
+
+Mat3 StarInformation(const AttitudeStar& star) {
+  const Vec3& w = star.w_sensor;
+  const double across = 1.0 / (star.sigma_rad * star.sigma_rad);
+  if (!star.anisotropic()) return across * (Mat3::Identity() - w * w.transpose());
+  const Vec3& u = star.along_sensor;
+  const Vec3 c = w.cross(u);
+  const double along = 1.0 / (star.sigma_along_rad * star.sigma_along_rad);
+  return across * u * u.transpose() + along * c * c.transpose();
+}
+
 Mat3 ShusterInformationMatrix(const std::vector<AttitudeStar>& stars) {
   assert(std::all_of(stars.begin(), stars.end(), IsValidStar));
   return InformationMatrix(stars, AllIndices(stars.size()));
@@ -317,6 +417,7 @@ AttitudeResult EstimateAttitude(const AttitudeInput& input, const AttitudeConfig
     }
 
     solution = Solve(stars, used, config.method, config.max_newton_iterations);
+    RefineAnisotropic(stars, used, &solution);
     ++diag.solves;
     diag.newton_iterations = solution.newton_iterations;
     diag.sequential_rotation_axis = solution.sequential_rotation_axis;
@@ -326,8 +427,8 @@ AttitudeResult EstimateAttitude(const AttitudeInput& input, const AttitudeConfig
     }
 
     for (std::size_t i = 0; i < stars.size(); ++i) {
-      const double angle = AngleBetween(stars[i].w_sensor, solution.R_sensor_from_ref * stars[i].v_ref);
-      residuals[i] = {stars[i].id, angle * kRadToArcsec, angle / stars[i].sigma_rad, rejected[i]};
+      const NormalizedResidual r = Normalize(stars[i], solution.R_sensor_from_ref);
+      residuals[i] = {stars[i].id, r.angle_rad * kRadToArcsec, r.normalized, rejected[i]};
     }
     const auto worst = std::max_element(used.begin(), used.end(), [&](int l, int r) {
       return residuals[l].normalized < residuals[r].normalized;
@@ -349,8 +450,7 @@ AttitudeResult EstimateAttitude(const AttitudeInput& input, const AttitudeConfig
   double sum_squared_arcsec = 0.0;
   for (int i : used) {
     sum_squared_arcsec += diag.residuals[i].residual_arcsec * diag.residuals[i].residual_arcsec;
-    const Vec3 difference = stars[i].w_sensor - solution.R_sensor_from_ref * stars[i].v_ref;
-    diag.loss += 0.5 * Weight(stars[i]) * difference.squaredNorm();
+    diag.loss += Normalize(stars[i], solution.R_sensor_from_ref).loss;
   }
   diag.residual_rms_arcsec = std::sqrt(sum_squared_arcsec / static_cast<double>(used.size()));
   diag.lambda_max = solution.lambda_max;

@@ -42,7 +42,7 @@ CalibrationFrame CalibrationFrameFrom(const FrameSolution& solution, const std::
   frame.residual_rms_arcsec = solution.attitude.diagnostics.residual_rms_arcsec;
   frame.covariance_sensor = solution.attitude.estimate->covariance_sensor;
   for (const ObservedStar& star : solution.stars) {
-    if (!star.rejected) frame.stars.push_back({star.hip, star.w_sensor, star.v_dp, star.sigma_rad});
+    if (!star.rejected) frame.stars.push_back(star.ToAttitudeStar());
   }
   return frame;
 }

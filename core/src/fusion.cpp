@@ -30,8 +30,9 @@ PreparedHead Prepare(const FusionHeadInput& input) {
   for (const FusionStar& star : input.frame->stars) {
     assert(star.sigma_rad > 0.0);
     const Vec3 b_deck = R_deckepoch_from_sensor * star.w_sensor;
-    head.stars.push_back({star.hip, b_deck, star.v_dp, star.sigma_rad});
-    head.information += (Mat3::Identity() - b_deck * b_deck.transpose()) / (star.sigma_rad * star.sigma_rad);
+    head.stars.push_back({star.hip, b_deck, star.v_dp, star.sigma_rad, R_deckepoch_from_sensor * star.along_sensor,
+                          star.sigma_along_rad});
+    head.information += StarInformation(head.stars.back());
   }
   head.common = R_deck_from_sensor * input.calibration->covariance_sensor * R_deck_from_sensor.transpose() +
                 input.motion.covariance_deck;
@@ -67,7 +68,7 @@ Joint SolveJoint(const std::vector<const PreparedHead*>& heads) {
     joint.why = "the stars are (nearly) collinear";
     return joint;
   }
-  const WahbaSolution wahba = SolveWahba(stars, WahbaMethod::kQuest);
+  const WahbaSolution wahba = SolveWeighted(stars, WahbaMethod::kQuest);
   if (!wahba.converged) {
     joint.why = "QUEST did not converge";
     return joint;
@@ -113,7 +114,9 @@ HeadFrame HeadFrameFrom(SensorId head, std::int64_t utc_unix_ns, double exposure
   frame.utc_unix_ns = utc_unix_ns;
   frame.exposure_s = exposure_s;
   for (const ObservedStar& star : solution.stars) {
-    if (!star.rejected) frame.stars.push_back({star.hip, star.w_sensor, star.v_dp, star.sigma_rad});
+    if (!star.rejected) {
+      frame.stars.push_back({star.hip, star.w_sensor, star.v_dp, star.sigma_rad, star.along_sensor, star.sigma_along_rad});
+    }
   }
   return frame;
 }

@@ -48,6 +48,7 @@ ConfigIssues TrackingConfig::Validate() const {
   CheckPositive(issues, "max_rate_baseline_s", max_rate_baseline_s, 60.0, " s");
   CheckPositive(issues, "window_margin_px", window_margin_px, 200.0, " px");
   CheckInt(issues, "full_frame_every", full_frame_every, 1, 10000);
+  CheckPositive(issues, "exposure_correction_window_s", exposure_correction_window_s, 60.0, " s");
   return issues;
 }
 
@@ -187,12 +188,35 @@ ObservedStar SensorPipeline::MakeStar(const DetectedStar& detection, std::size_t
   star.v_mag = catalog_[catalog_index].v_mag;
   const StarNoiseModel& noise = config_.noise;
   const double snr = std::max(detection.snr, 1.0);
-  const double size_px = std::max(detection.sigma_major_px, config_.extraction.psf_sigma_px);
-  double sigma_px = std::hypot(noise.centroid_scale * size_px / snr, noise.centroid_floor_px);
+  const auto sigma_rad = [&](double sigma_px) {
+    return std::hypot(sigma_px * plate_scale_rad_per_px_, noise.systematic_arcsec * kArcsecToRad);
+  };
+  const double major_px = std::max(detection.sigma_major_px, config_.extraction.psf_sigma_px);
+  double along_px = std::hypot(noise.centroid_scale * major_px / snr, noise.centroid_floor_px);
+  const bool trail = detection.method == CentroidMethod::kStreakFit || detection.elongated;
   if (detection.method == CentroidMethod::kStreakFit) {
-    sigma_px = std::max(sigma_px, noise.streak_fit_scale * detection.centroid_sigma_px);
+    along_px = std::max(along_px, noise.streak_fit_scale * detection.centroid_sigma_px);
   }
-  star.sigma_rad = std::hypot(sigma_px * plate_scale_rad_per_px_, noise.systematic_arcsec * kArcsecToRad);
+  if (!trail) {
+    star.sigma_rad = sigma_rad(along_px);
+    return star;
+  }
+  // Anisotropic: across the trail from the minor axis, along it from the major axis.
+  const double minor_px = std::max(detection.sigma_minor_px, config_.extraction.psf_sigma_px);
+  const double across_px = std::min(along_px, std::hypot(noise.centroid_scale * minor_px / snr, noise.centroid_floor_px));
+  star.sigma_rad = sigma_rad(across_px);
+  star.sigma_along_rad = sigma_rad(along_px);
+  // The major axis' direction on the sky: one pixel along it through the camera model.
+  const PixelCoord step{detection.centroid.col_px + std::cos(detection.angle_rad),
+                        detection.centroid.row_px + std::sin(detection.angle_rad)};
+  const Vec3 towards = camera_.PixelToSensor(step) - star.w_sensor;
+  const Vec3 along = towards - towards.dot(star.w_sensor) * star.w_sensor;
+  if (along.norm() > 0.0 && along.allFinite()) {
+    star.along_sensor = along.normalized();
+  } else {
+    star.sigma_rad = star.sigma_along_rad;  // no direction: isotropic at the larger sigma
+    star.sigma_along_rad = 0.0;
+  }
   return star;
 }
 
@@ -330,7 +354,7 @@ bool SensorPipeline::Track(const SkyFrame& sky, const Refraction& refraction,
     return false;
   }
   AttitudeInput input;
-  for (const ObservedStar& star : stars) input.stars.push_back({star.hip, star.w_sensor, star.v_dp, star.sigma_rad});
+  for (const ObservedStar& star : stars) input.stars.push_back(star.ToAttitudeStar());
   const AttitudeResult first = EstimateAttitude(input, config_.attitude);
   if (!first.ok()) return false;
   ProjectCandidates(first.estimate->R_sensor_from_ref, &candidates);  // the reference frame is DP
@@ -402,19 +426,65 @@ void SensorPipeline::DropFragments(FrameSolution* solution) const {
   solution->stars.erase(end, solution->stars.end());
 }
 
+namespace {
+
+// A star's sigmas with the isotropic part of its variance scaled by F: sigma^2 -> F sigma^2
+// on both axes, and a trail's along-trail excess (sigma_along^2 - sigma^2, the trail model)
+// kept. Seeing and scintillation, what residuals above the model reveal, add to both axes
+// alike. F < 1 (residuals below the model) scales both: which part was pessimistic is
+// not known.
+void ScaleIsotropicVariance(double F, double* sigma_rad, double* sigma_along_rad) {
+  if (F < 1.0) {
+    *sigma_rad *= std::sqrt(F);
+    *sigma_along_rad *= std::sqrt(F);
+    return;
+  }
+  if (*sigma_along_rad > 0.0) {
+    const double excess = *sigma_along_rad * *sigma_along_rad - *sigma_rad * *sigma_rad;
+    *sigma_along_rad = std::sqrt(F * *sigma_rad * *sigma_rad + std::max(excess, 0.0));
+  }
+  *sigma_rad *= std::sqrt(F);
+}
+
+}  // namespace
+
 void SensorPipeline::ScaleByResiduals(AttitudeInput* input, FrameSolution* solution) const {
   const double prior_dof = config_.noise.residual_prior_dof;
-  const double first = ChiSquarePerDof(solution->attitude, prior_dof);
-  const double scale = std::sqrt(first);
-  for (AttitudeStar& star : input->stars) star.sigma_rad *= scale;
+  const AttitudeResult& result = solution->attitude;
+  double first = ChiSquarePerDof(result, prior_dof);
+  // With trails the factor that makes F = (prior_dof + F chi2(F)) / (prior_dof + dof) hold
+  // is found by iteration (a contraction: F chi2(F) grows more slowly than F); without, the
+  // first step is the exact answer.
+  const double dof = 2.0 * result.diagnostics.stars_used - 3.0;
+  const bool trails = std::any_of(input->stars.begin(), input->stars.end(), [](const AttitudeStar& s) { return s.anisotropic(); });
+  if (trails && dof > 0.0 && first > 1.0) {
+    const Mat3& R_sensor_from_dp = result.estimate->R_sensor_from_ref;
+    for (int iteration = 0; iteration < 30; ++iteration) {
+      double chi2 = 0.0;
+      for (std::size_t i = 0; i < input->stars.size(); ++i) {
+        if (result.diagnostics.residuals[i].rejected) continue;
+        AttitudeStar star = input->stars[i];
+        ScaleIsotropicVariance(first, &star.sigma_rad, &star.sigma_along_rad);
+        chi2 += StarChiSquare(star, R_sensor_from_dp);
+      }
+      const double next = (prior_dof + first * chi2) / (prior_dof + dof);
+      const bool converged = std::abs(next - first) <= 1e-9 * first;
+      first = next;
+      if (converged) break;
+    }
+  }
+  for (AttitudeStar& star : input->stars) ScaleIsotropicVariance(first, &star.sigma_rad, &star.sigma_along_rad);
   AttitudeResult again = EstimateAttitude(*input, config_.attitude);
   if (!again.ok()) return;  // keep the first solution and its model sigmas
   const double second = ChiSquarePerDof(again, prior_dof);
   SetCovariance(again.estimate->covariance_sensor * second, &*again.estimate);
   solution->attitude = std::move(again);
   solution->variance_factor = first * second;
-  const double star_scale = std::sqrt(solution->variance_factor);
-  for (ObservedStar& star : solution->stars) star.sigma_rad *= star_scale;
+  for (ObservedStar& star : solution->stars) {
+    ScaleIsotropicVariance(first, &star.sigma_rad, &star.sigma_along_rad);
+    star.sigma_rad *= std::sqrt(second);
+    star.sigma_along_rad *= std::sqrt(second);
+  }
 }
 
 void SensorPipeline::SolveAttitude(FrameSolution* solution) const {
@@ -422,7 +492,7 @@ void SensorPipeline::SolveAttitude(FrameSolution* solution) const {
   DropFragments(solution);
   AttitudeInput input;
   for (const ObservedStar& star : solution->stars) {
-    input.stars.push_back({star.hip, star.w_sensor, star.v_dp, star.sigma_rad});
+    input.stars.push_back(star.ToAttitudeStar());
   }
   solution->attitude = EstimateAttitude(input, config_.attitude);
   if (config_.noise.residual_scaling && solution->attitude.ok()) ScaleByResiduals(&input, solution);

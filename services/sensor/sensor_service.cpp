@@ -182,8 +182,9 @@ void SensorService::HandleImage(const msg::RawImage& image) {
     solution.status = FrameStatus::kBadConditions;
     solution.reason = degraded_reason_;
   } else {
+    const double exposure_s = std::isfinite(image.exposure_s()) && image.exposure_s() > 0.0 ? image.exposure_s() : 0.0;
     const FrameConditions conditions{UtcFromUnixNs(frame_ns), *position_.value, *weather_.value,
-                                     environment_.earth_orientation};
+                                     environment_.earth_orientation, exposure_s};
     solution = run_.Process(pixels, conditions);
   }
   if (!solution.ok()) {

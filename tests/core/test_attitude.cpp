@@ -243,6 +243,100 @@ TEST(Attitude, MonteCarloErrorsMatchTheShusterCovariance) {
   EXPECT_NEAR(sum_two_loss / kTrials, 2 * kStars - 3, 0.05 * (2 * kStars - 3));
 }
 
+// Trails along sensor Z (as at sea, when the deck's motion smears every star the same
+// way): 1" across, 10" along.
+std::vector<AttitudeStar> TrailStars(const std::vector<Vec3>& field, const Mat3& R_ref_from_sensor, double across_rad,
+                                     double along_rad, std::mt19937_64& rng) {
+  std::normal_distribution<double> normal;
+  std::vector<AttitudeStar> stars = ExactStars(field, R_ref_from_sensor, across_rad);
+  for (AttitudeStar& star : stars) {
+    const Vec3& w = star.w_sensor;
+    star.along_sensor = (Vec3::UnitZ() - w.z() * w).normalized();
+    star.sigma_along_rad = along_rad;
+    const Vec3 across = w.cross(star.along_sensor);
+    star.w_sensor = (w + along_rad * normal(rng) * star.along_sensor + across_rad * normal(rng) * across).normalized();
+    star.along_sensor = (star.along_sensor - star.along_sensor.dot(star.w_sensor) * star.w_sensor).normalized();
+  }
+  return stars;
+}
+
+TEST(Attitude, TrailsAlongOneAxisGiveHonestSigmasOnEveryAxis) {
+  constexpr int kTrials = 2000;
+  constexpr int kStars = 12;
+  std::mt19937_64 rng(27);
+  const std::vector<Vec3> field = FieldDirections(rng, kStars, 8.0);
+  Vec3 sum_sq_error = Vec3::Zero(), sum_variance = Vec3::Zero(), sum_sq_error_isotropic = Vec3::Zero(),
+       sum_variance_isotropic = Vec3::Zero();
+  double sum_mahalanobis = 0.0, sum_two_loss = 0.0;
+  for (int trial = 0; trial < kTrials; ++trial) {
+    const Mat3 R_ref_from_sensor = RandomQuaternion(rng).toRotationMatrix();
+    const std::vector<AttitudeStar> stars = TrailStars(field, R_ref_from_sensor, 1.0 * kArcsec, 10.0 * kArcsec, rng);
+    const AttitudeResult result = EstimateAttitude({stars});
+    ASSERT_EQ(result.status, AttitudeStatus::kOk) << AttitudeStatusReason(result.status);
+    const Vec3 d = SensorFrameError(result.estimate->R_ref_from_sensor, R_ref_from_sensor);
+    sum_sq_error += d.cwiseAbs2();
+    sum_variance += result.estimate->covariance_sensor.diagonal();
+    sum_mahalanobis += d.dot(result.estimate->covariance_sensor.inverse() * d);
+    sum_two_loss += 2.0 * result.diagnostics.loss;
+    // The same stars with one isotropic sigma each (the RMS of the two): what a per-star
+    // scalar model reports.
+    std::vector<AttitudeStar> isotropic = stars;
+    for (AttitudeStar& star : isotropic) {
+      star.sigma_rad = std::sqrt(0.5 * (star.sigma_rad * star.sigma_rad + star.sigma_along_rad * star.sigma_along_rad));
+      star.along_sensor = Vec3::Zero();
+      star.sigma_along_rad = 0.0;
+    }
+    const AttitudeResult plain = EstimateAttitude({isotropic});
+    ASSERT_TRUE(plain.ok());
+    sum_sq_error_isotropic += SensorFrameError(plain.estimate->R_ref_from_sensor, R_ref_from_sensor).cwiseAbs2();
+    sum_variance_isotropic += plain.estimate->covariance_sensor.diagonal();
+  }
+  const Vec3 ratio = sum_sq_error.cwiseQuotient(sum_variance).cwiseSqrt();
+  const Vec3 ratio_isotropic = sum_sq_error_isotropic.cwiseQuotient(sum_variance_isotropic).cwiseSqrt();
+  std::cout << "[ info     ] RMS error / RMS sigma (roll, Y, Z): anisotropic " << ratio.transpose()
+            << ", isotropic " << ratio_isotropic.transpose() << "; RMS error Y "
+            << std::sqrt(sum_sq_error.y() / kTrials) * kRadToArcsec << "\" vs "
+            << std::sqrt(sum_sq_error_isotropic.y() / kTrials) * kRadToArcsec << "\", Z "
+            << std::sqrt(sum_sq_error.z() / kTrials) * kRadToArcsec << "\" vs "
+            << std::sqrt(sum_sq_error_isotropic.z() / kTrials) * kRadToArcsec << "\"\n";
+  for (int axis = 0; axis < 3; ++axis) EXPECT_NEAR(ratio[axis], 1.0, 0.08) << "axis " << axis;
+  EXPECT_NEAR(sum_mahalanobis / kTrials, 3.0, 0.3);
+  EXPECT_NEAR(sum_two_loss / kTrials, 2 * kStars - 3, 0.05 * (2 * kStars - 3));
+  // Rotation about Y moves the stars along Z, the trails' bad direction: Y is the weak axis.
+  EXPECT_GT(sum_variance.y(), 20.0 * sum_variance.z());
+  // One isotropic sigma per star puts the error on the wrong axes: far too small on Y, too
+  // large on Z. And the weighted solution is better on Z than the isotropic one.
+  EXPECT_GT(ratio_isotropic.y(), 1.3);
+  EXPECT_LT(ratio_isotropic.z(), 0.7);
+  EXPECT_LT(sum_sq_error.z(), 0.7 * sum_sq_error_isotropic.z());  // measured 0.56
+}
+
+TEST(Attitude, SolveWeightedIsWahbaForIsotropicStarsAndRefinesTrails) {
+  std::mt19937_64 rng(28);
+  const std::vector<Vec3> field = FieldDirections(rng, 10, 8.0);
+  const Mat3 R_ref_from_sensor = RandomQuaternion(rng).toRotationMatrix();
+  std::vector<AttitudeStar> stars = ExactStars(field, R_ref_from_sensor, 2.0 * kArcsec);
+  for (AttitudeStar& star : stars) star.w_sensor = Perturb(star.w_sensor, 2.0 * kArcsec, rng);
+  const WahbaSolution wahba = SolveWahba(stars, WahbaMethod::kQuest);
+  const WahbaSolution weighted = SolveWeighted(stars, WahbaMethod::kQuest);
+  EXPECT_EQ(wahba.R_sensor_from_ref, weighted.R_sensor_from_ref);  // bit for bit
+  // Exact trails: the refinement keeps the exact attitude.
+  std::vector<AttitudeStar> exact = ExactStars(field, R_ref_from_sensor, 1.0 * kArcsec);
+  for (AttitudeStar& star : exact) {
+    star.along_sensor = star.w_sensor.unitOrthogonal();
+    star.sigma_along_rad = 30.0 * kArcsec;
+  }
+  EXPECT_THAT(Mat3(SolveWeighted(exact, WahbaMethod::kQuest).R_sensor_from_ref.transpose()),
+              RotationNear(R_ref_from_sensor, 1e-6));
+  // The information of a trail: the along sigma limits the rotation about w x along.
+  const AttitudeStar& star = exact.front();
+  const Mat3 F = StarInformation(star);
+  const Vec3 c = star.w_sensor.cross(star.along_sensor);
+  EXPECT_NEAR(c.dot(F * c), 1.0 / std::pow(30.0 * kArcsec, 2), 1e-6 / std::pow(30.0 * kArcsec, 2));
+  EXPECT_NEAR(star.along_sensor.dot(F * star.along_sensor), 1.0 / std::pow(kArcsec, 2), 1e-6 / std::pow(kArcsec, 2));
+  EXPECT_NEAR(star.w_sensor.dot(F * star.w_sensor), 0.0, 1e-6);
+}
+
 TEST(Attitude, RollIsTenToTwentyTimesWeakerThanCrossBoresightInAnEightDegreeField) {
   // Over many random 10-star fields in 8 x 8 deg (the paper's sensors): sigma_roll /
   // sigma_cross from the Shuster covariance. The paper notes expect ~18x.

@@ -286,13 +286,24 @@ TEST(FusionConversion, StarObservationsBecomeAHeadFrameAndBadStarsAreLeftOut) {
   no_weight.weight(0.0);
   msg::StarObservation not_unit = good;
   not_unit.w_sensor({2.0, 0.0, 0.0});
-  m.stars({good, no_weight, not_unit});
+  msg::StarObservation trail = good;  // along +Z, 5x worse along than across
+  trail.along_sensor({0.0, 0.0, 1.0});
+  trail.along_weight(good.weight() / 25.0);
+  msg::StarObservation trail_not_tangent = trail;
+  trail_not_tangent.along_sensor({1.0, 0.0, 0.0});
+  msg::StarObservation trail_better_along = trail;
+  trail_better_along.along_weight(2.0 * good.weight());
+  m.stars({good, no_weight, not_unit, trail, trail_not_tangent, trail_better_along});
   const HeadFrame frame = HeadFrameFromMsg(m);
   EXPECT_EQ(frame.head, SensorId::kA2);
   EXPECT_EQ(frame.exposure_s, 0.05);
-  ASSERT_EQ(frame.stars.size(), 1u);
+  ASSERT_EQ(frame.stars.size(), 2u);
   EXPECT_EQ(frame.stars[0].hip, 32349u);
   EXPECT_NEAR(frame.stars[0].sigma_rad, 2e-5, 1e-15);
+  EXPECT_EQ(frame.stars[0].sigma_along_rad, 0.0);
+  EXPECT_NEAR(frame.stars[1].sigma_rad, 2e-5, 1e-15);
+  EXPECT_NEAR(frame.stars[1].sigma_along_rad, 1e-4, 1e-15);
+  EXPECT_EQ(frame.stars[1].along_sensor, Vec3::UnitZ());
 }
 
 TEST(FusionConversion, AnInvalidFusedAttitudeCarriesNoAttitudeAndTheHeadsAreAMask) {

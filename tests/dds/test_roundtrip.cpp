@@ -71,6 +71,8 @@ msg::StarObservation MakeStar(int k) {
   s.w_sensor({0.99 - 0.01 * d, 0.1 + 0.001 * d, -0.05 - 0.002 * d});
   s.v_dp({0.3 + 0.01 * d, 0.6 - 0.003 * d, -0.7 + 0.004 * d});
   s.weight(2.0e9 + d);
+  s.along_sensor({0.0, 0.6 + 0.01 * d, -0.8});
+  s.along_weight(1.0e8 + d);
   s.column_px(511.25 + d);
   s.row_px(-3.5 + 2.0 * d);  // sub-pixel, negative: just off the top edge
   s.magnitude(-1.46 + 0.5 * d);
@@ -243,6 +245,8 @@ void ExpectEq(const msg::StarObservation& a, const msg::StarObservation& b) {
   EXPECT_EQ(a.w_sensor(), b.w_sensor());
   EXPECT_EQ(a.v_dp(), b.v_dp());
   EXPECT_EQ(a.weight(), b.weight());
+  EXPECT_EQ(a.along_sensor(), b.along_sensor());
+  EXPECT_EQ(a.along_weight(), b.along_weight());
   EXPECT_EQ(a.column_px(), b.column_px());
   EXPECT_EQ(a.row_px(), b.row_px());
   EXPECT_EQ(a.magnitude(), b.magnitude());

@@ -340,6 +340,56 @@ TEST(SensorPipeline, SigmasFollowTheFramesOwnResiduals) {
   EXPECT_GT(scaled.attitude.estimate->sigma_roll_arcsec, 1.5 * model.attitude.estimate->sigma_roll_arcsec);
 }
 
+// At sea every star of a frame is a trail running the same way, and the roll accelerates
+// during the exposure. Per sensor axis, RMS(error) / RMS(reported sigma) against the actual
+// attitude at mid-exposure must be honest (0.8-1.25 is the target; this short run of 80
+// frames allows 0.75-1.33). One isotropic sigma per trail gave 1.55 on A1's cross Y, and
+// the exposure-mean offset alpha T^2 / 24 added up to 0.6" common to all stars.
+TEST(SensorRun, TrailsAtSeaGiveHonestSigmasOnEveryAxisAtMidExposure) {
+  const Shared& s = Get();
+  auto loaded = io::LoadScenarioConfig("config/scenarios/at-sea.yaml");
+  ASSERT_TRUE(loaded.ok());
+  const ScenarioConfig& sea = loaded.value;
+  SensorPipeline pipeline(s.setup.sensor, s.setup.pipeline, s.catalog, s.db);
+  const SensorSimulator simulator(sea, 0, s.catalog);
+  // The true installation gives the first prior (test only: the frames then track at once).
+  SensorRun run(pipeline, simulator.R_deck_from_sensor());
+  run.SetShipAttitude(DpFromDeck(ShipAttitudeAnglesFromDeg(sea.attitude)));
+  Vec3 sum_sq_error = Vec3::Zero(), sum_variance = Vec3::Zero();
+  int solved = 0, trails = 0, stars = 0;
+  double largest_offset_arcsec = 0.0;
+  for (int index = 0; index < 80; ++index) {
+    const SimulatedFrame truth = simulator.Frame(index);
+    std::mt19937_64 rng = simulator.ImageRng(index);
+    const cv::Mat image = RenderFrame(truth.render, sea.imaging, rng).image;
+    const FrameSolution solution =
+        run.Process(image, {truth.utc, truth.position, sea.weather, sea.earth_orientation, sea.exposure_s});
+    if (!solution.ok()) continue;
+    ++solved;
+    const Vec3 d = LogRotation(Mat3(truth.R_dp_from_sensor.transpose() * *solution.R_dp_from_sensor()));
+    sum_sq_error += d.cwiseAbs2();
+    sum_variance += solution.attitude.estimate->covariance_sensor.diagonal();
+    largest_offset_arcsec = std::max(largest_offset_arcsec, solution.exposure_mean_offset_rad.norm() / kArcsecToRad);
+    for (const ObservedStar& star : solution.stars) {
+      ++stars;
+      if (star.sigma_along_rad > 2.0 * star.sigma_rad) ++trails;
+    }
+  }
+  const Vec3 ratio = sum_sq_error.cwiseQuotient(sum_variance).cwiseSqrt();
+  std::cout << "[ info     ] " << solved << " frames; RMS error / RMS sigma (roll, Y, Z) " << ratio.transpose()
+            << "; RMS error " << (sum_sq_error / solved).cwiseSqrt().transpose() / kArcsecToRad << "\"; "
+            << trails << " of " << stars << " stars are trails; largest exposure-mean offset "
+            << largest_offset_arcsec << "\"\n";
+  EXPECT_GE(solved, 70);
+  EXPECT_GT(trails, stars / 2);
+  EXPECT_GT(largest_offset_arcsec, 0.1);
+  EXPECT_LT(largest_offset_arcsec, 2.0);
+  for (int axis = 0; axis < 3; ++axis) {
+    EXPECT_GT(ratio[axis], 0.75) << "axis " << axis;
+    EXPECT_LT(ratio[axis], 1.33) << "axis " << axis;
+  }
+}
+
 // ---- windowed tracking (pipeline.hpp WINDOWS) ---------------------------------------------------
 
 TEST(SensorPipelineWindows, TrackingFramesAreSearchedInWindowsAsAccuratelyAsWhole) {

@@ -281,6 +281,10 @@ msg::StarObservations StarObservationsMsg(SensorId sensor, std::uint64_t frame_s
     o.w_sensor(ArrayFromVec3(star.w_sensor));
     o.v_dp(ArrayFromVec3(star.v_dp));
     o.weight(1.0 / (star.sigma_rad * star.sigma_rad));
+    if (star.sigma_along_rad > 0.0) {
+      o.along_sensor(ArrayFromVec3(star.along_sensor));
+      o.along_weight(1.0 / (star.sigma_along_rad * star.sigma_along_rad));
+    }
     o.column_px(star.centroid.col_px);
     o.row_px(star.centroid.row_px);
     o.magnitude(star.v_mag);
@@ -377,7 +381,17 @@ HeadFrame HeadFrameFromMsg(const msg::StarObservations& m) {
     const Vec3 w = Vec3FromArray(o.w_sensor());
     const Vec3 v = Vec3FromArray(o.v_dp());
     if (!(std::fabs(w.norm() - 1.0) < 1e-6 && std::fabs(v.norm() - 1.0) < 1e-6)) continue;  // not unit vectors
-    frame.stars.push_back({o.catalog_id(), w, v, 1.0 / std::sqrt(o.weight())});
+    FusionStar star{o.catalog_id(), w, v, 1.0 / std::sqrt(o.weight())};
+    if (o.along_weight() != 0.0) {
+      // A trail: its direction must be a unit tangent and its weight no larger than across.
+      const Vec3 along = Vec3FromArray(o.along_sensor());
+      const bool valid = std::isfinite(o.along_weight()) && o.along_weight() > 0.0 && o.along_weight() <= o.weight() &&
+                         std::fabs(along.norm() - 1.0) < 1e-6 && std::fabs(along.dot(w)) < 1e-6;
+      if (!valid) continue;
+      star.along_sensor = along;
+      star.sigma_along_rad = 1.0 / std::sqrt(o.along_weight());
+    }
+    frame.stars.push_back(star);
   }
   return frame;
 }

@@ -105,6 +105,8 @@ void ReadPipeline(MapReader map, PipelineConfig* out) {
   tracking.Read("windowed", &t.windowed, false);
   tracking.Read("window_margin_px", &t.window_margin_px, false);
   tracking.Read("full_frame_every", &t.full_frame_every, false);
+  tracking.Read("exposure_correction", &t.exposure_correction, false);
+  tracking.Read("exposure_correction_window_s", &t.exposure_correction_window_s, false);
   tracking.Finish();
 
   MapReader attitude = map.Map("attitude", false);

@@ -36,6 +36,7 @@ FrameConditions ConditionsOf(const FrameFolder& folder, const FrameRecord& frame
   conditions.site = frame.position.value_or(folder.session.site);
   conditions.weather = folder.session.weather;
   conditions.earth_orientation = folder.session.earth_orientation;
+  conditions.exposure_s = frame.exposure_s;
   return conditions;
 }
 

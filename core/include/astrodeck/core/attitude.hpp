@@ -23,6 +23,21 @@
 //   AttitudeDiagnostics::loss is reported with the unnormalised a_i, so for correct sigmas
 //   2 * loss is chi-square distributed with 2N - 3 degrees of freedom.
 //
+// ANISOTROPIC STARS (motion-blur trails). A trail's centroid is much worse along the trail
+// than across it, and at sea every trail of a frame runs about the same way: one isotropic
+// sigma per star then puts the error on the wrong attitude axes (measured 1.3-1.9x too small
+// on one cross axis and too large on the other). A star may therefore give a unit tangent
+// direction u_i (along_sensor, perpendicular to w_i) with its own sigma_along_i >= sigma_i:
+//   covariance  sigma_i^2 c_i c_i^T + sigma_along_i^2 u_i u_i^T,   c_i = w_i x u_i,
+//   weight      W_i = c_i c_i^T / sigma_i^2 + u_i u_i^T / sigma_along_i^2,
+//   loss        1/2 sum_i r_i^T W_i r_i,  r_i = w_i - R v_i,
+//   information u_i u_i^T / sigma_i^2 + c_i c_i^T / sigma_along_i^2 (a rotation about c_i
+//               moves the star along u_i, so the along-trail sigma limits that axis).
+// EstimateAttitude and SolveWeighted start from the Wahba solution (weights
+// 1 / (sigma_i sigma_along_i)) and minimise this loss by Gauss-Newton on the rotation (two
+// or three steps: the start is within a fraction of the sigmas). Stars without along_sensor
+// are isotropic and give exactly the Wahba solution and loss above.
+//
 // RETURNED ATTITUDE (frame names are the convention)
 //
 //   R_sensor_from_ref  maps reference components to sensor components: w = R_sensor_from_ref v.
@@ -37,7 +52,8 @@
 // COVARIANCE (Shuster)
 //
 //   P = [ sum_i sigma_i^-2 (I - w_i w_i^T) ]^-1 over the used stars, rad^2, with the
-//   observation vectors w_i in the SENSOR frame. P is the covariance of the small-angle
+//   observation vectors w_i in the SENSOR frame (an anisotropic star adds its information
+//   above instead). P is the covariance of the small-angle
 //   error d in the sensor frame, defined by
 //       R_ref_from_sensor_true = R_ref_from_sensor_est * (I + [d]x)
 //   (the convention of idl/sensor.idl SensorAttitude.covariance_sensor). d.x() is roll
@@ -64,7 +80,12 @@ struct AttitudeStar {
   std::uint32_t id = 0;   // e.g. the Hipparcos number; reported back in the diagnostics
   Vec3 w_sensor = Vec3::UnitX();  // unit observation vector, sensor frame
   Vec3 v_ref = Vec3::UnitX();     // unit reference vector, reference frame (see the top)
-  double sigma_rad = 0.0;         // > 0; weight a_i = 1 / sigma_rad^2
+  double sigma_rad = 0.0;         // > 0; weight a_i = 1 / sigma_rad^2 (across the trail)
+  // Optional (ANISOTROPIC STARS above): unit, perpendicular to w_sensor, and the 1 sigma
+  // along it (>= sigma_rad). Zero: isotropic.
+  Vec3 along_sensor = Vec3::Zero();
+  double sigma_along_rad = 0.0;
+  bool anisotropic() const { return sigma_along_rad > 0.0 && !along_sensor.isZero(); }
 };
 
 struct AttitudeInput {
@@ -82,8 +103,8 @@ struct AttitudeConfig {
   WahbaMethod method = WahbaMethod::kQuest;
   // Fewer stars than this: kTooFewStars. Rejection never goes below it. >= 2.
   int min_stars = 3;
-  // Outlier test: a used star with residual > outlier_k_sigma * its own sigma_rad is an
-  // outlier. The worst one (largest residual / sigma) is rejected and the attitude solved
+  // Outlier test: a used star with residual > outlier_k_sigma * its own sigma_rad (for an
+  // anisotropic star, sqrt(r^T W r) > outlier_k_sigma) is an outlier. The worst one (largest residual / sigma) is rejected and the attitude solved
   // again, while at least min_stars would remain.
   bool reject_outliers = true;
   double outlier_k_sigma = 5.0;
@@ -126,7 +147,7 @@ struct StarResidual {
   std::uint32_t id = 0;
   // Angle between w_i and R_sensor_from_ref * v_i with the final attitude, arcsec.
   double residual_arcsec = 0.0;
-  double normalized = 0.0;  // residual / sigma_i
+  double normalized = 0.0;  // residual / sigma_i; sqrt(r^T W r) for an anisotropic star
   bool rejected = false;
 };
 
@@ -182,7 +203,20 @@ struct WahbaSolution {
 WahbaSolution SolveWahba(const std::vector<AttitudeStar>& stars, WahbaMethod method,
                          int max_newton_iterations = 20);
 
-// Shuster information matrix F = sum_i sigma_i^-2 (I - w_i w_i^T), 1/rad^2, sensor frame;
+// Wahba's solution refined to the anisotropic loss (ANISOTROPIC STARS above); the plain
+// Wahba solution when every star is isotropic. Same preconditions as SolveWahba.
+WahbaSolution SolveWeighted(const std::vector<AttitudeStar>& stars, WahbaMethod method,
+                            int max_newton_iterations = 20);
+
+// One star's r^T W r against R_sensor_from_ref (the isotropic a |r|^2, or the anisotropic
+// form above): its share of chi-square, 2 x its loss.
+double StarChiSquare(const AttitudeStar& star, const Mat3& R_sensor_from_ref);
+
+// One star's information about the rotation error d, 1/rad^2, in the axes of w_sensor:
+// sigma^-2 (I - w w^T), or the anisotropic form above.
+Mat3 StarInformation(const AttitudeStar& star);
+
+// Shuster information matrix F = sum_i StarInformation(star_i), 1/rad^2, sensor frame;
 // the covariance is F^-1. F is singular for collinear directions.
 Mat3 ShusterInformationMatrix(const std::vector<AttitudeStar>& stars);
 

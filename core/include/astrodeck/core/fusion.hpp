@@ -51,7 +51,10 @@ struct FusionStar {
   std::uint32_t hip = 0;
   Vec3 w_sensor = Vec3::UnitX();  // unit observation, sensor axes
   Vec3 v_dp = Vec3::UnitX();      // unit reference, DP at the head's mid-exposure
-  double sigma_rad = 0.0;         // per-axis 1 sigma, > 0
+  double sigma_rad = 0.0;         // per-axis 1 sigma, > 0 (across a trail)
+  // A trail's direction and sigma along it (attitude.hpp ANISOTROPIC STARS); zero: isotropic.
+  Vec3 along_sensor = Vec3::Zero();
+  double sigma_along_rad = 0.0;
 };
 
 // One head's frame: the stars its own solution used.

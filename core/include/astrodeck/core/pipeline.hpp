@@ -50,6 +50,13 @@
 // streaks dominate the solution. A streak fitted by the extractor uses at least
 // streak_fit_scale times its fit's along-trail sigma. systematic_arcsec is the floor of
 // what the centroid SNR does not know: seeing and residual refraction.
+// A trail (a streak fit, or an elongated spot) is anisotropic (attitude.hpp): the formula
+// above with the major axis is its sigma along the trail (sigma_along_rad, direction
+// along_sensor from the spot's major-axis angle), and with the minor axis (at least the
+// PSF's) its sigma across (sigma_rad). Across a trail the centroid error is ~1.4 psf_sigma /
+// snr as for a compact spot (the whole flux locates the line); along it, it grows with the
+// length. At sea every trail of a frame runs the same way, so one isotropic sigma per star
+// put the along-trail error on the wrong attitude axis.
 //
 // THE FRAME'S OWN RESIDUALS. The model above is a prior: seeing, scintillation or a worse
 // focus than assumed show up as star residuals larger than the sigmas. With
@@ -57,7 +64,10 @@
 //   F = (prior_dof + chi2) / (prior_dof + 2 N - 3),  chi2 = sum over the used stars of
 //   |w_i - R v_i|^2 / sigma_i^2 (attitude.hpp ChiSquarePerDof)
 // scales every star's sigma by sqrt(F) and the attitude is solved again with them (so the
-// outlier test judges residuals against the honest sigmas); the factor of that second solve
+// outlier test judges residuals against the honest sigmas). For a trail with F > 1 only the
+// isotropic part of its variance scales (sigma^2 -> F sigma^2 across and along, the
+// along-trail excess of the trail model kept: seeing adds to both axes alike), and F solves
+// F = (prior_dof + F chi2(F)) / (prior_dof + 2 N - 3) by iteration. The factor of that second solve
 // scales its covariance once more. prior_dof (default 8) is how many degrees of freedom the
 // noise model is worth: with few stars F stays near 1, with many it follows the data.
 // FrameSolution::variance_factor is the product. The covariance is Shuster's,
@@ -110,6 +120,11 @@ struct TrackingConfig {
   bool windowed = true;
   double window_margin_px = 8.0;  // (0, 200]
   int full_frame_every = 10;       // [1, 10000]; 1: every frame whole
+  // SensorRun (sensor_run.hpp): bring the exposure-mean attitude the stars give to the
+  // mid-exposure, with the angular acceleration of a cubic fitted over this window of the
+  // recent solutions.
+  bool exposure_correction = true;
+  double exposure_correction_window_s = 1.0;  // (0, 60] s
   ConfigIssues Validate() const;
 };
 
@@ -166,6 +181,7 @@ struct FrameConditions {
   SiteConfig site;
   WeatherConfig weather;
   EarthOrientationConfig earth_orientation;
+  double exposure_s = 0.0;  // s; 0: unknown (SensorRun then makes no exposure-mean correction)
 };
 
 enum class FrameStatus {
@@ -197,11 +213,17 @@ struct ObservedStar {
   Vec3 v_dp = Vec3::UnitX();      // refraction-corrected apparent direction, DP
   double observed_elevation_rad = 0.0;
   double refraction_rad = 0.0;
-  double sigma_rad = 0.0;          // per-axis 1 sigma (WEIGHTS above)
+  double sigma_rad = 0.0;          // per-axis 1 sigma; for a trail, across it (WEIGHTS above)
+  // A trail's direction (unit, sensor axes, perpendicular to w_sensor) and its sigma along
+  // it (attitude.hpp ANISOTROPIC STARS); zero for a compact star.
+  Vec3 along_sensor = Vec3::Zero();
+  double sigma_along_rad = 0.0;
   double snr = 0.0;
   double v_mag = 0.0;
   double residual_arcsec = 0.0;    // with the final attitude
   bool rejected = false;           // by the attitude's outlier rejection
+  // The attitude solver's view of this star (v_ref = v_dp).
+  AttitudeStar ToAttitudeStar() const { return {hip, w_sensor, v_dp, sigma_rad, along_sensor, sigma_along_rad}; }
 };
 
 struct FrameSolution {
@@ -222,6 +244,9 @@ struct FrameSolution {
   bool window_fallback = false;  // windows were tried and did not hold: extracted whole again
   double variance_factor = 1.0;  // F applied to the noise model's star variances (WEIGHTS)
   double median_trail_px = 0.0;  // median fitted trail length of the detections, 0 if < 3
+  // SensorRun's exposure-mean correction d, sensor axes, rad: the stars gave
+  // R_mean = R_mid exp([d]x), and the attitude reported is R_mid (sensor_run.hpp).
+  Vec3 exposure_mean_offset_rad = Vec3::Zero();
   std::optional<IdentificationResult> lost_in_space;  // when it ran
   AttitudeResult attitude;
   double extraction_ms = 0.0;

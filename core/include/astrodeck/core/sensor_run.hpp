@@ -6,7 +6,16 @@
 //      when there is none recent, the fallback prior R_dp_from_deck * R_deck_from_sensor
 //      from a known ship attitude (the dock reference) and the installation;
 //   2. the pipeline (pipeline.hpp) with that prior: tracking, else lost-in-space;
-//   3. update the tracker with the solution when the frame solved.
+//   3. the exposure-mean correction: a frame's stars give the attitude averaged over the
+//      exposure, R_mean = R_mid exp([d]x), d = alpha T^2 / 24 for an angular acceleration
+//      alpha (0.6" at 1.6 deg/s^2 and 50 ms at sea). The solved frames of the last
+//      tracking.exposure_correction_window_s (their exposure means, weighted by their
+//      covariances) are fitted by a cubic per axis (angular_motion.hpp, the fit fusion uses
+//      for its heads), and with at least kMinCorrectionSamples of them the reported attitude
+//      is R_mid = R_mean exp(-[d]x) (FrameSolution::exposure_mean_offset_rad). Its noise is
+//      far below the frame's sigma (a cubic over 10 frames) and not added to the covariance;
+//      in dock, with no motion, d is noise of ~0.01";
+//   4. update the tracker with the solution when the frame solved.
 //
 // DeckAttitudeFromSensor turns one sensor estimate and that sensor's calibration into the
 // ship attitude R_dp_from_deck with its covariance in deck axes (paper eq. 16).
@@ -18,6 +27,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "astrodeck/core/angular_motion.hpp"
 #include "astrodeck/core/attitude.hpp"
 #include "astrodeck/core/calibration.hpp"
 #include "astrodeck/core/frames.hpp"
@@ -50,9 +60,11 @@ class SensorRun {
 
  private:
   void UpdateFallback();
+  void CorrectToMidExposure(const FrameConditions& conditions, FrameSolution* solution);
 
   SensorPipeline& pipeline_;
   AttitudeTracker tracker_;
+  AngularMotionModel motion_;  // the recent exposure-mean attitudes (sensor as the body)
   bool tracking_ = true;
   Mat3 R_deck_from_sensor_ = Mat3::Identity();
   std::optional<Mat3> R_dp_from_deck_;
