@@ -133,7 +133,7 @@ int RunCalibrate(const std::vector<std::string>& argv) {
   if (const auto x = args.Number("max-frame-residual", 0.01, 3600, " arcsec")) config.max_frame_residual_arcsec = *x;
 
   const std::string dir = args.positionals()[0];
-  FolderRunner runner = OpenFolderRun(args, dir);
+  FolderRunner runner = OpenFolderRun(args, dir, OutputOptions{"out", "plot"});
   const auto& reference = runner.folder.session.reference_attitude;
   if (!reference) {
     throw Failure(dir + "/session.yaml: no reference_attitude: dock calibration needs the theodolite heading and "

@@ -56,7 +56,7 @@ HeadRun RunHead(const ParsedArgs& args, SensorId head, const std::string& dir, c
                   SensorIdName(head));
   }
   run.calibration = calibration.value;
-  FolderRunner runner = OpenFolderRun(args, dir, sensor_path);
+  FolderRunner runner = OpenFolderRun(args, dir, sensor_path, OutputOptions{"out", "plot", "alignment"});
   if (runner.folder.session.sensor != head) {
     throw Failure(dir + "/session.yaml: sensor " + std::string(SensorIdName(runner.folder.session.sensor)) +
                   ", given as " + SensorIdName(head));

@@ -67,7 +67,7 @@ int RunSolve(const std::vector<std::string>& argv) {
     if (!loaded.ok()) throw Failure("calibration:\n" + loaded.ErrorText());
     calibration = loaded.value;
   }
-  FolderRunner runner = OpenFolderRun(args, args.positionals()[0]);
+  FolderRunner runner = OpenFolderRun(args, args.positionals()[0], OutputOptions{"out", "plot"});
   if (calibration && calibration->sensor != runner.resources->setup.sensor.id) {
     throw Failure(*args.Value("calibration") + ": calibration of sensor " + SensorIdName(calibration->sensor) +
                   ", not of " + SensorIdName(runner.resources->setup.sensor.id));

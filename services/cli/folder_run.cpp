@@ -2,6 +2,7 @@
 
 #include <cstdio>
 
+#include "astrodeck/io/atomic_file.hpp"
 #include "astrodeck/io/identification_cache.hpp"
 #include "astrodeck/app/program.hpp"
 #include "progress.hpp"
@@ -16,15 +17,35 @@ const std::vector<OptionSpec> kPipelineOptions = {
     {"no-tracking", "", "identify every frame lost-in-space"},
 };
 
-FolderRunner OpenFolderRun(const ParsedArgs& args, const std::string& dir) {
-  return OpenFolderRun(args, dir, args.Required("sensor"));
+FolderRunner OpenFolderRun(const ParsedArgs& args, const std::string& dir, const OutputOptions& outputs) {
+  return OpenFolderRun(args, dir, args.Required("sensor"), outputs);
 }
 
-FolderRunner OpenFolderRun(const ParsedArgs& args, const std::string& dir, const std::string& sensor_path) {
+namespace {
+
+void CheckOutputs(const ParsedArgs& args, const OutputOptions& outputs, std::vector<std::string> inputs) {
+  for (const std::string& option : outputs) {
+    const auto path = args.Value(option);
+    if (!path) continue;
+    std::string error;
+    if (!io::CheckOutputPath(*path, inputs, &error)) throw Failure("--" + option + " " + error);
+    inputs.push_back(*path);  // two outputs must not be one file either
+  }
+}
+
+}  // namespace
+
+FolderRunner OpenFolderRun(const ParsedArgs& args, const std::string& dir, const std::string& sensor_path,
+                           const OutputOptions& outputs) {
+  std::vector<std::string> inputs = {dir + "/frames.csv", dir + "/session.yaml", sensor_path,
+                                     args.Value("catalog").value_or(app::DefaultCatalogPath())};
+  CheckOutputs(args, outputs, inputs);
   FolderRunner runner;
   io::Loaded<io::FrameFolder> folder = io::ReadFrameFolder(dir);
   if (!folder.ok()) throw Failure("frame folder " + dir + ":\n" + folder.ErrorText());
   runner.folder = std::move(folder.value);
+  for (const io::FrameRecord& frame : runner.folder.frames) inputs.push_back(dir + "/" + frame.file);
+  CheckOutputs(args, outputs, inputs);
   const std::string cache_dir = args.Flag("no-cache") ? "" : args.Value("cache-dir").value_or(io::DefaultCacheDir());
   std::string error;
   runner.resources =
@@ -53,10 +74,12 @@ void RunFrames(FolderRunner& runner, bool tracking, const std::string& label,
   }
   ProgressBar progress(label, static_cast<long>(runner.folder.frames.size()));
   long done = 0;
+  const CameraConfig& camera = runner.resources->setup.sensor.camera;
+  const io::ImageShape shape{camera.width_px, camera.height_px};
   for (const io::FrameRecord& record : runner.folder.frames) {
     FrameOutcome outcome;
     outcome.record = &record;
-    const io::FrameImage image = io::LoadFrameImage(runner.folder, record);
+    const io::FrameImage image = io::LoadFrameImage(runner.folder, record, &shape);
     if (!image.ok) {
       outcome.solution.status = FrameStatus::kBadImage;
       outcome.solution.reason = image.error;

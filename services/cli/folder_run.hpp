@@ -29,11 +29,16 @@ struct FolderRunner {
 };
 
 // Reads DIR and the sensor file (--sensor), the catalog and the database; throws Failure
-// with the files' error text. Checks that the folder was taken by that sensor.
-FolderRunner OpenFolderRun(const ParsedArgs& args, const std::string& dir);
+// with the files' error text. Checks that the folder was taken by that sensor. Before the
+// run, and before the (possibly slow) database, the options named in `outputs` (e.g. "out",
+// "plot") are checked when given: writable, and none of the inputs (frames.csv,
+// session.yaml, the sensor file, the catalog, the images) nor another output.
+using OutputOptions = std::vector<std::string>;  // names of options that are output files
+FolderRunner OpenFolderRun(const ParsedArgs& args, const std::string& dir, const OutputOptions& outputs = {});
 // The same with the sensor file given (`fuse` has one per head); the catalog and cache from
 // the kPipelineOptions in `args`.
-FolderRunner OpenFolderRun(const ParsedArgs& args, const std::string& dir, const std::string& sensor_path);
+FolderRunner OpenFolderRun(const ParsedArgs& args, const std::string& dir, const std::string& sensor_path,
+                           const OutputOptions& outputs = {});
 
 // Runs every frame; `on_frame` sees each outcome in order. The first frame's prior is the
 // design installation with the session's reference attitude, when the session has one.

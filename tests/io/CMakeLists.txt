@@ -1,5 +1,6 @@
 astrodeck_add_gtest(astrodeck_io_tests
-  SOURCES test_config_loader.cpp
+  SOURCES test_atomic_file.cpp
+          test_config_loader.cpp
           test_catalog_file.cpp
           test_frame_folder.cpp
           test_pipeline_files.cpp
