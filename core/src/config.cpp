@@ -76,8 +76,9 @@ ConfigIssues DistortionConfig::Validate() const {
 
 ConfigIssues CameraConfig::Validate() const {
   ConfigIssues issues;
-  CheckPositive(issues, "focal_length_mm", focal_length_mm, 10000.0, " mm");
-  CheckPositive(issues, "pixel_pitch_mm", pixel_pitch_mm, 1.0, " mm");
+  // What a real camera can have: a 1 mm lens to a 10 m telescope; pixels of 0.5 to 100 um.
+  CheckClosed(issues, "focal_length_mm", focal_length_mm, 1.0, 10000.0, " mm");
+  CheckClosed(issues, "pixel_pitch_mm", pixel_pitch_mm, 0.0005, 0.1, " mm");
   if (!(width_px >= 8 && width_px <= 65536)) {
     issues.push_back({"width_px", std::to_string(width_px), "[8, 65536] px"});
   }

@@ -9,6 +9,8 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 
 #include "astrodeck/io/calibration_file.hpp"
 #include "cli_runner.hpp"
@@ -18,6 +20,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
+using ::testing::Not;
 using namespace astrodeck;
 using namespace astrodeck::testing;
 
@@ -32,6 +35,13 @@ std::string OutDir(const std::string& name) {
 // the frames are kept, the session is worth only a few independent frames, the error is
 // within the reported sigma (3 sigma; this night's run is deterministic), and the table warns
 // that the session is too short for the targets.
+std::string ReadText(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
 TEST(CalibrateCli, APaperNoiseNightKeepsItsFramesAndReportsAnHonestSigma) {
   const auto truth = io::ReadTruthFile(SolveDataDir() + "/dock-real/truth.yaml");
   ASSERT_TRUE(truth.ok()) << truth.ErrorText();
@@ -141,6 +151,45 @@ TEST(CalibrateCli, TooFewUsableFramesFailsWithoutWritingAFile) {
   EXPECT_EQ(run.exit_code, 1);
   EXPECT_THAT(run.err, HasSubstr("too_few_frames"));
   EXPECT_FALSE(fs::exists(out));
+}
+
+// Checked before the run: an --out that is one of the inputs (here the sensor file, through a
+// symlink) or lies in a missing folder is refused at once, and the input is untouched.
+TEST(CalibrateCli, AnOutThatIsAnInputOrUnwritableIsRefusedBeforeTheRun) {
+  const std::string dir = OutDir("outcheck");
+  fs::copy_file("config/sensors/a1.yaml", dir + "/a1.yaml");
+  fs::create_symlink(dir + "/a1.yaml", dir + "/link.yaml");
+  const std::string before = ReadText(dir + "/a1.yaml");
+  const auto input = RunAstrodeck("calibrate " + SolveDataDir() + "/dock/A1 --sensor " + dir + "/a1.yaml --out " + dir +
+                                  "/link.yaml" + CacheOption());
+  EXPECT_EQ(input.exit_code, 1);
+  EXPECT_THAT(input.err, HasSubstr("is also an input (" + dir + "/a1.yaml)"));
+  EXPECT_EQ(ReadText(dir + "/a1.yaml"), before);
+  const auto frames = RunAstrodeck("calibrate " + SolveDataDir() + "/dock/A1 --sensor config/sensors/a1.yaml --out " +
+                                   SolveDataDir() + "/dock/A1/frames.csv" + CacheOption());
+  EXPECT_EQ(frames.exit_code, 1);
+  EXPECT_THAT(frames.err, HasSubstr("frames.csv: is also an input"));
+  const auto missing = RunAstrodeck("calibrate " + SolveDataDir() + "/dock/A1 --sensor config/sensors/a1.yaml --out " +
+                                    dir + "/no/such/cal.yaml" + CacheOption());
+  EXPECT_EQ(missing.exit_code, 1);
+  EXPECT_THAT(missing.err, HasSubstr("does not exist"));
+  EXPECT_THAT(missing.err, Not(HasSubstr("frames used")));  // refused before any frame ran
+}
+
+// One bad line in frames.csv stops the run with every bad line named (docs/frame-folder.md):
+// a calibration from a silently shortened session would claim frames it does not have.
+TEST(CalibrateCli, ABadFramesCsvLineStopsTheRunNamingIt) {
+  const std::string dir = OutDir("badline");
+  fs::copy_file(SolveDataDir() + "/dock/A1/session.yaml", dir + "/session.yaml");
+  std::string csv = ReadText(SolveDataDir() + "/dock/A1/frames.csv");
+  const int lines = static_cast<int>(std::count(csv.begin(), csv.end(), '\n'));
+  csv += "late.png,2013-03-15 13:00:59,0.1\n";
+  std::ofstream(dir + "/frames.csv") << csv;
+  const auto run = RunAstrodeck("calibrate " + dir + " --sensor config/sensors/a1.yaml --out " + dir + "/cal.yaml" +
+                                CacheOption());
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_THAT(run.err, HasSubstr("frames.csv:" + std::to_string(lines + 1) + ": utc: not a UTC time"));
+  EXPECT_FALSE(fs::exists(dir + "/cal.yaml"));
 }
 
 TEST(CalibrateCli, OutIsRequiredAndRangesAreChecked) {

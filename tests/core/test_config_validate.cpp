@@ -29,7 +29,7 @@ TEST(ConfigValidate, NegativeFocalLengthNamesKeyValueAndRange) {
   ASSERT_EQ(issues.size(), 1u);
   EXPECT_EQ(issues[0].key, "camera.focal_length_mm");
   EXPECT_EQ(issues[0].value, "-94.9");
-  EXPECT_EQ(issues[0].allowed, "(0, 10000] mm");
+  EXPECT_EQ(issues[0].allowed, "[1, 10000] mm");
 }
 
 TEST(ConfigValidate, NanIsRejected) {

@@ -101,9 +101,29 @@ TEST(SensorConfigFile, NegativeFocalLengthNamesFileLineKeyValueAndRange) {
   EXPECT_EQ(error->file, "bad.yaml");
   EXPECT_EQ(error->line, 3);
   EXPECT_EQ(error->value, "-94.9");
-  EXPECT_EQ(error->allowed, "(0, 10000] mm");
+  EXPECT_EQ(error->allowed, "[1, 10000] mm");
   EXPECT_EQ(error->ToString(),
-            "bad.yaml:3:20: camera.focal_length_mm: out of range (value -94.9; allowed (0, 10000] mm)");
+            "bad.yaml:3:20: camera.focal_length_mm: out of range (value -94.9; allowed [1, 10000] mm)");
+}
+
+// What no real camera has is refused, not computed with: a focal length of 1e-7 mm, a pixel
+// of 1e-300 mm; and "key:" with nothing after it is an error, not a silent default.
+TEST(SensorConfigFile, ImpossibleCameraValuesAndEmptyValuesAreRefused) {
+  const auto tiny = ParseSensorConfig(SensorYaml("1e-7"), "bad.yaml");
+  const ConfigError* focal = FindError(tiny.errors, "camera.focal_length_mm");
+  ASSERT_NE(focal, nullptr) << tiny.ErrorText();
+  EXPECT_EQ(focal->allowed, "[1, 10000] mm");
+  std::string pitch = SensorYaml();
+  pitch.replace(pitch.find("0.013"), 5, "1e-300");
+  const auto small = ParseSensorConfig(pitch, "bad.yaml");
+  const ConfigError* pixel = FindError(small.errors, "camera.pixel_pitch_mm");
+  ASSERT_NE(pixel, nullptr) << small.ErrorText();
+  EXPECT_EQ(pixel->allowed, "[0.0005, 0.1] mm");
+  const auto empty = ParseSensorConfig(SensorYaml() + "magnitude_limit:\n", "bad.yaml");
+  const ConfigError* value = FindError(empty.errors, "magnitude_limit");
+  ASSERT_NE(value, nullptr) << empty.ErrorText();
+  EXPECT_EQ(value->problem, "empty value");
+  EXPECT_EQ(value->line, 9);
 }
 
 TEST(SensorConfigFile, MissingPrincipalPointIsNamed) {
@@ -134,6 +154,27 @@ TEST(SensorConfigFile, MisspeltKeyIsRejectedNotIgnored) {
   EXPECT_EQ(error->problem, "unknown key");
   EXPECT_EQ(error->line, 9);
   EXPECT_THAT(error->allowed, HasSubstr("magnitude_limit"));
+}
+
+// yaml-cpp would use the first of two values silently.
+TEST(SensorConfigFile, ADuplicateKeyIsRefusedNamingBothLines) {
+  std::string twice = SensorYaml();
+  twice.insert(twice.find("  pixel_pitch_mm"), "  focal_length_mm: 50.0\n");
+  const auto duplicated = ParseSensorConfig(twice, "bad.yaml");
+  ASSERT_FALSE(duplicated.ok());
+  const ConfigError* error = FindError(duplicated.errors, "camera.focal_length_mm");
+  ASSERT_NE(error, nullptr) << duplicated.ErrorText();
+  EXPECT_EQ(error->line, 4);
+  EXPECT_EQ(error->problem, "duplicate key (first on line 3)");
+  EXPECT_EQ(error->allowed, "each key once per map");
+  EXPECT_EQ(error->ToString(),
+            "bad.yaml:4:3: camera.focal_length_mm: duplicate key (first on line 3) (allowed each key once per map)");
+  // At the top level too.
+  const auto top = ParseSensorConfig(SensorYaml() + "sensor: A2\n", "bad.yaml");
+  const ConfigError* sensor = FindError(top.errors, "sensor");
+  ASSERT_NE(sensor, nullptr) << top.ErrorText();
+  EXPECT_EQ(sensor->line, 9);
+  EXPECT_EQ(sensor->problem, "duplicate key (first on line 1)");
 }
 
 TEST(SensorConfigFile, NonNumericValueIsNamed) {

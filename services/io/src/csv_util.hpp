@@ -1,8 +1,10 @@
 // Internal: the pieces every CSV reader in io shares (frames.csv, rates.csv).
 #pragma once
 
-#include <cerrno>
+#include <charconv>
+#include <cmath>
 #include <cstdlib>
+#include <system_error>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -23,13 +25,15 @@ inline ConfigError CsvError(const std::string& file, int line, const std::string
   return error;
 }
 
-// A whole cell as a number (strtod: "1e-3" yes, "1.5x" and "" no).
+// A whole cell as a finite decimal number: "1e-3" and "+2" yes; "1.5x", "", " 1", hexadecimal
+// ("0x1p-3"), "inf" and "nan" no (from_chars' general format, which strtod is not).
 inline bool ParseDouble(const std::string& text, double* out) {
   if (text.empty()) return false;
-  char* end = nullptr;
-  errno = 0;
-  *out = std::strtod(text.c_str(), &end);
-  return errno == 0 && end != nullptr && *end == '\0';
+  const char* first = text.data();
+  const char* last = text.data() + text.size();
+  if (*first == '+') ++first;
+  const auto [ptr, ec] = std::from_chars(first, last, *out, std::chars_format::general);
+  return ec == std::errc() && ptr == last && std::isfinite(*out);
 }
 
 inline std::vector<std::string> SplitCsvLine(const std::string& line) {

@@ -4,11 +4,14 @@
 #include <sys/stat.h>
 
 #include <cerrno>
+#include <cstdint>
 #include <cstring>
+#include <map>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
 
+#include "astrodeck/core/time.hpp"
 #include "astrodeck/io/atomic_file.hpp"
 #include "csv_util.hpp"
 #include "yaml_reader.hpp"
@@ -21,6 +24,7 @@ using detail::MapReader;
 using detail::YamlContext;
 using detail::CsvError;
 using detail::ParseDouble;
+using detail::RegularFileSize;
 
 constexpr const char* kCsvHeaderDock = "file,utc,exposure_s";
 constexpr const char* kCsvHeaderSea = "file,utc,exposure_s,latitude_deg,longitude_deg,height_m";
@@ -72,6 +76,19 @@ void ReadSession(YamlContext* context, const YAML::Node& root, SessionInfo* out)
 }
 
 void ReadFramesCsv(const std::string& path, FrameFolder* folder, std::vector<ConfigError>* errors) {
+  // 64 MiB is about a million frames; /dev/zero or a pipe would never end.
+  constexpr std::uintmax_t kMaxCsvBytes = std::uintmax_t{64} << 20;
+  std::string why;
+  std::uintmax_t bytes = 0;
+  if (!RegularFileSize(path, &bytes, &why)) {
+    errors->push_back(CsvError(path, 0, "", "", why, "a regular file"));
+    return;
+  }
+  if (bytes > kMaxCsvBytes) {
+    errors->push_back(CsvError(path, 0, "", std::to_string(bytes) + " bytes", "file too large",
+                               "at most " + std::to_string(kMaxCsvBytes) + " bytes"));
+    return;
+  }
   std::ifstream in(path);
   if (!in) {
     errors->push_back(CsvError(path, 0, "", "", std::string("cannot open: ") + std::strerror(errno), ""));
@@ -80,6 +97,10 @@ void ReadFramesCsv(const std::string& path, FrameFolder* folder, std::vector<Con
   std::string line;
   int number = 0;
   bool at_sea = false;
+  // A frame listed twice would count twice (more frames used, a sigma too small): the first
+  // line of each file and each epoch is kept, a repeat is an error naming both lines.
+  std::map<std::string, int> line_of_file;
+  std::map<std::int64_t, int> line_of_epoch;
   while (std::getline(in, line)) {
     ++number;
     if (!line.empty() && line.back() == '\r') line.pop_back();
@@ -94,9 +115,7 @@ void ReadFramesCsv(const std::string& path, FrameFolder* folder, std::vector<Con
       continue;
     }
     if (line.empty()) continue;
-    std::vector<std::string> cells;
-    std::stringstream fields(line);
-    for (std::string cell; std::getline(fields, cell, ',');) cells.push_back(cell);
+    const std::vector<std::string> cells = detail::SplitCsvLine(line);  // a trailing comma is a column
     const std::size_t expected = at_sea ? 6 : 3;
     if (cells.size() != expected) {
       errors->push_back(CsvError(path, number, "", std::to_string(cells.size()) + " columns",
@@ -116,6 +135,23 @@ void ReadFramesCsv(const std::string& path, FrameFolder* folder, std::vector<Con
       continue;
     }
     frame.utc = utc.utc;
+    // No star-tracker frame predates 1960 (ERFA's UTC) or is from beyond 2200.
+    if (frame.utc.year < 1960 || frame.utc.year > 2200) {
+      errors->push_back(CsvError(path, number, "utc", cells[1], "year out of range", "[1960, 2200]"));
+      continue;
+    }
+    if (const auto [first, inserted] = line_of_file.emplace(frame.file, number); !inserted) {
+      errors->push_back(CsvError(path, number, "file", "\"" + frame.file + "\"",
+                                 "duplicate file (first on line " + std::to_string(first->second) + ")",
+                                 "each frame once"));
+      continue;
+    }
+    if (const auto [first, inserted] = line_of_epoch.emplace(UnixNsFromUtc(frame.utc), number); !inserted) {
+      errors->push_back(CsvError(path, number, "utc", cells[1],
+                                 "duplicate epoch (first on line " + std::to_string(first->second) + ")",
+                                 "each exposure once"));
+      continue;
+    }
     if (!ParseDouble(cells[2], &frame.exposure_s) || !(frame.exposure_s > 0.0 && frame.exposure_s <= 10.0)) {
       errors->push_back(CsvError(path, number, "exposure_s", cells[2], "out of range", "(0, 10] s"));
       continue;
@@ -150,9 +186,57 @@ Loaded<FrameFolder> ReadFrameFolder(const std::string& dir) {
   return result;
 }
 
-FrameImage LoadFrameImage(const FrameFolder& folder, const FrameRecord& frame) {
+namespace {
+
+// The PNG signature, then the IHDR chunk: length (4 bytes), "IHDR", width and height (4 bytes
+// each, big-endian), bit depth, colour type (0: greyscale).
+bool CheckPngHeader(const std::string& path, const ImageShape* shape, std::string* error) {
+  constexpr std::uintmax_t kMaxImageBytes = std::uintmax_t{256} << 20;
+  std::string why;
+  std::uintmax_t bytes = 0;
+  if (!RegularFileSize(path, &bytes, &why)) {
+    *error = path + ": " + (why.rfind("cannot open", 0) == 0 ? std::string("missing") : why);
+    return false;
+  }
+  if (bytes > kMaxImageBytes) {
+    *error = path + ": " + std::to_string(bytes) + " bytes, more than an image may have (" +
+             std::to_string(kMaxImageBytes) + ")";
+    return false;
+  }
+  unsigned char header[26] = {};
+  std::ifstream in(path, std::ios::binary);
+  in.read(reinterpret_cast<char*>(header), sizeof header);
+  static const unsigned char kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  if (in.gcount() != sizeof header || std::memcmp(header, kSignature, 8) != 0 || std::memcmp(header + 12, "IHDR", 4) != 0) {
+    *error = path + ": not a PNG image";
+    return false;
+  }
+  const auto big_endian = [&](int at) {
+    return (std::uint32_t{header[at]} << 24) | (std::uint32_t{header[at + 1]} << 16) |
+           (std::uint32_t{header[at + 2]} << 8) | std::uint32_t{header[at + 3]};
+  };
+  const std::uint32_t width = big_endian(16), height = big_endian(20);
+  const int depth = header[24], colour = header[25];
+  if (colour != 0 || (depth != 8 && depth != 16)) {
+    *error = path + ": not a single-channel 8- or 16-bit PNG (bit depth " + std::to_string(depth) + ", colour type " +
+             std::to_string(colour) + "; refused before decoding)";
+    return false;
+  }
+  if (shape != nullptr && (width != static_cast<std::uint32_t>(shape->width_px) ||
+                           height != static_cast<std::uint32_t>(shape->height_px))) {
+    *error = path + ": image is " + std::to_string(width) + " x " + std::to_string(height) + " pixels, the camera's is " +
+             std::to_string(shape->width_px) + " x " + std::to_string(shape->height_px) + " (refused before decoding)";
+    return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+FrameImage LoadFrameImage(const FrameFolder& folder, const FrameRecord& frame, const ImageShape* shape) {
   FrameImage out;
   const std::string path = folder.PathOf(frame);
+  if (!CheckPngHeader(path, shape, &out.error)) return out;
   try {
     out.image = cv::imread(path, cv::IMREAD_UNCHANGED);
   } catch (const cv::Exception& e) {

@@ -64,7 +64,9 @@ Loaded<TruthRun> ReadTruthFile(const std::string& path) {
   Loaded<TruthRun> result;
   detail::YamlContext context(path);
   YAML::Node root;
-  if (!detail::LoadDocument(&context, nullptr, &root)) {
+  // Truth files of long runs hold every star of every frame: far larger than a config.
+  constexpr std::size_t kMaxTruthBytes = std::size_t{1} << 30;
+  if (!detail::LoadDocument(&context, nullptr, &root, kMaxTruthBytes)) {
     result.errors = context.TakeErrors();
     return result;
   }

@@ -1,5 +1,7 @@
 #include "yaml_reader.hpp"
 
+#include <sys/stat.h>
+
 #include <cerrno>
 #include <cstring>
 #include <fstream>
@@ -8,6 +10,20 @@
 namespace astrodeck::io {
 
 namespace detail {
+
+bool RegularFileSize(const std::string& path, std::uintmax_t* bytes, std::string* why) {
+  struct stat info {};
+  if (::stat(path.c_str(), &info) != 0) {
+    *why = std::string("cannot open: ") + std::strerror(errno);
+    return false;
+  }
+  if (!S_ISREG(info.st_mode)) {
+    *why = "not a regular file (a device, pipe or folder is never read)";
+    return false;
+  }
+  *bytes = static_cast<std::uintmax_t>(info.st_size);
+  return true;
+}
 
 void YamlContext::AddError(const YAML::Mark& mark, const std::string& key,
                            const std::string& value, const std::string& problem,
@@ -46,6 +62,20 @@ void YamlContext::AddValidationIssues(const ConfigIssues& issues, const std::str
 MapReader::MapReader(YamlContext* context, const YAML::Node& node, std::string path)
     : context_(context), node_(node), path_(std::move(path)) {
   valid_ = node_.IsDefined() && node_.IsMap();
+  if (!valid_) return;
+  // yaml-cpp keeps every entry of a map but looks a key up by its first one, so a repeated
+  // key would silently lose its later value: refuse it, naming both lines.
+  std::map<std::string, YAML::Mark> first;
+  for (const auto& entry : node_) {
+    if (!entry.first.IsScalar()) continue;
+    const std::string key = entry.first.Scalar();
+    const auto [found, inserted] = first.emplace(key, entry.first.Mark());
+    if (!inserted) {
+      context_->AddError(entry.first.Mark(), PathOf(key.c_str()), "",
+                         "duplicate key (first on line " + std::to_string(found->second.line + 1) + ")",
+                         "each key once per map");
+    }
+  }
 }
 
 std::string MapReader::PathOf(const char* key) const {
@@ -63,7 +93,17 @@ YAML::Node MapReader::Lookup(const char* key, bool required) {
   known_.insert(key);
   if (!valid_) return YAML::Node(YAML::NodeType::Undefined);
   YAML::Node child = node_[key];
-  if (!child.IsDefined() || child.IsNull()) {
+  if (child.IsDefined() && child.IsNull()) {
+    // "key:" with nothing after it would silently take the default (or count as missing).
+    // A null value's mark is where the next token starts: name the key's line instead.
+    YAML::Mark mark = child.Mark();
+    for (const auto& entry : node_) {
+      if (entry.first.IsScalar() && entry.first.Scalar() == key) mark = entry.first.Mark();
+    }
+    context_->AddError(mark, PathOf(key), "", "empty value", "a value, or leave the key out for its default");
+    return YAML::Node(YAML::NodeType::Undefined);
+  }
+  if (!child.IsDefined()) {
     if (required) {
       context_->AddError(node_.Mark(), PathOf(key), "", "missing required key", "");
     }
@@ -159,11 +199,24 @@ void MapReader::Finish() {
   }
 }
 
-bool LoadDocument(YamlContext* context, const std::string* yaml_text, YAML::Node* root) {
+bool LoadDocument(YamlContext* context, const std::string* yaml_text, YAML::Node* root, std::size_t max_bytes) {
+  const auto too_large = [&](std::size_t bytes) {
+    context->AddError(YAML::Mark::null_mark(), "", std::to_string(bytes) + " bytes", "file too large",
+                      "at most " + std::to_string(max_bytes) + " bytes");
+    return false;
+  };
   try {
     if (yaml_text != nullptr) {
+      if (yaml_text->size() > max_bytes) return too_large(yaml_text->size());
       *root = YAML::Load(*yaml_text);
     } else {
+      std::string why;
+      std::uintmax_t bytes = 0;
+      if (!RegularFileSize(context->file(), &bytes, &why)) {
+        context->AddError(YAML::Mark::null_mark(), "", "", why, "a regular file");
+        return false;
+      }
+      if (bytes > max_bytes) return too_large(static_cast<std::size_t>(bytes));
       std::ifstream in(context->file());
       if (!in) {
         context->AddError(YAML::Mark::null_mark(), "", "",

@@ -15,6 +15,10 @@
 
 namespace astrodeck::io::detail {
 
+// A path that is a regular file (following links), with its size; false with why not (missing,
+// a device such as /dev/zero, a pipe, a folder).
+bool RegularFileSize(const std::string& path, std::uintmax_t* bytes, std::string* why);
+
 class YamlContext {
  public:
   explicit YamlContext(std::string file) : file_(std::move(file)) {}
@@ -36,6 +40,7 @@ class YamlContext {
 
 // Reads the keys of one YAML map. Every key read or declared is "known"; Finish() reports
 // any other key as unknown, which catches misspelt keys that would silently take defaults.
+// A key given twice in the map is an error at construction (both lines named).
 class MapReader {
  public:
   MapReader(YamlContext* context, const YAML::Node& node, std::string path);
@@ -78,7 +83,13 @@ void ReadSite(MapReader& site, SiteConfig* out, bool all_required = false);
 void ReadWeather(MapReader weather, WeatherConfig* out, bool all_required = false);
 void ReadEarthOrientation(MapReader eop, EarthOrientationConfig* out, bool all_required = false);
 
-// Loads the document or reports why not (file missing, syntax error, not a map).
-bool LoadDocument(YamlContext* context, const std::string* yaml_text, YAML::Node* root);
+// A configuration is a few kB: a larger file is refused before it is parsed (a 50 MB list
+// would take minutes and gigabytes). Truth files of long simulated runs pass their own cap.
+inline constexpr std::size_t kMaxConfigBytes = 1u << 20;
+
+// Loads the document or reports why not (file missing, not a regular file, larger than
+// max_bytes, syntax error, not a map).
+bool LoadDocument(YamlContext* context, const std::string* yaml_text, YAML::Node* root,
+                  std::size_t max_bytes = kMaxConfigBytes);
 
 }  // namespace astrodeck::io::detail

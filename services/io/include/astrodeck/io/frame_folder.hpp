@@ -62,8 +62,17 @@ struct FrameImage {
   cv::Mat image;      // CV_16UC1 or CV_8UC1
   std::string error;  // why not ok: missing, unreadable, wrong type
 };
-// Loads one frame's image. A corrupt or missing file is a result, not an exception.
-FrameImage LoadFrameImage(const FrameFolder& folder, const FrameRecord& frame);
+// The camera's image size: a frame of any other is refused from its PNG header, before it is
+// decoded (a 1 MB PNG can claim 1 GiB of pixels).
+struct ImageShape {
+  int width_px = 0;
+  int height_px = 0;
+};
+
+// Loads one frame's image: a regular file of at most 256 MiB, a single-channel 8- or 16-bit
+// PNG, of `shape` when given (checked in the header first). A corrupt or missing file is a
+// result, not an exception.
+FrameImage LoadFrameImage(const FrameFolder& folder, const FrameRecord& frame, const ImageShape* shape = nullptr);
 
 // Writes a frame folder: session.yaml at Open(), frames.csv line by line, PNGs.
 class FrameFolderWriter {
