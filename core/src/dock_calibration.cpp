@@ -1,7 +1,9 @@
 #include "astrodeck/core/dock_calibration.hpp"
 
 #include <cassert>
+#include <cmath>
 #include <cstdio>
+#include <sstream>
 #include <utility>
 
 namespace astrodeck {
@@ -21,15 +23,42 @@ DockCalibration::DockCalibration(const DockCalibrationSettings& settings) : sett
   assert(settings_.target_solved_frames >= 0);
 }
 
-void DockCalibration::Start() {
+void DockCalibration::Start(const std::optional<SessionReference>& reference) {
   collecting_ = true;
+  reference_ = reference;
   frames_.clear();
   solved_frames_ = 0;
+}
+
+bool DockCalibration::OfferReference(const SessionReference& offered, std::string* why) {
+  if (!collecting_) return true;
+  if (!reference_) {
+    reference_ = offered;
+    return true;
+  }
+  const ShipAttitudeAngles& a = reference_->value.attitude;
+  const ShipAttitudeAngles& b = offered.value.attitude;
+  const double tolerance_rad = kReferenceToleranceArcsec * kArcsecToRad;
+  const bool same = offered.reference_id == reference_->reference_id &&
+                    std::abs(WrapPi(b.heading_rad - a.heading_rad)) <= tolerance_rad &&
+                    std::abs(b.pitch_rad - a.pitch_rad) <= tolerance_rad && std::abs(b.roll_rad - a.roll_rad) <= tolerance_rad;
+  if (same) return true;
+  std::ostringstream text;
+  text.precision(10);
+  text << "dock calibration aborted: the reference attitude changed during it (reference_id "
+       << reference_->reference_id << " -> " << offered.reference_id << "; heading " << a.heading_rad * kRadToDeg
+       << " -> " << b.heading_rad * kRadToDeg << " deg, pitch " << a.pitch_rad * kRadToDeg << " -> "
+       << b.pitch_rad * kRadToDeg << " deg, roll " << a.roll_rad * kRadToDeg << " -> " << b.roll_rad * kRadToDeg
+       << " deg); the session used only the first; start again once the reference is settled";
+  if (why != nullptr) *why = text.str();
+  Abort();
+  return false;
 }
 
 bool DockCalibration::Abort() {
   const bool was_collecting = collecting_;
   collecting_ = false;
+  reference_.reset();
   frames_.clear();
   solved_frames_ = 0;
   return was_collecting;
@@ -50,6 +79,7 @@ DockCalibrationOutcome DockCalibration::Finish(const std::optional<DockReference
     return outcome;
   }
   collecting_ = false;
+  reference_.reset();
   const std::vector<CalibrationFrame> frames = std::move(frames_);
   frames_.clear();
   solved_frames_ = 0;

@@ -135,6 +135,13 @@ void SensorService::PollInputs() {
     reference.sigma_heading_arcsec = m.sigma_heading_arcsec();
     reference.sigma_level_arcsec = m.sigma_level_arcsec();
     reference_ = {reference, m.utc_unix_ns(), true};
+    reference_id_ = m.reference_id();
+    // A running calibration keeps the reference it started with; another one aborts it.
+    std::string why;
+    if (!dock_.OfferReference({m.reference_id(), reference}, &why)) {
+      Log(sensor_id_, why);
+      SetError(why);
+    }
     // The dock reference with the installation predicts the first frame's attitude.
     run_.SetShipAttitude(DpFromDeck(reference.attitude));
   }
@@ -217,7 +224,8 @@ void SensorService::PublishShipAttitude(std::int64_t frame_ns, const FrameSoluti
 }
 
 void SensorService::StartCalibration(const std::string& why) {
-  dock_.Start();
+  dock_.Start(reference_.value ? std::optional<SessionReference>(SessionReference{reference_id_, *reference_.value})
+                               : std::nullopt);
   Log(sensor_id_, "dock calibration started (" + why + ")");
 }
 
@@ -226,7 +234,10 @@ void SensorService::AbortCalibration(const std::string& why) {
 }
 
 void SensorService::FinishCalibration() {
-  const DockCalibrationOutcome outcome = dock_.Finish(reference_.value);
+  // The reference the session started with (DockCalibration's), never a later one.
+  const std::optional<SessionReference> session_reference = dock_.session_reference();
+  const DockCalibrationOutcome outcome =
+      dock_.Finish(session_reference ? std::optional<DockReference>(session_reference->value) : std::nullopt);
   if (outcome.status == DockCalibrationStatus::kNoReference) {
     SetError("calibration not computed: no reference attitude received (theodolite heading, level)");
     return;

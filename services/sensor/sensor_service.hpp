@@ -97,6 +97,7 @@ class SensorService {
   Latest<SiteConfig> position_;
   Latest<WeatherConfig> weather_;
   Latest<DockReference> reference_;
+  std::uint32_t reference_id_ = 0;  // the latest reference's topic key
 
   SensorRun run_;  // pipeline, tracker and fallback prior (reference attitude x installation)
   std::optional<InstallationCalibration> calibration_;

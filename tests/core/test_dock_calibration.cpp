@@ -107,6 +107,39 @@ TEST(DockCalibration, WithoutATargetOnlyFinishEndsTheSession) {
   EXPECT_TRUE(dock.Finish(kReference).ok());
 }
 
+// Anyone on the domain can write ReferenceAttitude: a session keeps the reference it started
+// with, and another one (a spoofed heading 3.5 deg off, or a new reference_id) aborts it.
+TEST(DockCalibration, AReferenceThatChangesDuringTheSessionAbortsIt) {
+  std::mt19937_64 rng(5);
+  DockCalibration dock(Settings(0));
+  const SessionReference first{1, DockReference(kReference)};
+  dock.Start(first);
+  for (int k = 0; k < 10; ++k) dock.Add(SolvedFrame(rng), "frame", Utc(k));
+  std::string why;
+  EXPECT_TRUE(dock.OfferReference(first, &why));  // republished: the same
+  SessionReference rounded = first;
+  rounded.value.attitude.heading_rad += 0.005 * kArcsecToRad;
+  EXPECT_TRUE(dock.OfferReference(rounded, &why));
+  ASSERT_TRUE(dock.session_reference().has_value());
+  EXPECT_EQ(dock.session_reference()->value.attitude.heading_rad, kReference.heading_rad);  // still the first
+  SessionReference spoofed{7, DockReference(kReference)};
+  spoofed.value.attitude.heading_rad += 3.5 * kDegToRad;
+  EXPECT_FALSE(dock.OfferReference(spoofed, &why));
+  EXPECT_FALSE(dock.collecting());
+  EXPECT_NE(why.find("reference attitude changed during it (reference_id 1 -> 7; heading 46.47458611 -> 49.97458611 deg"),
+            std::string::npos)
+      << why;
+  EXPECT_EQ(dock.Finish(kReference).status, DockCalibrationStatus::kNotCollecting);  // nothing is computed
+
+  // Without a reference at Start() the first one offered is pinned; the same values under a
+  // new id are another reference too.
+  dock.Start();
+  EXPECT_TRUE(dock.OfferReference(first, &why));
+  EXPECT_FALSE(dock.OfferReference({2, DockReference(kReference)}, &why));
+  // Idle: any reference is fine (the next session pins its own).
+  EXPECT_TRUE(dock.OfferReference(spoofed, &why));
+}
+
 TEST(DockCalibration, StartAgainDropsTheFramesSoFar) {
   std::mt19937_64 rng(5);
   DockCalibration dock(Settings(0));

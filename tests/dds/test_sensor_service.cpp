@@ -308,6 +308,63 @@ TEST(SensorService, CommandTopicStartsStopsAndAbortsACalibration) {
   EXPECT_TRUE(a2.Running());
 }
 
+// A ReferenceAttitude spoofed during a calibration (another writer, a new reference_id,
+// heading 3.5 deg off) aborts it with a status that says so; nothing is saved and the
+// previous calibration file is not touched.
+TEST(SensorService, AReferenceSpoofedDuringACalibrationAbortsIt) {
+  const std::uint32_t domain = test::TestDomainId();
+  const std::string d = std::to_string(domain);
+  const std::string dir = ::testing::TempDir() + "astrodeck_service_spoof_" + std::to_string(::getpid());
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string cal = dir + "/cal-a2.yaml";
+  const Participant participant(test::LocalParticipantOptions(domain));
+  Writer<msg::ReferenceAttitude> spoof(participant, topics::kReferenceAttitude);
+  Reader<msg::ServiceStatus> status(participant, topics::kServiceStatus);
+  test::ChildProcess a2(SensorArgs(2, domain, cal, "measure", 0));
+  ASSERT_TRUE(status.WaitForMatched(std::chrono::seconds(30)));
+  ASSERT_TRUE(spoof.WaitForMatched(std::chrono::seconds(30)));
+  const std::vector<std::string> dds = {"--domain", d, "--dds-profile", kParticipantProfileLocal};
+  auto cli = [&](std::vector<std::string> args) {
+    args.insert(args.end(), dds.begin(), dds.end());
+    return RunCli(args);
+  };
+  {
+    test::ChildProcess start = cli({"calibration", "start", "--sensor", "A2"});
+    ASSERT_EQ(Finish(start, std::chrono::seconds(30)), 0);
+  }
+  {
+    test::ChildProcess simulate = cli({"simulate", "config/scenarios/paper-dock.yaml", "--publish", "--rate", "1",
+                                       "--frames", "5", "--wait-for-readers", "1"});
+    ASSERT_EQ(Finish(simulate, std::chrono::seconds(60)), 0);
+  }
+  auto loaded = io::LoadScenarioConfig("config/scenarios/paper-dock.yaml");
+  ASSERT_TRUE(loaded.ok());
+  ShipAttitudeAngles spoofed = ShipAttitudeAnglesFromDeg(loaded.value.attitude);
+  spoofed.heading_rad += 3.5 * kDegToRad;
+  ASSERT_TRUE(spoof.Write(dds::ReferenceAttitudeMsg(7, dds::NowUtcUnixNs(), spoofed)));
+  const auto deadline = Clock::now() + std::chrono::seconds(30);
+  std::string last;
+  bool aborted = false;
+  while (!aborted && Clock::now() < deadline) {
+    for (const auto& m : status.TakeAll()) {
+      last = m.last_error();
+      if (last.find("reference attitude changed during it (reference_id 1 -> 7") != std::string::npos) {
+        aborted = true;
+        EXPECT_EQ(m.mode(), msg::SERVICE_MODE_MEASURING);
+      }
+    }
+    status.WaitForData(std::chrono::milliseconds(200));
+  }
+  EXPECT_TRUE(aborted) << "last status: " << last;
+  {
+    test::ChildProcess stop = cli({"calibration", "stop", "--sensor", "A2", "--timeout", "2"});
+    EXPECT_EQ(Finish(stop, std::chrono::seconds(30)), 1);  // nothing to stop: it was aborted
+  }
+  EXPECT_FALSE(fs::exists(cal));
+  EXPECT_TRUE(a2.Running());
+}
+
 // Missing and stale inputs: no position at all (frames cannot be placed on the sky: status
 // says so), then position and weather that age past their limits (used, but DEGRADED with
 // the ages). Data ages are measured against the frames' own times.

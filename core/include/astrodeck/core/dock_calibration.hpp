@@ -10,9 +10,17 @@
 // Start() while collecting starts over (the frames so far are dropped). Add() while idle is
 // ignored (returns false). Finish() while idle reports kNotCollecting.
 //
+// THE SESSION'S REFERENCE. A live session (the sensor service) takes the dock reference from
+// the ReferenceAttitude topic, which anyone on the domain can write. A session therefore uses
+// only the reference it started with (or the first offered, when none was known at Start()):
+// OfferReference() with the same one is a no-op; with another (a new reference_id, or
+// heading, pitch or roll more than kReferenceToleranceArcsec away) it aborts the session and
+// says why. Finish() then solves against that reference, not the latest one.
+//
 // No I/O here: the caller stores the calibration (io::WriteCalibrationFile) and publishes it.
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -50,12 +58,27 @@ struct DockCalibrationOutcome {
   bool ok() const { return status == DockCalibrationStatus::kOk; }
 };
 
+// A dock reference as the live topic gives it: its id (the topic key) and value.
+struct SessionReference {
+  std::uint32_t reference_id = 0;
+  DockReference value;
+};
+
+// Angles closer than this are the same reference (a republication, rounding), arcsec.
+inline constexpr double kReferenceToleranceArcsec = 0.01;
+
 class DockCalibration {
  public:
   // settings.calibration must validate (asserted).
   explicit DockCalibration(const DockCalibrationSettings& settings);
 
-  void Start();
+  // `reference`: the reference known when the session starts, used for all of it.
+  void Start(const std::optional<SessionReference>& reference = std::nullopt);
+  // While collecting: pins the first reference; a different one aborts the session (false,
+  // with why). True when idle or the same.
+  bool OfferReference(const SessionReference& reference, std::string* why);
+  // The reference this session uses (nullopt: none yet).
+  const std::optional<SessionReference>& session_reference() const { return reference_; }
   // True if a session was dropped.
   bool Abort();
   bool collecting() const { return collecting_; }
@@ -74,6 +97,7 @@ class DockCalibration {
  private:
   DockCalibrationSettings settings_;
   bool collecting_ = false;
+  std::optional<SessionReference> reference_;
   std::vector<CalibrationFrame> frames_;
   int solved_frames_ = 0;
 };
