@@ -32,7 +32,7 @@ int main(int argc, char** argv) {
   for (std::size_t s = 0; s < scenario.sensors.size(); ++s) {
     std::vector<CalibrationFrame> input;
     bench::RunSensorFrames(scenario, s, catalog.value, frames, [&](const SimulatedFrame& truth, const FrameSolution& solution) {
-      input.push_back(CalibrationFrameFrom(solution, "frame " + std::to_string(truth.index), truth.utc));
+      input.push_back(CalibrationFrameFrom(solution, "frame " + std::to_string(truth.index), truth.stamp_utc));
     });
     const CalibrationResult result = CalibrateInstallation(input, DpFromDeck(reference));
     const InstallationAnglesDeg& truth = scenario.sensors[s].true_installation;

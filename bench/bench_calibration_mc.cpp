@@ -84,7 +84,7 @@ int main(int argc, char** argv) {
     std::vector<UtcTime> times;
     bench::RunSensorFrames(scenario, 0, catalog.value, frames, [&](const SimulatedFrame& frame, const FrameSolution& solution) {
       solutions.push_back(solution);
-      times.push_back(frame.utc);
+      times.push_back(frame.stamp_utc);  // what the estimator is told
       if (!solution.ok()) return;
       const Eigen::AngleAxisd delta(Mat3(frame.R_dp_from_sensor.transpose() * *solution.R_dp_from_sensor()));
       const Vec3 d = delta.axis() * delta.angle();

@@ -120,7 +120,7 @@ int main(int argc, char** argv) {
   for (std::size_t s = 0; s < dock.sensors.size(); ++s) {
     std::vector<CalibrationFrame> input;
     bench::RunSensorFrames(dock, s, catalog.value, 0, [&](const SimulatedFrame& truth, const FrameSolution& solution) {
-      input.push_back(CalibrationFrameFrom(solution, "frame " + std::to_string(truth.index), truth.utc));
+      input.push_back(CalibrationFrameFrom(solution, "frame " + std::to_string(truth.index), truth.stamp_utc));
     });
     const CalibrationResult result = CalibrateInstallation(input, DpFromDeck(reference));
     if (!result.ok()) {
@@ -145,9 +145,9 @@ int main(int argc, char** argv) {
     bench::RunSensorFrames(sea, s, catalog.value, frames, [&](const SimulatedFrame& t, const FrameSolution& solution) {
       truth[s].push_back(t.R_dp_from_deck);
       if (solution.ok()) {
-        head_frames[s].push_back(HeadFrameFrom(id, t.utc_unix_ns, sea.exposure_s, solution));
+        head_frames[s].push_back(HeadFrameFrom(id, t.stamp_unix_ns, sea.exposure_s, solution));
       } else {
-        head_frames[s].push_back({id, t.utc_unix_ns, sea.exposure_s, {}});
+        head_frames[s].push_back({id, t.stamp_unix_ns, sea.exposure_s, {}});
       }
     });
   }

@@ -55,7 +55,7 @@ inline io::SensorSetup RunSensorFrames(const ScenarioConfig& scenario, std::size
     const SimulatedFrame truth = simulator.Frame(k);
     std::mt19937_64 rng = simulator.ImageRng(k);
     const cv::Mat image = RenderFrame(truth.render, scenario.imaging, rng).image;
-    const FrameConditions conditions{truth.utc, truth.position, scenario.weather, scenario.earth_orientation,
+    const FrameConditions conditions{truth.stamp_utc, truth.position, scenario.weather, scenario.earth_orientation,
                                      scenario.exposure_s};
     const FrameSolution solution = run.Process(image, conditions);
     on_frame(truth, solution);

@@ -53,6 +53,8 @@ ConfigIssues SimulatedSensorConfig::Validate() const {
   CheckClosed(issues, "time_offset_s", time_offset_s, -10.0, 10.0, " s");
   AppendIssues(issues, mount_motion.Validate(), "mount_motion");
   AppendIssues(issues, flexure.Validate(), "flexure");
+  CheckClosed(issues, "timestamp_jitter_s", timestamp_jitter_s, 0.0, 1.0, " s");
+  CheckClosed(issues, "focal_drift_ppm_per_hour", focal_drift_ppm_per_hour, -10000.0, 10000.0, " ppm/h");
   return issues;
 }
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <optional>
 
 namespace astrodeck {
 namespace {
@@ -144,6 +145,20 @@ SimulatedFrame SensorSimulator::Frame(int index) const {
   frame.t_s = FrameTime(index);
   frame.utc = AddSeconds(scenario_.start_utc, frame.t_s);
   frame.utc_unix_ns = UnixNsFromUtc(frame.utc);
+  frame.stamp_unix_ns = frame.utc_unix_ns;
+  if (sensor_.timestamp_jitter_s > 0.0) {
+    std::mt19937_64 stamp_rng = Rng(index, 3);  // its own stream: the other draws stay as they were
+    const double jitter_s = std::normal_distribution<double>(0.0, sensor_.timestamp_jitter_s)(stamp_rng);
+    frame.stamp_unix_ns += static_cast<std::int64_t>(std::llround(jitter_s * 1e9));
+  }
+  frame.stamp_utc = UtcFromUnixNs(frame.stamp_unix_ns);
+  // The focal length drifts with time; the rest of the camera model is the file's.
+  CameraConfig drifted_camera = sensor_.sensor.camera;
+  drifted_camera.focal_length_mm *= 1.0 + sensor_.focal_drift_ppm_per_hour * 1e-6 * frame.t_s / 3600.0;
+  frame.focal_length_mm = drifted_camera.focal_length_mm;
+  const std::optional<PinholeCamera> drifted =
+      sensor_.focal_drift_ppm_per_hour != 0.0 ? std::optional<PinholeCamera>(std::in_place, drifted_camera) : std::nullopt;
+  const PinholeCamera& camera_model = drifted ? *drifted : camera_;
   frame.position = motion_.PositionAt(frame.t_s);
   frame.ship_attitude = motion_.AttitudeAt(frame.t_s);
   frame.R_dp_from_deck = DpFromDeck(frame.ship_attitude);
@@ -188,12 +203,12 @@ SimulatedFrame SensorSimulator::Frame(int index) const {
     // happen to be in the field.
     const Vec3 v_dp = Jitter(place.v_dp, seeing_rad, rng);
     if ((R_sensor_from_dp_mid * v_dp).x() < 0.9) continue;  // > 25 deg off the boresight
-    const Projection mid = camera_.SensorToPixel(R_sensor_from_dp_mid * v_dp);
+    const Projection mid = camera_model.SensorToPixel(R_sensor_from_dp_mid * v_dp);
     Projection path[kBlurSegments + 1];
     bool behind = mid.status == ProjectionStatus::kBehindCamera;
     bool near = false;
     for (int j = 0; j <= kBlurSegments; ++j) {
-      path[j] = camera_.SensorToPixel(R_sensor_from_dp_at[j] * DiurnalShift(v_dp, latitude_rad, dt_at[j]));
+      path[j] = camera_model.SensorToPixel(R_sensor_from_dp_at[j] * DiurnalShift(v_dp, latitude_rad, dt_at[j]));
       behind = behind || path[j].status == ProjectionStatus::kBehindCamera;
     }
     if (behind) continue;

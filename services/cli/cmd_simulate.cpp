@@ -62,6 +62,8 @@ io::TruthFrameRecord TruthOf(const SimulatedFrame& frame, const std::string& fil
   record.index = frame.index;
   record.file = file;
   record.utc = frame.utc;
+  record.stamp_error_s = static_cast<double>(frame.stamp_unix_ns - frame.utc_unix_ns) * 1e-9;
+  record.focal_length_mm = frame.focal_length_mm;
   record.ship_attitude = {frame.ship_attitude.heading_rad * kRadToDeg, frame.ship_attitude.pitch_rad * kRadToDeg,
                           frame.ship_attitude.roll_rad * kRadToDeg};
   record.position = frame.position;
@@ -100,7 +102,8 @@ int WriteFolders(const ScenarioConfig& scenario, const StarCatalog& catalog, con
       std::mt19937_64 rng = simulator.ImageRng(k);
       const RenderedFrame rendered = RenderFrame(frame.render, scenario.imaging, rng);
       const std::string file = FrameFile(k);
-      if (!writer.WriteFrame(file, frame.utc, scenario.exposure_s, &frame.position, rendered.image, &error)) {
+      // The camera's stamp, not the true time: what a real frame folder would hold.
+      if (!writer.WriteFrame(file, frame.stamp_utc, scenario.exposure_s, &frame.position, rendered.image, &error)) {
         throw Failure(error);
       }
       record.frames.push_back(TruthOf(frame, file));
@@ -179,7 +182,7 @@ int Publish(const ScenarioConfig& scenario, const StarCatalog& catalog, double r
     p.position = frame.position;
     p.image.sensor_id(static_cast<std::uint32_t>(scenario.sensors[event.sensor].sensor.id));
     p.image.frame_seq(static_cast<std::uint64_t>(event.index));
-    p.image.utc_unix_ns(frame.utc_unix_ns);
+    p.image.utc_unix_ns(frame.stamp_unix_ns);  // the camera's stamp
     p.image.exposure_s(scenario.exposure_s);
     dds::SetImage(rendered.image, &p.image);
     return p;

@@ -226,6 +226,53 @@ namespace {
 
 // The gyro measures the deck's body rate: integrated over a second it reproduces the ship's
 // own rotation, its noise has the configured sigma, and without a gyro there are no samples.
+// Timestamp jitter moves only the reported time (its own random stream: the image and the
+// truth stay those of the run without it); focal drift scales the image about the principal
+// point by f(t) / f.
+TEST(Simulator, TimestampJitterAndFocalDriftChangeOnlyWhatTheyModel) {
+  ScenarioConfig scenario = AtSea();
+  scenario.dock = true;
+  scenario.track.speed_mps = 0.0;
+  scenario.attitude.roll_terms.clear();
+  scenario.attitude.pitch_terms.clear();
+  scenario.sensors[0].frames = 1801;
+  ScenarioConfig noisy = scenario;
+  noisy.sensors[0].timestamp_jitter_s = 0.005;
+  noisy.sensors[0].focal_drift_ppm_per_hour = 10000.0;  // the largest allowed, so it shows
+  for (const ConfigIssue& issue : noisy.Validate()) ADD_FAILURE() << issue.key << " = " << issue.value;
+  const StarCatalog catalog = SyntheticCatalog(scenario, scenario.sensors[0]);
+  const SensorSimulator plain(scenario, 0, catalog);
+  const SensorSimulator jittered(noisy, 0, catalog);
+  double sum = 0.0, sum_sq = 0.0;
+  for (int k = 0; k < 1000; ++k) {
+    const SimulatedFrame a = plain.Frame(k), b = jittered.Frame(k);
+    ASSERT_EQ(a.utc_unix_ns, b.utc_unix_ns);  // the true time is the same
+    EXPECT_EQ(a.stamp_unix_ns, a.utc_unix_ns);
+    const double error_s = static_cast<double>(b.stamp_unix_ns - b.utc_unix_ns) * 1e-9;
+    sum += error_s;
+    sum_sq += error_s * error_s;
+  }
+  EXPECT_NEAR(sum / 1000, 0.0, 0.0005);
+  EXPECT_NEAR(std::sqrt(sum_sq / 1000), 0.005, 0.0004);
+  // Frame 1800 is 180 s in: f grew by 500 ppm, so every star sits 500 ppm further from the
+  // principal point, and the attitude truth is unchanged.
+  const SimulatedFrame a = plain.Frame(1800), b = jittered.Frame(1800);
+  const CameraConfig& camera = scenario.sensors[0].sensor.camera;
+  EXPECT_NEAR(b.focal_length_mm / camera.focal_length_mm, 1.0 + 500e-6, 1e-9);
+  EXPECT_LT(RotationAngleBetween(a.R_dp_from_sensor, b.R_dp_from_sensor), 1e-15);
+  ASSERT_EQ(a.stars.size(), b.stars.size());
+  ASSERT_FALSE(a.stars.empty());
+  for (std::size_t i = 0; i < a.stars.size(); ++i) {
+    const double ca = a.stars[i].pixel.col_px - camera.principal_point_col_px;
+    const double ra = a.stars[i].pixel.row_px - camera.principal_point_row_px;
+    const double cb = b.stars[i].pixel.col_px - camera.principal_point_col_px;
+    const double rb = b.stars[i].pixel.row_px - camera.principal_point_row_px;
+    const double radius = std::hypot(ca, ra);
+    if (radius < 50.0) continue;
+    EXPECT_NEAR(std::hypot(cb, rb) / radius, 1.0 + 500e-6, 2e-5) << "star " << a.stars[i].hip;
+  }
+}
+
 TEST(Simulator, TheGyroMeasuresTheDeckRateWithItsNoise) {
   ScenarioConfig scenario = AtSea();
   EXPECT_TRUE(SimulateGyro(scenario, 1.0).empty());

@@ -401,6 +401,8 @@ void ReadScenario(MapReader root, ScenarioConfig* out, const std::string& scenar
     mount.Read("sigma_z_arcsec", &sensor.mount_motion.sigma_z_arcsec, false);
     mount.Read("correlation_time_s", &sensor.mount_motion.correlation_time_s, false);
     mount.Finish();
+    entry.Read("timestamp_jitter_s", &sensor.timestamp_jitter_s, false);
+    entry.Read("focal_drift_ppm_per_hour", &sensor.focal_drift_ppm_per_hour, false);
     MapReader flexure = entry.Map("flexure", false);
     flexure.Read("offset_bow_arcsec", &sensor.flexure.offset_bow_arcsec, false);
     flexure.Read("offset_up_arcsec", &sensor.flexure.offset_up_arcsec, false);

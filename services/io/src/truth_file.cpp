@@ -45,6 +45,8 @@ std::string FormatTruthYaml(const TruthRun& run) {
           << f.mount_offset_arcsec.z() << "]  # roll, cross Y, cross Z (sensor axes)\n";
       out << "        flexure_arcsec: [" << f.flexure_arcsec.x() << ", " << f.flexure_arcsec.y() << ", "
           << f.flexure_arcsec.z() << "]  # bow, up, starboard (deck axes)\n";
+      out << "        stamp_error_s: " << f.stamp_error_s << "  # the camera's stamp minus the true mid-exposure\n";
+      out << "        focal_length_mm: " << f.focal_length_mm << "  # rendered with (focal drift)\n";
       out << "        clouded: " << (f.clouded ? "true" : "false") << "\n";
       out << "        false_objects: " << f.false_objects << "\n";
       out << "        stars:  # [hip, col_px, row_px, v_mag]\n";
@@ -95,6 +97,8 @@ Loaded<TruthRun> ReadTruthFile(const std::string& path) {
                                f["ship_attitude"]["roll_deg"].as<double>()};
         frame.position = {f["position"]["latitude_deg"].as<double>(), f["position"]["longitude_deg"].as<double>(),
                           f["position"]["height_m"].as<double>()};
+        if (const YAML::Node e = f["stamp_error_s"]) frame.stamp_error_s = e.as<double>();
+        if (const YAML::Node e = f["focal_length_mm"]) frame.focal_length_mm = e.as<double>();
         if (const YAML::Node m = f["mount_offset_arcsec"]) {
           frame.mount_offset_arcsec = Vec3(m[0].as<double>(), m[1].as<double>(), m[2].as<double>());
         }

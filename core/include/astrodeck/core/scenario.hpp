@@ -98,6 +98,12 @@ struct SimulatedSensorConfig {
   double time_offset_s = 0.0;  // exposure offset relative to the scenario clock
   MountMotionConfig mount_motion;  // none by default
   FlexureConfig flexure;           // none by default
+  // The camera's time stamp: the reported mid-exposure is the true one plus N(0, this) per
+  // frame, s ([0, 1]); frames.csv and RawImage carry the reported time, the truth the true.
+  double timestamp_jitter_s = 0.0;
+  // A slow focal-length drift (thermal): f(t) = f (1 + drift t / 3600 s * 1e-6), ppm per
+  // hour ([-10000, 10000]); the estimator keeps the sensor file's f.
+  double focal_drift_ppm_per_hour = 0.0;
   ConfigIssues Validate() const;
 };
 

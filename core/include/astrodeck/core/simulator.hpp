@@ -32,8 +32,13 @@ struct TruthStar {
 struct SimulatedFrame {
   int index = 0;
   double t_s = 0.0;  // mid-exposure, seconds since the scenario start
-  UtcTime utc;       // mid-exposure
+  UtcTime utc;       // mid-exposure (true)
   std::int64_t utc_unix_ns = 0;
+  // What the camera reports as the mid-exposure: utc plus the timestamp jitter
+  // (SimulatedSensorConfig::timestamp_jitter_s). The estimator is given this one.
+  UtcTime stamp_utc;
+  std::int64_t stamp_unix_ns = 0;
+  double focal_length_mm = 0.0;  // the camera's actual focal length in this frame (drift)
   SiteConfig position;
   ShipAttitudeAngles ship_attitude;  // at mid-exposure
   Mat3 R_dp_from_deck = Mat3::Identity();

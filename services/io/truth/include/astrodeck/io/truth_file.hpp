@@ -33,6 +33,10 @@ struct TruthFrameRecord {
   // The deck-flexure rotation f, deck axes (bow, up, starboard), arcsec: with it the actual
   // attitude is R_dp_from_deck exp([f]x) R_deck_from_sensor exp([m]x).
   Vec3 flexure_arcsec = Vec3::Zero();
+  // The camera's stamp minus the true mid-exposure (timestamp jitter), s; and the focal
+  // length the frame was rendered with (drift), mm (0 in files written before it).
+  double stamp_error_s = 0.0;
+  double focal_length_mm = 0.0;
   bool clouded = false;
   int false_objects = 0;
   std::vector<TruthStarRecord> stars;
