@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "astrodeck/core/calibration.hpp"
+#include "astrodeck/core/ship_motion.hpp"
 #include "astrodeck/core/fusion_engine.hpp"
 #include "astrodeck/io/catalog_file.hpp"
 #include "scenario_run.hpp"
@@ -112,6 +113,13 @@ int main(int argc, char** argv) {
     return 1;
   }
 
+  const ScenarioConfig sea = bench::LoadScenarioOrDie(sea_path);
+  const ShipMotion sea_motion(sea.attitude, sea.track);
+  // The heads' clock spec, as the ship's engineers would configure it: the simulated jitter.
+  for (std::size_t s = 0; s < sea.sensors.size() && s < config.heads.size(); ++s) {
+    config.heads[s].timestamp_sigma_s = sea.sensors[s].timestamp_jitter_s;
+  }
+
   // 1. Dock calibrations.
   const ScenarioConfig dock = bench::LoadScenarioOrDie(std::string(ASTRODECK_SOURCE_DIR) + "/config/scenarios/paper-dock.yaml");
   const ShipAttitudeAngles reference = ShipAttitudeAnglesFromDeg(dock.attitude);
@@ -135,7 +143,6 @@ int main(int argc, char** argv) {
   }
 
   // 2. The sea run, both heads through their pipelines.
-  const ScenarioConfig sea = bench::LoadScenarioOrDie(sea_path);
   std::vector<std::vector<HeadFrame>> head_frames(sea.sensors.size());
   std::vector<std::vector<Mat3>> truth(sea.sensors.size());
   std::vector<SensorId> ids;
@@ -143,7 +150,9 @@ int main(int argc, char** argv) {
     const SensorId id = sea.sensors[s].sensor.id;
     ids.push_back(id);
     bench::RunSensorFrames(sea, s, catalog.value, frames, [&](const SimulatedFrame& t, const FrameSolution& solution) {
-      truth[s].push_back(t.R_dp_from_deck);
+      // The truth at the time the frame is labelled with (the camera's stamp): what a consumer
+      // of an attitude stamped so should get (the true mid-exposure without jitter).
+      truth[s].push_back(sea_motion.DpFromDeckAt(t.t_s + static_cast<double>(t.stamp_unix_ns - t.utc_unix_ns) * 1e-9));
       if (solution.ok()) {
         head_frames[s].push_back(HeadFrameFrom(id, t.stamp_unix_ns, sea.exposure_s, solution));
       } else {

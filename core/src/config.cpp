@@ -151,6 +151,7 @@ ConfigIssues RadarMountConfig::Validate() const {
 ConfigIssues FusionHeadConfig::Validate() const {
   ConfigIssues issues;
   if (sensor_file.empty()) issues.push_back({"sensor", "\"\"", "the head's sensor file"});
+  CheckClosed(issues, "timestamp_sigma_s", timestamp_sigma_s, 0.0, 0.1, " s");
   return issues;
 }
 

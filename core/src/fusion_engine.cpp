@@ -1,5 +1,6 @@
 #include "astrodeck/core/fusion_engine.hpp"
 
+#include <algorithm>
 #include <cassert>
 #include <cmath>
 
@@ -31,6 +32,13 @@ bool FusionEngine::SetCalibration(const InstallationCalibration& calibration) {
 }
 
 bool FusionEngine::HasCalibration(SensorId head) const { return calibrations_.count(head) != 0; }
+
+const FusionHeadConfig& FusionEngine::HeadConfig(SensorId head) const {
+  const auto found = std::find_if(config_.heads.begin(), config_.heads.end(),
+                                  [head](const FusionHeadConfig& h) { return h.id == head; });
+  assert(found != config_.heads.end());
+  return *found;
+}
 
 void FusionEngine::AddAngularRate(const AngularRateSample& rate) { motion_.AddRate(rate); }
 
@@ -104,6 +112,13 @@ FusionEpoch FusionEngine::Fuse(const std::vector<HeadFrame>& frames) {
       input.motion = fit->Between(frame->utc_unix_ns, epoch);
       input.motion.R_deckto_from_deckfrom =
           input.motion.R_deckto_from_deckfrom * ExpRotation(fit->ExposureMeanOffset(frame->utc_unix_ns, frame->exposure_s));
+      // The head's time stamp is uncertain: its stars are at the attitude of a time sigma_t
+      // off, omega sigma_t away, common to all of them (also for the head at the epoch).
+      const double sigma_t = HeadConfig(frame->head).timestamp_sigma_s;
+      if (sigma_t > 0.0) {
+        const Vec3 omega_deck = fit->OmegaDeck();
+        input.motion.covariance_deck += (sigma_t * sigma_t) * omega_deck * omega_deck.transpose();
+      }
     }
     inputs.push_back(input);
   }

@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <random>
+#include <utility>
 
 #include "astrodeck/core/fusion.hpp"
 #include "astrodeck/core/fusion_engine.hpp"
@@ -362,6 +363,50 @@ TEST(FusionEngine, TimeSkewedHeadsOnARollingShipAreAlignedHonestly) {
   const double rms_z = std::sqrt(z2 / fused);
   EXPECT_GT(rms_z, 0.7);
   EXPECT_LT(rms_z, 1.4);
+}
+
+// Stamps off by N(0, 3 ms) per head and frame on the rolling ship: with timestamp_sigma_s
+// the fused covariance holds the omega dt error (honest against the truth at the stamped
+// epoch); without it the errors are many sigma.
+TEST(FusionEngine, UncertainTimeStampsEnterTheCovariance) {
+  auto run_with = [](double sigma_t) {
+    RollingRun run;
+    for (FusionHeadConfig& head : run.config.heads) head.timestamp_sigma_s = sigma_t;
+    FusionEngine engine(run.config);
+    EXPECT_TRUE(engine.SetCalibration(run.a1));
+    EXPECT_TRUE(engine.SetCalibration(run.a2));
+    std::mt19937 clock_rng(31);
+    std::normal_distribution<double> jitter(0.0, 0.003);
+    double z2 = 0.0;
+    int fused = 0;
+    for (int k = 1; k <= 150; ++k) {
+      // A gyro (the bundled at-sea setup): the true deck rate every 10 ms, tiny noise. (With the
+      // attitude history alone, jittered stamps also corrupt the motion fit: not modelled.)
+      for (int j = -10; j <= 0; ++j) {
+        const double t = 0.1 * k + 0.01 * j;
+        const Vec3 omega_deck = LogRotation(Mat3(RollingShip(t).transpose() * RollingShip(t + 1e-4))) / 1e-4;
+        engine.AddAngularRate({Ns(t), omega_deck, 1e-14 * Mat3::Identity()});
+      }
+      std::vector<HeadFrame> frames = run.Frames(k);
+      for (HeadFrame& frame : frames) frame.utc_unix_ns += static_cast<std::int64_t>(std::llround(jitter(clock_rng) * 1e9));
+      const FusionEpoch epoch = engine.Fuse(frames);
+      if (k < 10 || epoch.ship.status != FusionStatus::kFused) continue;
+      // The truth at the stamped epoch: what a consumer of this attitude takes it for.
+      const Vec3 e = DeckError(epoch.ship.R_dp_from_deck, RollingShip(static_cast<double>(epoch.ship.epoch_unix_ns) * 1e-9));
+      z2 += e.dot(epoch.ship.covariance_deck.ldlt().solve(e)) / 3.0;
+      ++fused;
+    }
+    return std::make_pair(std::sqrt(z2 / std::max(fused, 1)), fused);
+  };
+  const auto [honest, fused_honest] = run_with(0.003);
+  const auto [ignored, fused_ignored] = run_with(0.0);
+  std::cout << "[ info     ] RMS z with the stamp sigma " << honest << " (" << fused_honest << " fused), without "
+            << ignored << " (" << fused_ignored << " fused; A2 mostly left out as inconsistent)\n";
+  EXPECT_GT(fused_honest, 130);
+  EXPECT_GT(honest, 0.7);
+  EXPECT_LT(honest, 1.4);
+  EXPECT_GT(ignored, 2.0);
+  EXPECT_LT(fused_ignored, fused_honest);
 }
 
 TEST(FusionEngine, DegradesToOneHeadThenNoneAndRecovers) {

@@ -215,6 +215,7 @@ void ReadFusion(MapReader root, FusionConfig* out, const std::string& fusion_pat
       if (entry.Read("sensor", &head.sensor_file, true) && !head.sensor_file.empty() && head.sensor_file[0] != '/') {
         head.sensor_file = DirectoryOf(fusion_path) + head.sensor_file;  // relative to the fusion file
       }
+      entry.Read("timestamp_sigma_s", &head.timestamp_sigma_s, false);
       entry.Finish();
       out->heads.push_back(head);
     }

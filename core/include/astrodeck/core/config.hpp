@@ -137,6 +137,10 @@ struct RadarMountConfig {
 struct FusionHeadConfig {
   SensorId id = SensorId::kA1;
   std::string sensor_file;
+  // 1 sigma of the head's time stamps against the true mid-exposure (its clock and trigger),
+  // s, [0, 0.1]. A stamp off by dt puts the head's stars at another attitude, omega dt away:
+  // fusion adds omega omega^T sigma^2 (deck axes) to the head's common error.
+  double timestamp_sigma_s = 0.0;
   ConfigIssues Validate() const;
 };
 

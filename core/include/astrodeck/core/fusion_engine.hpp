@@ -56,6 +56,8 @@ class FusionEngine {
   const HeadAlignmentMonitor& alignment() const { return monitor_; }
 
  private:
+  const FusionHeadConfig& HeadConfig(SensorId head) const;  // a configured head (asserted)
+
   FusionConfig config_;
   std::map<SensorId, InstallationCalibration> calibrations_;
   std::map<SensorId, std::int64_t> last_sample_unix_ns_;
