@@ -2,9 +2,10 @@
 // frames, A2 120 frames): every frame simulated, through the real pipeline, then the joint
 // calibration (core/calibration.hpp) with the scenario's reference attitude, against the
 // scenario's true installation. Targets (issue 6): |azimuth error| cos(E) <= 1",
-// |elevation error| <= 1", |roll error| <= 10".
+// |elevation error| <= 1", |roll error| <= 10" (for the noise of the paper scenario; a
+// noisier scenario such as paper-dock-real.yaml is judged by its errors against its sigmas).
 //
-// Usage: astrodeck_bench_calibration [frames=all]
+// Usage: astrodeck_bench_calibration [frames=all] [scenario.yaml=config/scenarios/paper-dock.yaml]
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -23,8 +24,8 @@ int main(int argc, char** argv) {
     std::fputs(catalog.ErrorText().c_str(), stderr);
     return 1;
   }
-  const ScenarioConfig scenario =
-      bench::LoadScenarioOrDie(std::string(ASTRODECK_SOURCE_DIR) + "/config/scenarios/paper-dock.yaml");
+  const ScenarioConfig scenario = bench::LoadScenarioOrDie(
+      argc > 2 ? std::string(argv[2]) : std::string(ASTRODECK_SOURCE_DIR) + "/config/scenarios/paper-dock.yaml");
   const ShipAttitudeAngles reference = ShipAttitudeAnglesFromDeg(scenario.attitude);
   bool all_met = true;
   std::printf("%-4s %6s %6s | %12s %12s %12s | %9s %9s %9s | %s\n", "", "frames", "stars", "dA cosE \"", "dE \"", "dg \"",
@@ -49,8 +50,12 @@ int main(int argc, char** argv) {
     std::printf("%-4s %6d %6d | %12.3f %12.3f %12.3f | %9.3f %9.3f %9.3f | %s\n", SensorIdName(scenario.sensors[s].sensor.id),
                 result.frames_used, result.stars_used, d_az, d_el, d_roll, result.sigma_arcsec.azimuth * cos_e,
                 result.sigma_arcsec.elevation, result.sigma_arcsec.roll, met ? "met" : "NOT MET");
-    std::printf("     per-frame std: azimuth %.2f\", elevation %.2f\", roll %.2f\"; frames rejected %d\n",
-                result.std_arcsec.azimuth, result.std_arcsec.elevation, result.std_arcsec.roll, result.frames_rejected);
+    std::printf("     per-frame std: azimuth %.2f\", elevation %.2f\", roll %.2f\"; frames rejected %d; "
+                "effective frames %.1f / %.1f / %.1f; error / sigma %.2f / %.2f / %.2f\n",
+                result.std_arcsec.azimuth, result.std_arcsec.elevation, result.std_arcsec.roll, result.frames_rejected,
+                result.effective_frames.azimuth, result.effective_frames.elevation, result.effective_frames.roll,
+                d_az / (result.sigma_arcsec.azimuth * cos_e), d_el / result.sigma_arcsec.elevation,
+                d_roll / result.sigma_arcsec.roll);
   }
   return all_met ? 0 : 1;
 }

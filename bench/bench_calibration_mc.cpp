@@ -7,9 +7,12 @@
 // per-frame sigmas, the rejected frames, and how the error shrinks with the session length
 // against the reported sigma.
 //
-// Usage: astrodeck_bench_calibration_mc [nights=50] [frames=200] [seed=1] [truth_refraction]
+// Usage: astrodeck_bench_calibration_mc [nights=50] [frames=200] [seed=1] [truth_refraction] [nights.csv]
 //   truth_refraction: the simulator's refraction model (default paper's, as the scenario;
 //   erfa = the estimator's, which removes the model difference from the errors)
+//   nights.csv: one row per night (site, installation, the full session's error, sigma and
+//   effective frames per angle, and the session means of the per-frame attitude error and of
+//   the mount motion in sensor axes), to find what a night beyond 3 sigma has in common
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -62,6 +65,19 @@ int main(int argc, char** argv) {
     return 2;
   }
   base.sensors[0].frames = frames;
+  std::FILE* nights_csv = nullptr;
+  if (argc > 5) {
+    nights_csv = std::fopen(argv[5], "w");
+    if (nights_csv == nullptr) {
+      std::fprintf(stderr, "nights.csv: cannot write %s\n", argv[5]);
+      return 2;
+    }
+    std::fprintf(nights_csv,
+                 "night,latitude_deg,heading_deg,azimuth_deg,elevation_deg,roll_deg,"
+                 "error_az_cos_e_arcsec,error_el_arcsec,error_roll_arcsec,sigma_az_cos_e_arcsec,sigma_el_arcsec,"
+                 "sigma_roll_arcsec,effective_az,effective_el,effective_roll,frame_error_x_arcsec,"
+                 "frame_error_y_arcsec,frame_error_z_arcsec,mount_x_arcsec,mount_y_arcsec,mount_z_arcsec\n");
+  }
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> uniform(0.0, 1.0);
   const int lengths[] = {frames / 4, frames / 2, frames};
@@ -82,6 +98,8 @@ int main(int argc, char** argv) {
     truth.roll_deg = -1.0 + 2.0 * uniform(rng);
     std::vector<FrameSolution> solutions;
     std::vector<UtcTime> times;
+    Vec3 frame_error_sum = Vec3::Zero(), mount_sum = Vec3::Zero();
+    int frame_count = 0;
     bench::RunSensorFrames(scenario, 0, catalog.value, frames, [&](const SimulatedFrame& frame, const FrameSolution& solution) {
       solutions.push_back(solution);
       times.push_back(frame.stamp_utc);  // what the estimator is told
@@ -92,6 +110,9 @@ int main(int argc, char** argv) {
       const double e[3] = {d.x(), d.y(), d.z()};
       const double s[3] = {std::sqrt(P(0, 0)), std::sqrt(P(1, 1)), std::sqrt(P(2, 2))};
       per_frame.Add(e, s);
+      frame_error_sum += d;
+      mount_sum += frame.mount_offset_rad;
+      ++frame_count;
     });
     const InstallationAngles true_angles = InstallationAnglesFromDeg(truth);
     const Mat3 R_dp_from_deck = DpFromDeck(ShipAttitudeAnglesFromDeg(scenario.attitude));
@@ -103,6 +124,10 @@ int main(int argc, char** argv) {
       const CalibrationResult result = CalibrateInstallation(input, R_dp_from_deck);
       if (!result.ok()) {
         ++failed;
+        std::fprintf(stderr, "\nnight %d, first %d frames: calibration failed: %s (first frame: %s; latitude %.1f, "
+                     "installation A %.2f E %.2f deg)\n", night, lengths[l], result.reason.c_str(),
+                     solutions.empty() ? "none" : solutions.front().reason.c_str(), scenario.track.start.latitude_deg,
+                     truth.azimuth_deg, truth.elevation_deg);
         continue;
       }
       const AngleTripleArcsec d = InstallationDifferenceArcsec(result.angles, true_angles);
@@ -120,11 +145,22 @@ int main(int argc, char** argv) {
         effective[0] += result.effective_frames.azimuth;
         effective[1] += result.effective_frames.elevation;
         effective[2] += result.effective_frames.roll;
+        if (nights_csv != nullptr) {
+          const Vec3 frame_error = frame_error_sum / std::max(frame_count, 1) / kArcsecToRad;
+          const Vec3 mount = mount_sum / std::max(frame_count, 1) / kArcsecToRad;
+          std::fprintf(nights_csv, "%d,%.3f,%.3f,%.4f,%.4f,%.4f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.2f,%.2f,%.2f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f\n",
+                       night, scenario.track.start.latitude_deg, scenario.attitude.heading_deg, truth.azimuth_deg,
+                       truth.elevation_deg, truth.roll_deg, e[0], e[1], e[2], s[0], s[1], s[2],
+                       result.effective_frames.azimuth, result.effective_frames.elevation, result.effective_frames.roll,
+                       frame_error.x(), frame_error.y(), frame_error.z(), mount.x(), mount.y(), mount.z());
+          std::fflush(nights_csv);
+        }
       }
     }
     std::fprintf(stderr, "\rnight %d / %d", night + 1, nights);
   }
   std::fprintf(stderr, "\n");
+  if (nights_csv != nullptr) std::fclose(nights_csv);
   const Normalised& full = calibration[2];
   std::printf("%d dock nights, %d frames each (%.0f s), paper-dock-real noise, truth refraction %s; %d calibrations "
               "failed\n",

@@ -272,13 +272,30 @@ FrameErrorModel ErrorModel(const std::vector<FrameSample>& samples, Vec3* varian
   }
   double phi = phi_axes > 0 ? phi_sum / phi_axes : 0.0;
   if (phi_axes > 0) phi = std::min(0.999, phi + (1.0 + 3.0 * phi) / n);
-  const double tau = (1.0 + phi) / (1.0 - phi);
-  const double independent = std::min(n, n / tau);
+  // f = var(mean) / q of N samples of an AR(1) sequence, exactly (not the long-session limit
+  // tau / N, which overstates it when the session is only a few correlation times long):
+  //   f = (1/N) [ (1 + phi) / (1 - phi) - 2 phi (1 - phi^N) / (N (1 - phi)^2) ].
+  const double f = std::clamp(
+      ((1.0 + phi) / (1.0 - phi) - 2.0 * phi * (1.0 - std::pow(phi, n)) / (n * (1.0 - phi) * (1.0 - phi))) / n,
+      1.0 / n, 1.0);
+  const double independent = 1.0 / f;
+  // The scatter about the session's own mean is low by (1 - f); a session worth fewer than 2
+  // independent frames cannot tell its scatter from its mean: floor 1 - f at 1/2 (then var
+  // = 2 q_raw, the warning says it is a rough bound).
+  const double unbias = 1.0 / std::max(1.0 - f, 0.5);
+  // The frame-level variance is estimated from the same few independent frames, so the
+  // normalised error has Student-t tails with nu = n - 1 degrees of freedom: the 1 sigma
+  // reported is that of the predictive distribution, sqrt(nu / (nu - 2)) times the plug-in
+  // one (nu floored at 2.5, a factor of at most sqrt(5)).
+  const double nu = std::max(independent - 1.0, 2.5);
+  const double predictive = nu / (nu - 2.0);
+  model.predictive_factor = predictive;
   for (int a = 0; a < 3; ++a) {
+    model.frame_variance[a] *= unbias;
     model.lag1_correlation[a] = model.frame_variance[a] > 0.0 ? phi : 0.0;
-    const double var = model.star_variance[a] / n + model.frame_variance[a] / std::max(independent - 1.0, 0.5);
-    (*variance_of_mean)[a] = var;
-    model.effective_frames[a] = var > 0.0 ? (model.star_variance[a] + model.frame_variance[a]) / var : n;
+    const double var_plugin = model.star_variance[a] / n + model.frame_variance[a] * f;
+    (*variance_of_mean)[a] = model.star_variance[a] / n + model.frame_variance[a] * f * predictive;
+    model.effective_frames[a] = var_plugin > 0.0 ? (model.star_variance[a] + model.frame_variance[a]) / var_plugin : n;
   }
   return model;
 }
@@ -308,7 +325,10 @@ void TargetWarnings(const CalibrationConfig& config, CalibrationResult* result) 
     why.precision(3);
     why << "the " << names[a] << " sigma is " << sigmas[a] << "\" (target " << targets[a] << "\")";
     if (result->session_s > 0.0) {
-      const double needed_s = result->session_s * (sigmas[a] / targets[a]) * (sigmas[a] / targets[a]);
+      // The plug-in variance falls as 1 / length; the predictive (Student-t) factor of a short
+      // session tends to 1 in a long one, so it is taken out of the extrapolation.
+      const double needed_s = result->session_s * (sigmas[a] / targets[a]) * (sigmas[a] / targets[a]) /
+                              result->error_model.predictive_factor;
       why << ": about " << (needed_s < 120.0 ? needed_s : needed_s / 60.0) << (needed_s < 120.0 ? " s" : " minutes")
           << " of frames are needed (this session: " << result->session_s << " s)";
     }

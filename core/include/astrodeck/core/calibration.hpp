@@ -24,17 +24,22 @@
 // first-order Gauss-Markov (AR(1)) sequence: its lag-1 correlation phi = gamma_1 / q_a
 // (gamma_1 the lag-1 autocovariance of e_k,a in time order), averaged over the axes where the
 // frame-level part exceeds the star part (one process: the mount settles as one) and
-// corrected for its small-sample bias (+ (1 + 3 phi) / N), gives the integrated correlation time tau = (1 + phi) / (1 - phi)
-// in frames and the effective number of independent frames n = N / tau. The variance of the
-// mean is then
-//   var_a = mean_k P_k,aa / N + q_a / (n - 1)
-// (white star noise averages over all N frames; the frame-level part only over n, and its
-// sample variance is low by (n - 1) / n). effective_frames_a = (mean P_aa + q_a) / var_a is
-// how many independent frames the session is worth on that axis. The covariance
-// (sensor axes, rad^2) is [sum W_k]^-1 with each axis scaled to var_a; without a frame-level
-// error it is the joint Shuster covariance of all the stars. A session worth fewer than 2
-// independent frames on an axis gets var_a = 2 q_a and a warning. The angle sigmas follow by
-// linearisation (below).
+// corrected for its small-sample bias (+ (1 + 3 phi) / N). The variance of the mean of N
+// frames of such a sequence is q_a f, exactly
+//   f = (1/N) [ (1 + phi) / (1 - phi) - 2 phi (1 - phi^N) / (N (1 - phi)^2) ]
+// (-> tau / N, tau = (1 + phi) / (1 - phi), for sessions many correlation times long), so the
+// session is worth n = 1 / f independent frames. q_a is the scatter about the session's mean
+// minus the star part, divided by (1 - f) (that scatter is low by it). Then
+//   var_a = mean_k P_k,aa / N + q_a f nu / (nu - 2),   nu = n - 1
+// white star noise averages over all N frames, the frame-level part only over n; and since
+// q_a is itself estimated from n independent frames, the error normalised by the plug-in
+// sigma has Student-t tails with nu degrees of freedom: the reported sigma is that of the
+// predictive distribution (nu floored at 2.5). effective_frames_a = (mean P_aa + q_a) /
+// (mean P_aa / N + q_a f) is how many independent frames the session is worth on that axis.
+// The covariance (sensor axes, rad^2) is [sum W_k]^-1 with each axis scaled to var_a; without
+// a frame-level error it is the joint Shuster covariance of all the stars. A session worth
+// fewer than 2 independent frames on an axis gets a warning: its sigma is a rough bound. The
+// angle sigmas follow by linearisation (below).
 //
 // Per frame, R_k's Euler angles give statistics only (the paper's Tables 2 and 3): their
 // scatter is reported as a standard deviation of the per-frame angles. The estimate itself
@@ -115,9 +120,10 @@ struct CalibrationFrameReport {
 // Per sensor axis (roll about the boresight X, cross Y, cross Z), see TWO LEVELS and SIGMAS.
 struct FrameErrorModel {
   Vec3 star_variance = Vec3::Zero();        // mean_k P_k,aa, rad^2
-  Vec3 frame_variance = Vec3::Zero();       // q_a, rad^2
+  Vec3 frame_variance = Vec3::Zero();       // q_a (scatter minus star part, unbiased), rad^2
   Vec3 lag1_correlation = Vec3::Zero();     // phi, bias-corrected
-  Vec3 effective_frames = Vec3::Zero();     // (mean P_aa + q_a) / var_a
+  Vec3 effective_frames = Vec3::Zero();     // (mean P_aa + q_a) / (mean P_aa / N + q_a f)
+  double predictive_factor = 1.0;           // nu / (nu - 2), on the frame-level variance
 };
 
 enum class CalibrationStatus {
