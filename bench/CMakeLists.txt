@@ -45,3 +45,6 @@ target_compile_definitions(astrodeck_bench_e2e_latency PRIVATE ASTRODECK_SOURCE_
   ASTRODECK_EXE="$<TARGET_FILE:astrodeck>" ASTRODECK_SENSOR_EXE="$<TARGET_FILE:astrodeck-sensor>"
   ASTRODECK_FUSION_EXE="$<TARGET_FILE:astrodeck-fusion>")
 add_dependencies(astrodeck_bench_e2e_latency astrodeck astrodeck-sensor astrodeck-fusion)
+
+add_executable(astrodeck_bench_mcap bench_mcap.cpp)
+target_link_libraries(astrodeck_bench_mcap PRIVATE astrodeck::core astrodeck::mcap benchmark::benchmark_main astrodeck::warnings)

@@ -1,6 +1,8 @@
 add_subdirectory(app)
 add_subdirectory(common)
 add_subdirectory(io)
+add_subdirectory(mcap)
+add_subdirectory(record)
 add_subdirectory(cli)
 add_subdirectory(sensor)
 add_subdirectory(fusion)

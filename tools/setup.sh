@@ -22,9 +22,13 @@ PACKAGES=(
   build-essential cmake ninja-build pkg-config
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools default-jre-headless
   libeigen3-dev libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
-  libyaml-cpp-dev liberfa-dev
+  libyaml-cpp-dev liberfa-dev libzstd-dev zlib1g-dev
   libgtest-dev libgmock-dev libbenchmark-dev
 )
+# The independent MCAP check (tools/mcap-check) runs on Node with npm packages pinned in its
+# package-lock.json. Debian's nodejs and npm when no node is installed (a machine that has
+# Node from elsewhere keeps it: Debian's npm would conflict with it).
+NODE_PACKAGES=(nodejs npm)
 
 log() { printf '[setup] %s\n' "$*" >&2; }
 
@@ -50,6 +54,26 @@ install_deps() {
   apt-get install -y -q --no-install-recommends "${missing[@]}"
 }
 
+install_node_deps() {
+  if ! command -v node >/dev/null || ! command -v npm >/dev/null; then
+    if [ "$(id -u)" -ne 0 ]; then
+      log "node and npm are missing: run as root (apt-get install ${NODE_PACKAGES[*]}) and retry"
+      exit 1
+    fi
+    log "installing: ${NODE_PACKAGES[*]}"
+    export DEBIAN_FRONTEND=noninteractive
+    apt-get update -q
+    apt-get install -y -q --no-install-recommends "${NODE_PACKAGES[@]}"
+  fi
+  # Exactly the locked versions, from the npm registry only; again only when the lock changed.
+  local stamp="tools/mcap-check/node_modules/.astrodeck-lock"
+  if [ ! -f "$stamp" ] || ! cmp -s tools/mcap-check/package-lock.json "$stamp"; then
+    log "npm ci in tools/mcap-check (the MCAP check's pinned packages)"
+    (cd tools/mcap-check && npm ci --no-audit --no-fund --ignore-scripts)
+    cp tools/mcap-check/package-lock.json "$stamp"
+  fi
+}
+
 configure_and_build() {
   local jobs
   jobs="$(nproc 2>/dev/null || echo 2)"
@@ -61,10 +85,10 @@ configure_and_build() {
 
 cmd="${1:-build}"
 case "$cmd" in
-  deps)  install_deps ;;
+  deps)  install_deps; install_node_deps ;;
   build) install_deps; configure_and_build ;;
   test)
-    install_deps; configure_and_build
+    install_deps; install_node_deps; configure_and_build
     # Stale Fast DDS shared-memory segments from crashed runs can break discovery.
     command -v fastdds >/dev/null && fastdds shm clean >/dev/null 2>&1 || true
     if [ "$SANITIZE" = "ON" ]; then

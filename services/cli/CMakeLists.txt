@@ -15,7 +15,9 @@ add_executable(astrodeck
   cmd_fuse.cpp
   cmd_calibrate.cpp
   cmd_calibration.cpp
+  cmd_record.cpp
+  cmd_replay.cpp
   folder_run.cpp
 )
 target_compile_definitions(astrodeck PRIVATE ASTRODECK_VERSION="${PROJECT_VERSION}")
-target_link_libraries(astrodeck PRIVATE astrodeck::app astrodeck::core astrodeck::io astrodeck::dds astrodeck_cli_simulate astrodeck::warnings)
+target_link_libraries(astrodeck PRIVATE astrodeck::app astrodeck::core astrodeck::io astrodeck::dds astrodeck::record astrodeck_cli_simulate astrodeck::warnings)

@@ -32,5 +32,7 @@ int RunSolve(const std::vector<std::string>& args);
 int RunFuse(const std::vector<std::string>& args);
 int RunCalibrate(const std::vector<std::string>& args);
 int RunCalibration(const std::vector<std::string>& args);
+int RunRecord(const std::vector<std::string>& args);
+int RunReplay(const std::vector<std::string>& args);
 
 }  // namespace astrodeck::cli

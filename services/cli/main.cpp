@@ -28,10 +28,14 @@ const Command kCommands[] = {
     {"fuse", "the ship attitude fused from several heads' frame folders, with the radar mounts, as CSV",
      astrodeck::cli::RunFuse},
     {"topics", "list the DDS topics, their types and QoS profiles", astrodeck::cli::RunTopics},
+    {"record", "record DDS topics into an MCAP file (until SIGINT/SIGTERM or --duration)",
+     astrodeck::cli::RunRecord},
+    {"replay", "republish an MCAP recording on its DDS topics; --info checks it",
+     astrodeck::cli::RunReplay},
 };
 
 // Capabilities that later issues add; listed so users know the shape of the tool.
-const char* const kPlanned[] = {"record", "replay", "report"};
+const char* const kPlanned[] = {"report"};
 
 void PrintHelp(std::FILE* out) {
   std::fprintf(out,

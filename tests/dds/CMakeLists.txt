@@ -73,3 +73,14 @@ target_compile_definitions(test_dds_fusion_service PRIVATE
   ASTRODECK_SENSOR_EXE="$<TARGET_FILE:astrodeck-sensor>" ASTRODECK_FUSION_EXE="$<TARGET_FILE:astrodeck-fusion>"
   ASTRODECK_TEST_CACHE_DIR="${CMAKE_BINARY_DIR}/test-data/cache")
 add_dependencies(test_dds_fusion_service astrodeck astrodeck-sensor astrodeck-fusion)
+
+# astrodeck record / replay between real processes, and the file checked by the MCAP
+# project's own reader (tools/mcap-check, Node).
+astrodeck_add_gtest(test_dds_record_replay
+  SOURCES test_record_replay.cpp
+  LIBS astrodeck::dds astrodeck::mcap
+  LABELS dds)
+target_compile_definitions(test_dds_record_replay PRIVATE
+  ASTRODECK_TEST_QOS_FILE="${_qos_file}" ASTRODECK_EXE="$<TARGET_FILE:astrodeck>"
+  ASTRODECK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(test_dds_record_replay astrodeck)

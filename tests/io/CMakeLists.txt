@@ -7,3 +7,8 @@ astrodeck_add_gtest(astrodeck_io_tests
           test_rate_file.cpp
   LIBS astrodeck::io
   LABELS io)
+
+astrodeck_add_gtest(astrodeck_mcap_tests
+  SOURCES test_mcap.cpp
+  LIBS astrodeck::mcap
+  LABELS io)

@@ -20,12 +20,14 @@ class TypedReader final : public AnyReader {
   TypedReader(const Participant& participant, const std::string& topic_name, const std::string& profile)
       : reader_(participant, topic_name, profile) {}
 
-  bool TakeSerialized(std::vector<std::uint8_t>* cdr) override {
-    std::optional<T> sample = reader_.TakeOne();
-    if (!sample) return false;
-    const std::uint32_t size = type_.getSerializedSizeProvider(&*sample)();
+  bool TakeSerialized(std::vector<std::uint8_t>* cdr, std::int64_t* source_unix_ns) override {
+    std::optional<typename Reader<T>::Stamped> stamped = reader_.TakeOneStamped();
+    if (!stamped) return false;
+    if (source_unix_ns != nullptr) *source_unix_ns = stamped->source_unix_ns;
+    T& sample = stamped->sample;
+    const std::uint32_t size = type_.getSerializedSizeProvider(&sample)();
     SerializedPayload_t payload(size);
-    if (!type_.serialize(&*sample, &payload)) return false;  // cannot happen with a sized payload
+    if (!type_.serialize(&sample, &payload)) return false;  // cannot happen with a sized payload
     cdr->assign(payload.data, payload.data + payload.length);
     return true;
   }
@@ -34,6 +36,7 @@ class TypedReader final : public AnyReader {
     return reader_.WaitForMatched(timeout, count);
   }
   const std::string& topic_name() const override { return reader_.topic_name(); }
+  std::uint64_t SamplesLost() const override { return reader_.SamplesLostCount(); }
 
  private:
   Reader<T> reader_;

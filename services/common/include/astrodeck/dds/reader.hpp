@@ -51,6 +51,12 @@ class Reader {
     while (core_->TakeNext(&next.sample, &next.source_unix_ns)) samples.push_back(std::move(next));
     return samples;
   }
+  // Takes one sample with its source timestamp, if any.
+  std::optional<Stamped> TakeOneStamped() {
+    Stamped next;
+    if (!core_->TakeNext(&next.sample, &next.source_unix_ns)) return std::nullopt;
+    return next;
+  }
   // Takes one sample, if any.
   std::optional<T> TakeOne() {
     T sample;

@@ -24,8 +24,11 @@ namespace astrodeck::dds {
 class AnyReader {
  public:
   virtual ~AnyReader() = default;
-  // Takes the next sample, serialized, into *cdr (replacing its contents). False when none.
-  virtual bool TakeSerialized(std::vector<std::uint8_t>* cdr) = 0;
+  // Takes the next sample, serialized, into *cdr (replacing its contents), and when
+  // source_unix_ns is given the writer's source timestamp (ns since 1970). False when none.
+  virtual bool TakeSerialized(std::vector<std::uint8_t>* cdr, std::int64_t* source_unix_ns = nullptr) = 0;
+  // Samples the middleware reports lost before this reader saw them.
+  virtual std::uint64_t SamplesLost() const = 0;
   virtual bool WaitForData(std::chrono::milliseconds timeout) const = 0;
   virtual bool WaitForMatched(std::chrono::milliseconds timeout, int count = 1) const = 0;
   virtual const std::string& topic_name() const = 0;
