@@ -84,3 +84,16 @@ target_compile_definitions(test_dds_record_replay PRIVATE
   ASTRODECK_TEST_QOS_FILE="${_qos_file}" ASTRODECK_EXE="$<TARGET_FILE:astrodeck>"
   ASTRODECK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_dds_record_replay astrodeck)
+
+# Recorded streams (tests/data/recordings, tools/make_recordings.sh) replayed by a real
+# astrodeck replay into the real fusion and sensor services, their outputs recorded again.
+astrodeck_add_gtest(test_dds_recorded_streams
+  SOURCES test_recorded_streams.cpp
+  LIBS astrodeck::dds astrodeck::io astrodeck::mcap
+  LABELS dds
+  RESOURCE_LOCK live_services)
+target_compile_definitions(test_dds_recorded_streams PRIVATE
+  ASTRODECK_TEST_QOS_FILE="${_qos_file}" ASTRODECK_EXE="$<TARGET_FILE:astrodeck>"
+  ASTRODECK_SENSOR_EXE="$<TARGET_FILE:astrodeck-sensor>" ASTRODECK_FUSION_EXE="$<TARGET_FILE:astrodeck-fusion>"
+  ASTRODECK_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ASTRODECK_TEST_CACHE_DIR="${CMAKE_BINARY_DIR}/test-data/cache")
+add_dependencies(test_dds_recorded_streams astrodeck astrodeck-sensor astrodeck-fusion)
