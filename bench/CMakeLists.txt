@@ -48,3 +48,8 @@ add_dependencies(astrodeck_bench_e2e_latency astrodeck astrodeck-sensor astrodec
 
 add_executable(astrodeck_bench_mcap bench_mcap.cpp)
 target_link_libraries(astrodeck_bench_mcap PRIVATE astrodeck::core astrodeck::mcap benchmark::benchmark_main astrodeck::warnings)
+
+# The demo's closing table: the paper beside the live system's recordings, against truth.
+add_executable(astrodeck_demo_table demo_table.cpp)
+target_link_libraries(astrodeck_demo_table PRIVATE astrodeck::core astrodeck::io astrodeck::dds astrodeck::mcap astrodeck::warnings)
+target_compile_definitions(astrodeck_demo_table PRIVATE ASTRODECK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
