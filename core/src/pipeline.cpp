@@ -649,6 +649,20 @@ FrameSolution SensorPipeline::ProcessPass(const cv::Mat& image, const FrameCondi
   solution.identification_ms = MillisecondsSince(start);
   if (!identified) return solution;
   SolveAttitude(&solution);
+  // Lost-in-space holds the stars its verification matched (a third of a dock frame's), not
+  // every star in the frame: its attitude as the prior, the tracking match on the same
+  // detections takes them all, and the frame is solved again from them (same mode reported).
+  if (solution.ok() && config_.tracking.enabled) {
+    FrameSolution all = solution;
+    all.stars.clear();
+    if (Track(sky, refraction, *solution.R_dp_from_sensor(), &all, {}) && all.stars.size() > solution.stars.size()) {
+      SolveAttitude(&all);
+      if (all.ok()) {
+        all.identification_ms = MillisecondsSince(start);
+        return all;
+      }
+    }
+  }
   return solution;
 }
 
