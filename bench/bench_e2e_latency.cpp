@@ -67,6 +67,9 @@ void Print(const char* what, const std::vector<double>& ms) {
 int main(int argc, char** argv) {
   const std::string frames = argc > 1 ? argv[1] : "300";
   const std::string scenario = argc > 2 ? argv[2] : "config/scenarios/at-sea.yaml";
+  // The sensors' site, weather and Earth orientation of the scenario's night.
+  const std::string environment =
+      scenario.find("at-sea") != std::string::npos ? "config/site-at-sea.yaml" : "config/site.yaml";
   if (chdir(ASTRODECK_SOURCE_DIR) != 0) return 1;
   const std::string cache = std::getenv("ASTRODECK_CACHE_DIR") ? std::getenv("ASTRODECK_CACHE_DIR") : "";
   std::vector<std::string> cache_args;
@@ -103,7 +106,7 @@ int main(int argc, char** argv) {
   std::vector<std::unique_ptr<ChildProcess>> sensors;
   for (const char* head : {"1", "2"}) {
     std::vector<std::string> args{ASTRODECK_SENSOR_EXE, "--config", std::string("config/sensors/a") + head + ".yaml",
-                                  "--environment", "config/site.yaml", "--mode", "measure", "--calibration-file",
+                                  "--environment", environment, "--mode", "measure", "--calibration-file",
                                   dir + "/cal-a" + head + ".yaml", "--domain", d, "--dds-profile",
                                   dds::kParticipantProfileLocal};
     args.insert(args.end(), cache_args.begin(), cache_args.end());

@@ -54,12 +54,17 @@ std::vector<msg::ShipAttitude> ShipAttitudes(const std::string& path) {
 struct Rms {
   double sum2[3] = {0, 0, 0};
   int n = 0;
+  std::vector<std::pair<double, std::int64_t>> worst;  // largest total error, epoch
   void Add(const msg::ShipAttitude& m, const ShipAttitudeAngles& truth) {
     const double d[3] = {std::remainder(m.heading_deg() - truth.heading_rad * kRadToDeg, 360.0),
                          m.pitch_deg() - truth.pitch_rad * kRadToDeg,
                          std::remainder(m.roll_deg() - truth.roll_rad * kRadToDeg, 360.0)};
     for (int a = 0; a < 3; ++a) sum2[a] += d[a] * 3600.0 * d[a] * 3600.0;
     ++n;
+    if (std::getenv("ASTRODECK_DEMO_TABLE_DEBUG") != nullptr) {
+      std::fprintf(stderr, "source %u at %lld: %.2f %.2f %.2f\n", m.source_id(), static_cast<long long>(m.utc_unix_ns()),
+                   d[0] * 3600, d[1] * 3600, d[2] * 3600);
+    }
   }
   double Of(int a) const { return n > 0 ? std::sqrt(sum2[a] / n) : std::numeric_limits<double>::quiet_NaN(); }
 };

@@ -79,9 +79,9 @@ dds=(--domain 42 --dds-profile astrodeck_participant_local)
 pids=()
 cleanup_live() { [ ${#pids[@]} -eq 0 ] || kill -KILL "${pids[@]}" 2>/dev/null || true; }
 trap cleanup_live EXIT
-start_services() {  # phase, sensor mode
+start_services() {  # phase, sensor mode, environment file (site, weather and Earth orientation of the night)
   for s in 1 2; do
-    "$sensor" --config "config/sensors/a$s.yaml" --environment config/site.yaml --mode "$2" \
+    "$sensor" --config "config/sensors/a$s.yaml" --environment "$3" --mode "$2" \
       --calibration-frames 100 --calibration-file "$live/calibration-a$s.yaml" "${dds[@]}" \
       2>"$live/$1-sensor-a$s.log" &
     pids+=("$!")
@@ -113,20 +113,20 @@ wait_for_files() {  # seconds, files...
 }
 
 echo "-- 1. dock calibration: both sensor services calibrate from 100 solved frames of the paper's night"
-start_services dock-calibration calibrate
+start_services dock-calibration calibrate config/site.yaml
 "$astrodeck" simulate config/scenarios/paper-dock.yaml --publish --rate 1 "${dds[@]}" --wait-for-readers 2
 wait_for_files 60 "$live/calibration-a1.yaml" "$live/calibration-a2.yaml"
 stop_services dock-calibration
 grep -h "calibration saved" "$live/dock-calibration-sensor-a1.log" "$live/dock-calibration-sensor-a2.log"
 
 echo "-- 2. the ship attitude checked in dock: the same night measured with the new calibrations, fused"
-start_services dock-check measure
+start_services dock-check measure config/site.yaml
 "$astrodeck" simulate config/scenarios/paper-dock.yaml --publish --rate 2 --frames 80 "${dds[@]}" --wait-for-readers 2
 sleep 1   # the last epoch's fused attitude reaches the recorder
 stop_services dock-check
 
 echo "-- 3. at sea: the ship rolling, A2 exposing 50 ms after A1, the INS rates; both heads fused"
-start_services at-sea measure
+start_services at-sea measure config/site-at-sea.yaml
 "$astrodeck" simulate config/scenarios/at-sea.yaml --publish --prerender --rate 1 --frames 200 "${dds[@]}" \
   --wait-for-readers 2
 sleep 1

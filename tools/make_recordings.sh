@@ -45,8 +45,8 @@ for s in 1 2; do
     --out "$work/cal-a$s.yaml" >/dev/null
 done
 
-start_sensor() {  # head, log file
-  "$sensor" --config "config/sensors/a$1.yaml" --environment config/site.yaml --mode measure \
+start_sensor() {  # head, log file[, environment file]
+  "$sensor" --config "config/sensors/a$1.yaml" --environment "${3:-config/site.yaml}" --mode measure \
     --calibration-file "$work/cal-a$1.yaml" "${dds[@]}" 2>"$2" &
   pids+=("$!")
   eval "sensor_$1=$!"
@@ -91,8 +91,8 @@ stop_all
 
 log "at-sea.mcap"
 run_at_sea() {  # name, fault (0|1)
-  start_sensor 1 "$work/$1-a1.log"
-  start_sensor 2 "$work/$1-a2.log"
+  start_sensor 1 "$work/$1-a1.log" config/site-at-sea.yaml
+  start_sensor 2 "$work/$1-a2.log" config/site-at-sea.yaml
   "$fusion" --config config/fusion.yaml "${dds[@]}" 2>"$work/$1-fusion.log" &
   pids+=("$!")
   record "$1" "$inputs,$outputs"
@@ -105,7 +105,7 @@ run_at_sea() {  # name, fault (0|1)
     kill -KILL "$sensor_2"
     log "A2 killed"
     sleep 6
-    start_sensor 2 "$work/$1-a2-restarted.log"
+    start_sensor 2 "$work/$1-a2-restarted.log" config/site-at-sea.yaml
     log "A2 restarted"
   fi
   wait "$simulate"

@@ -28,7 +28,7 @@ using Clock = std::chrono::steady_clock;
 
 std::vector<std::string> SensorArgs(int sensor, std::uint32_t domain, const std::string& calibration_file) {
   return {ASTRODECK_SENSOR_EXE, "--config", "config/sensors/a" + std::to_string(sensor) + ".yaml", "--environment",
-          "config/site.yaml", "--mode", "measure", "--calibration-file", calibration_file, "--domain", std::to_string(domain),
+          "config/site-at-sea.yaml", "--mode", "measure", "--calibration-file", calibration_file, "--domain", std::to_string(domain),
           "--dds-profile", kParticipantProfileLocal, "--cache-dir", ASTRODECK_TEST_CACHE_DIR};
 }
 
