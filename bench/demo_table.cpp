@@ -7,8 +7,6 @@
 //   DOCK_CHECK.mcap: the dock night measured with the new calibrations (single-head and fused
 //   ship attitudes against the dock reference: the paper's Table 3 check)
 //   SEA.mcap: the at-sea run (single-head and fused against the true ship motion)
-#include <fastdds/rtps/common/SerializedPayload.h>
-
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -19,8 +17,8 @@
 
 #include "astrodeck/core/calibration.hpp"
 #include "astrodeck/core/ship_motion.hpp"
+#include "astrodeck/dds/cdr.hpp"
 #include "astrodeck/dds/topics.hpp"
-#include "astrodeck/dds/types.hpp"
 #include "astrodeck/io/calibration_file.hpp"
 #include "astrodeck/mcap/mcap.hpp"
 #include "scenario_run.hpp"
@@ -36,15 +34,11 @@ std::vector<msg::ShipAttitude> ShipAttitudes(const std::string& path) {
     std::fprintf(stderr, "%s\n", error.c_str());
     std::exit(1);
   }
-  dds::TypeSupportFor<msg::ShipAttitude>::type type;
   reader->ReadAll(
       [&](const mcap::Channel& channel, const mcap::Message& message) {
         if (channel.topic != dds::topics::kShipAttitude.name) return true;
-        eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<std::uint32_t>(message.data.size()));
-        std::memcpy(payload.data, message.data.data(), message.data.size());
-        payload.length = static_cast<std::uint32_t>(message.data.size());
         msg::ShipAttitude m;
-        if (type.deserialize(&payload, &m)) out.push_back(m);
+        if (dds::FromCdr(message.data, &m)) out.push_back(m);
         return true;
       },
       &error);

@@ -3,7 +3,6 @@
 // @mcap/core + Foxglove's omgidl deserializer) checks the file, and a real `astrodeck
 // replay` republishes it to a subscriber here. A recorder killed with SIGKILL leaves a file
 // that still replays.
-#include <fastdds/rtps/common/SerializedPayload.h>
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -11,7 +10,9 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 
+#include "astrodeck/dds/cdr.hpp"
 #include "astrodeck/dds/participant.hpp"
 #include "astrodeck/dds/reader.hpp"
 #include "astrodeck/dds/topics.hpp"
@@ -72,15 +73,11 @@ std::map<std::int64_t, msg::ShipAttitude> ReadAttitudes(const std::string& path,
   std::unique_ptr<mcap::Reader> reader = mcap::Reader::Open(path, &error);
   EXPECT_NE(reader, nullptr) << error;
   if (reader == nullptr) return attitudes;
-  TypeSupportFor<msg::ShipAttitude>::type type;
   EXPECT_TRUE(reader->ReadAll(
       [&](const mcap::Channel& channel, const mcap::Message& message) {
         EXPECT_EQ(channel.topic, topics::kShipAttitude.name);
-        eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<std::uint32_t>(message.data.size()));
-        std::memcpy(payload.data, message.data.data(), message.data.size());
-        payload.length = static_cast<std::uint32_t>(message.data.size());
         msg::ShipAttitude attitude;
-        EXPECT_TRUE(type.deserialize(&payload, &attitude));
+        EXPECT_TRUE(FromCdr(message.data, &attitude));
         EXPECT_GE(message.log_time_ns, message.publish_time_ns - 1'000'000'000ull);  // one host, one clock
         attitudes[attitude.utc_unix_ns()] = attitude;
         return true;
@@ -172,6 +169,35 @@ TEST_F(RecordReplay, RecordsEverySampleAsRealMcapAndReplaysItUnchanged) {
   for (const auto& [stamp, attitude] : recorded) EXPECT_EQ(replayed.at(stamp).heading_deg(), attitude.heading_deg());
   const double recorded_span_s = static_cast<double>(info.counted.message_end_time_ns - info.counted.message_start_time_ns) * 1e-9;
   EXPECT_GE(static_cast<double>(last_ns - first_ns) * 1e-9, 0.9 * recorded_span_s);
+
+  // A window of the recording (--start, --end, from the first message's log time): exactly
+  // the messages logged inside it, and no other topic than asked for.
+  std::set<std::int64_t> inside;
+  {
+    std::string error;
+    std::unique_ptr<mcap::Reader> file_reader = mcap::Reader::Open(file, &error);
+    ASSERT_NE(file_reader, nullptr) << error;
+    std::uint64_t first_log = 0;
+    ASSERT_TRUE(file_reader->ReadAll(
+        [&](const mcap::Channel&, const mcap::Message& message) {
+          if (first_log == 0) first_log = message.log_time_ns;
+          const double t_s = static_cast<double>(message.log_time_ns - first_log) * 1e-9;
+          msg::ShipAttitude attitude;
+          if (t_s >= 0.2 && t_s <= 0.5 && FromCdr(message.data, &attitude)) inside.insert(attitude.utc_unix_ns());
+          return true;
+        },
+        &error));
+  }
+  ASSERT_GT(inside.size(), 5u);
+  test::ChildProcess window({ASTRODECK_EXE, "replay", file, "--start", "0.2", "--end", "0.5", "--topics",
+                             "ship_attitude", "--domain", std::to_string(domain), "--dds-profile",
+                             kParticipantProfileLocal, "--wait", "20"});
+  std::set<std::int64_t> windowed;
+  while (window.Running() || reader.WaitForData(std::chrono::milliseconds(500))) {
+    if (!reader.WaitForData(std::chrono::milliseconds(100))) continue;
+    for (const msg::ShipAttitude& a : reader.TakeAll()) windowed.insert(a.utc_unix_ns());
+  }
+  EXPECT_EQ(windowed, inside);
 }
 
 TEST_F(RecordReplay, AKilledRecorderLeavesAFileThatStillReplays) {

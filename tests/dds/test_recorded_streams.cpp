@@ -3,7 +3,6 @@
 // replayed by a real `astrodeck replay` into real services, whose outputs a real
 // `astrodeck record` records again; the new recording is compared with what the original
 // run published, within the tolerances stated in each test.
-#include <fastdds/rtps/common/SerializedPayload.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -11,6 +10,7 @@
 #include <filesystem>
 #include <map>
 
+#include "astrodeck/dds/cdr.hpp"
 #include "astrodeck/dds/convert.hpp"
 #include "astrodeck/dds/participant.hpp"
 #include "astrodeck/dds/reader.hpp"
@@ -38,15 +38,11 @@ std::vector<T> Samples(const std::string& path, const TopicSpec& topic) {
   std::unique_ptr<mcap::Reader> reader = mcap::Reader::Open(path, &error);
   EXPECT_NE(reader, nullptr) << error;
   if (reader == nullptr) return samples;
-  typename TypeSupportFor<T>::type type;
   EXPECT_TRUE(reader->ReadAll(
       [&](const mcap::Channel& channel, const mcap::Message& message) {
         if (channel.topic != topic.name) return true;
-        eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<std::uint32_t>(message.data.size()));
-        std::memcpy(payload.data, message.data.data(), message.data.size());
-        payload.length = static_cast<std::uint32_t>(message.data.size());
         T sample;
-        EXPECT_TRUE(type.deserialize(&payload, &sample)) << topic.name;
+        EXPECT_TRUE(FromCdr(message.data, &sample)) << topic.name;
         samples.push_back(sample);
         return true;
       },

@@ -431,15 +431,20 @@ TEST(SensorService, MissingAndStaleInputsAreReportedAsDegraded) {
   EXPECT_EQ(stale.state(), msg::SERVICE_STATE_DEGRADED);
   EXPECT_THAT(std::string(stale.last_error()), HasSubstr("ship position stale: 700.0 s old (max 10.0 s)"));
   EXPECT_TRUE(a1.Running());
+  // The status can overtake the frame's attitude: wait for all three attitudes.
   int statuses = 0;
-  for (const auto& m : attitudes.TakeAll()) {
-    if (m.frame_seq() == 1) {
-      EXPECT_EQ(m.status(), msg::ATTITUDE_BAD_CONDITIONS);
+  const auto deadline = Clock::now() + std::chrono::seconds(15);
+  while (statuses < 3 && Clock::now() < deadline) {
+    if (!attitudes.WaitForData(std::chrono::milliseconds(200))) continue;
+    for (const auto& m : attitudes.TakeAll()) {
+      if (m.frame_seq() == 1) {
+        EXPECT_EQ(m.status(), msg::ATTITUDE_BAD_CONDITIONS);
+      }
+      if (m.frame_seq() == 3) {
+        EXPECT_EQ(m.status(), msg::ATTITUDE_TOO_FEW_STARS);  // processed with the stale values
+      }
+      ++statuses;
     }
-    if (m.frame_seq() == 3) {
-      EXPECT_EQ(m.status(), msg::ATTITUDE_TOO_FEW_STARS);  // processed with the stale values
-    }
-    ++statuses;
   }
   EXPECT_EQ(statuses, 3);
 }

@@ -5,6 +5,7 @@
 #include <cstring>
 #include <iterator>
 
+#include "astrodeck/dds/cdr.hpp"
 #include "astrodeck/dds/reader.hpp"
 #include "astrodeck/dds/types.hpp"
 #include "astrodeck/dds/writer.hpp"
@@ -50,13 +51,8 @@ class TypedWriter final : public AnyWriter {
       : writer_(participant, topic_name, profile) {}
 
   bool WriteSerialized(const std::vector<std::uint8_t>& cdr, std::string* error) override {
-    SerializedPayload_t payload(static_cast<std::uint32_t>(cdr.size()));
-    if (!cdr.empty()) std::memcpy(payload.data, cdr.data(), cdr.size());
-    payload.length = static_cast<std::uint32_t>(cdr.size());
     T sample;
-    // Too short a buffer makes fastcdr throw NotEnoughMemoryException inside deserialize,
-    // which the generated code catches and reports as false.
-    if (cdr.size() < 4 || !type_.deserialize(&payload, &sample)) {
+    if (!FromCdr(cdr, &sample)) {
       if (error != nullptr) *error = writer_.topic_name() + ": " + std::to_string(cdr.size()) + " bytes are not a serialized sample";
       return false;
     }
