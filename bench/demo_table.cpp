@@ -80,17 +80,73 @@ void PrintRow(const char* label, const char* paper, const Rms& ours) {
   std::printf("  %-10s %-28s %7.2f %7.2f %7.2f   (%d epochs)\n", label, paper, ours.Of(0), ours.Of(1), ours.Of(2), ours.n);
 }
 
+struct HeadCalibration {
+  InstallationCalibration calibration;
+  AngleTripleArcsec error;  // against the simulated truth
+};
+
+// The same numbers as the text, as a markdown section (docs/results.md, tools/results.sh).
+void WriteMarkdown(std::FILE* out, const std::string& title, const HeadCalibration heads[2],
+                   std::map<std::uint32_t, Rms>& dock, std::map<std::uint32_t, Rms>& sea) {
+  std::fprintf(out, "## %s\n\n", title.c_str());
+  std::fprintf(out, "Table 2: installation angles and per-frame std, dock calibration by the sensor services.\n\n");
+  std::fprintf(out, "| head | | azimuth | std | elevation | std | roll | std | error vs truth (dA cos E, dE, dg) | sigma | frames |\n");
+  std::fprintf(out, "|---|---|---|---|---|---|---|---|---|---|---|\n");
+  const char* paper[2] = {"| A1 | paper | 185.1093 deg | 9.18\" | 39.3734 deg | 5.89\" | -0.2262 deg | 63.55\" | | | 160 |",
+                          "| A2 | paper | 274.9246 deg | 6.06\" | 35.1031 deg | 3.10\" | 0.0789 deg | 54.62\" | | | 120 |"};
+  for (int s = 0; s < 2; ++s) {
+    const InstallationCalibration& c = heads[s].calibration;
+    const AngleTripleArcsec& e = heads[s].error;
+    std::fprintf(out, "%s\n", paper[s]);
+    std::fprintf(out, "| A%d | ours | %.4f deg | %.2f\" | %.4f deg | %.2f\" | %.4f deg | %.2f\" | %.3f\", %.3f\", %.3f\" | %.3f / %.3f / %.3f\" | %d |\n",
+                 s + 1, c.angles.azimuth_rad * kRadToDeg, c.std_arcsec.azimuth, c.angles.elevation_rad * kRadToDeg,
+                 c.std_arcsec.elevation, c.angles.roll_rad * kRadToDeg, c.std_arcsec.roll, e.azimuth, e.elevation, e.roll,
+                 c.sigma_arcsec.azimuth * std::cos(c.angles.elevation_rad), c.sigma_arcsec.elevation, c.sigma_arcsec.roll,
+                 c.frames_used);
+  }
+  auto rows = [&](const char* what, std::map<std::uint32_t, Rms>& errors) {
+    std::fprintf(out, "\n%s, RMS (heading / pitch / roll):\n\n", what);
+    std::fprintf(out, "| | paper | ours | epochs |\n|---|---|---|---|\n");
+    const struct {
+      const char* label;
+      std::uint32_t source;
+      const char* paper;
+    } lines[] = {{"A1 alone", msg::SOURCE_ID_A1, "45.62 / 5.98 / 67.37\""},
+                 {"A2 alone", msg::SOURCE_ID_A2, "50.38 / 74.12 / 4.42\""},
+                 {"fused", msg::SOURCE_ID_FUSED, "under 10\" on every axis"}};
+    for (const auto& line : lines) {
+      const Rms& r = errors[line.source];
+      std::fprintf(out, "| %s | %s | %.2f / %.2f / %.2f\" | %d |\n", line.label, line.paper, r.Of(0), r.Of(1), r.Of(2), r.n);
+    }
+  };
+  rows("Table 3: the ship attitude checked in dock, against the dock reference", dock);
+  rows("At sea (the ship rolling, A2 exposing 50 ms after A1), against the true ship attitude", sea);
+  std::fprintf(out, "\n");
+}
+
 }  // namespace
 }  // namespace astrodeck
 
 int main(int argc, char** argv) {
   using namespace astrodeck;
-  if (argc != 7) {
-    std::fprintf(stderr, "usage: astrodeck_demo_table DOCK_SCENARIO SEA_SCENARIO DOCK_CHECK.mcap SEA.mcap CAL_A1 CAL_A2\n");
+  std::string markdown, title = "The paper's night";
+  std::vector<std::string> args;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if ((a == "--markdown" || a == "--title") && i + 1 < argc) {
+      (a == "--markdown" ? markdown : title) = argv[++i];
+    } else {
+      args.push_back(a);
+    }
+  }
+  if (args.size() != 6) {
+    std::fprintf(stderr,
+                 "usage: astrodeck_demo_table DOCK_SCENARIO SEA_SCENARIO DOCK_CHECK.mcap SEA.mcap CAL_A1 CAL_A2 "
+                 "[--markdown FILE (appended) --title TEXT]\n");
     return 2;
   }
-  const ScenarioConfig dock = bench::LoadScenarioOrDie(argv[1]);
-  const ScenarioConfig sea = bench::LoadScenarioOrDie(argv[2]);
+  const ScenarioConfig dock = bench::LoadScenarioOrDie(args[0]);
+  const ScenarioConfig sea = bench::LoadScenarioOrDie(args[1]);
 
   std::printf("\nThe paper (Guo et al. 2016) beside astrodeck, live over DDS on the simulated nights\n");
   std::printf("\nTable 2: installation angles (deg) and per-frame std (\"), dock calibration by the sensor services\n");
@@ -98,8 +154,9 @@ int main(int argc, char** argv) {
               "error against the simulated truth (dA cosE, dE, dg)");
   const char* paper_rows[2] = {"185.1093      9.18       39.3734   5.89       -0.2262   63.55",
                                "274.9246      6.06       35.1031   3.10        0.0789   54.62"};
+  HeadCalibration heads[2];
   for (int s = 0; s < 2; ++s) {
-    const io::Loaded<InstallationCalibration> cal = io::ReadCalibrationFile(argv[5 + s]);
+    const io::Loaded<InstallationCalibration> cal = io::ReadCalibrationFile(args[4 + static_cast<std::size_t>(s)]);
     if (!cal.ok()) {
       std::fputs(cal.ErrorText().c_str(), stderr);
       return 1;
@@ -107,6 +164,7 @@ int main(int argc, char** argv) {
     const InstallationCalibration& c = cal.value;
     const InstallationAngles truth = InstallationAnglesFromDeg(dock.sensors[static_cast<std::size_t>(s)].true_installation);
     const AngleTripleArcsec error = InstallationDifferenceArcsec(c.angles, truth);
+    heads[s] = {c, error};
     std::printf("  A%d paper   %s\n", s + 1, paper_rows[s]);
     std::printf("  A%d ours    %13.4f %7.2f %13.4f %7.2f %13.4f %7.2f   %.3f\" %.3f\" %.3f\" (sigma %.3f / %.3f / %.3f\", %d frames)\n",
                 s + 1, c.angles.azimuth_rad * kRadToDeg, c.std_arcsec.azimuth, c.angles.elevation_rad * kRadToDeg,
@@ -117,7 +175,7 @@ int main(int argc, char** argv) {
 
   const ShipAttitudeAngles reference = ShipAttitudeAnglesFromDeg(dock.attitude);
   std::map<std::uint32_t, Rms> dock_errors =
-      Errors(ShipAttitudes(argv[3]), [&](std::int64_t) { return reference; });
+      Errors(ShipAttitudes(args[2]), [&](std::int64_t) { return reference; });
   std::printf("\nTable 3: the ship attitude checked in dock, RMS against the dock reference (\")\n");
   std::printf("  %-10s %-28s %7s %7s %7s\n", "", "paper (heading pitch roll)", "heading", "pitch", "roll");
   PrintRow("A1 alone", "45.62   5.98  67.37", dock_errors[msg::SOURCE_ID_A1]);
@@ -126,7 +184,7 @@ int main(int argc, char** argv) {
 
   const ShipMotion motion(sea.attitude, sea.track);
   const std::int64_t start_ns = UnixNsFromUtc(sea.start_utc);
-  std::map<std::uint32_t, Rms> sea_errors = Errors(ShipAttitudes(argv[4]), [&](std::int64_t utc_ns) {
+  std::map<std::uint32_t, Rms> sea_errors = Errors(ShipAttitudes(args[3]), [&](std::int64_t utc_ns) {
     return motion.AttitudeAt(static_cast<double>(utc_ns - start_ns) * 1e-9);
   });
   std::printf("\nAt sea (the ship rolling, A2 exposing 50 ms after A1), RMS against the true ship attitude (\")\n");
@@ -137,5 +195,15 @@ int main(int argc, char** argv) {
   const Rms& fused = sea_errors[msg::SOURCE_ID_FUSED];
   const bool under = fused.n > 0 && fused.Of(0) < 10.0 && fused.Of(1) < 10.0 && fused.Of(2) < 10.0;
   std::printf("\n  fused at sea: %s the paper's under-10\" claim on every axis\n", under ? "meets" : "DOES NOT MEET");
+  if (!markdown.empty()) {
+    std::FILE* out = std::fopen(markdown.c_str(), "a");
+    if (out == nullptr) {
+      std::fprintf(stderr, "cannot append to %s\n", markdown.c_str());
+      return 1;
+    }
+    WriteMarkdown(out, title, heads, dock_errors, sea_errors);
+    std::fprintf(out, "Fused at sea: %s the paper's under-10\" claim on every axis.\n\n", under ? "meets" : "does NOT meet");
+    std::fclose(out);
+  }
   return under ? 0 : 1;
 }

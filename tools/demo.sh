@@ -68,70 +68,9 @@ head -3 "$here/out/fused.csv"
 echo "(out/fused.svg: the fused heading, pitch and roll beside each head alone)"
 
 step "the whole system live: simulated cameras, two sensor services and fusion, each its own process over DDS, recorded"
-# Shared memory on domain 42. Every phase runs under `astrodeck record` (all topics but the
-# raw images, which would be 40 MB/s); the recordings replay with `astrodeck replay`.
-sensor="$build/services/sensor/astrodeck-sensor"
-fusion="$build/services/fusion/astrodeck-fusion"
+"$here/tools/live_run.sh" "$build" "$here/out/live" config/scenarios/paper-dock.yaml config/scenarios/at-sea.yaml \
+  config/site-at-sea.yaml 200
 live="$here/out/live"
-rm -rf "$live"
-mkdir -p "$live"
-dds=(--domain 42 --dds-profile astrodeck_participant_local)
-pids=()
-cleanup_live() { [ ${#pids[@]} -eq 0 ] || kill -KILL "${pids[@]}" 2>/dev/null || true; }
-trap cleanup_live EXIT
-start_services() {  # phase, sensor mode, environment file (site, weather and Earth orientation of the night)
-  for s in 1 2; do
-    "$sensor" --config "config/sensors/a$s.yaml" --environment "$3" --mode "$2" \
-      --calibration-frames 100 --calibration-file "$live/calibration-a$s.yaml" "${dds[@]}" \
-      2>"$live/$1-sensor-a$s.log" &
-    pids+=("$!")
-  done
-  "$fusion" --config config/fusion.yaml "${dds[@]}" 2>"$live/$1-fusion.log" &
-  pids+=("$!")
-  "$astrodeck" record --out "$live/$1.mcap" --no-images "${dds[@]}" >"$live/$1-record.log" 2>&1 &
-  recorder=$!
-}
-stop_services() {  # phase
-  kill -INT "$recorder"
-  wait "$recorder" || true
-  kill -TERM "${pids[@]}" 2>/dev/null || true
-  wait "${pids[@]}" 2>/dev/null || true
-  pids=()
-  head -1 "$live/$1-record.log"
-}
-wait_for_files() {  # seconds, files...
-  local limit=$1
-  shift
-  for _ in $(seq $((limit * 10))); do
-    local all=1
-    for f in "$@"; do [ -f "$f" ] || all=0; done
-    [ $all = 1 ] && return 0
-    sleep 0.1
-  done
-  echo "timed out waiting for $*" >&2
-  return 1
-}
-
-echo "-- 1. dock calibration: both sensor services calibrate from 100 solved frames of the paper's night"
-start_services dock-calibration calibrate config/site.yaml
-"$astrodeck" simulate config/scenarios/paper-dock.yaml --publish --rate 1 "${dds[@]}" --wait-for-readers 2
-wait_for_files 60 "$live/calibration-a1.yaml" "$live/calibration-a2.yaml"
-stop_services dock-calibration
-grep -h "calibration saved" "$live/dock-calibration-sensor-a1.log" "$live/dock-calibration-sensor-a2.log"
-
-echo "-- 2. the ship attitude checked in dock: the same night measured with the new calibrations, fused"
-start_services dock-check measure config/site.yaml
-"$astrodeck" simulate config/scenarios/paper-dock.yaml --publish --rate 2 --frames 80 "${dds[@]}" --wait-for-readers 2
-sleep 1   # the last epoch's fused attitude reaches the recorder
-stop_services dock-check
-
-echo "-- 3. at sea: the ship rolling, A2 exposing 50 ms after A1, the INS rates; both heads fused"
-start_services at-sea measure config/site-at-sea.yaml
-"$astrodeck" simulate config/scenarios/at-sea.yaml --publish --prerender --rate 1 --frames 200 "${dds[@]}" \
-  --wait-for-readers 2
-sleep 1
-stop_services at-sea
-"$astrodeck" replay --info "$live/at-sea.mcap" | head -3
 
 step "the paper's results beside ours"
 "$build/bench/astrodeck_demo_table" config/scenarios/paper-dock.yaml config/scenarios/at-sea.yaml \
