@@ -77,6 +77,7 @@ int RunRecord(const std::vector<std::string>& argv) {
     const auto now = std::chrono::steady_clock::now();
     const double elapsed_s = std::chrono::duration<double>(now - start).count();
     if (duration_s && elapsed_s >= *duration_s) break;
+    if (!recorder.ok()) break;  // a write failed (disk full): stop, say so below
     if (now - last_report >= std::chrono::seconds(5)) {
       last_report = now;
       const record::RecorderStats stats = recorder.stats();

@@ -239,6 +239,11 @@ bool Recorder::Stop() {
   return impl_->write_ok;
 }
 
+bool Recorder::ok() const {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  return impl_->write_ok;
+}
+
 RecorderStats Recorder::stats() const {
   std::lock_guard<std::mutex> lock(impl_->mutex);
   return impl_->stats;

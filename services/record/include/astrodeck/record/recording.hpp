@@ -65,6 +65,8 @@ class Recorder {
 
   // Stops taking, writes what is queued, and returns false if the writer failed (its error()).
   bool Stop();
+  // False once a write failed (a full disk): the caller stops and reports the writer's error.
+  bool ok() const;
   RecorderStats stats() const;
 
  private:
