@@ -384,6 +384,10 @@ TEST(SensorService, MissingAndStaleInputsAreReportedAsDegraded) {
   ASSERT_TRUE(images.WaitForMatched(std::chrono::seconds(30)));
   ASSERT_TRUE(positions.WaitForMatched(std::chrono::seconds(10)));
   ASSERT_TRUE(weather.WaitForMatched(std::chrono::seconds(10)));
+  // Volatile topics: frame 1's attitude and status are lost if they are published before the
+  // service's writers have matched these readers (each endpoint pair is discovered separately).
+  ASSERT_TRUE(attitudes.WaitForMatched(std::chrono::seconds(10)));
+  ASSERT_TRUE(status.WaitForMatched(std::chrono::seconds(10)));
   const std::int64_t t0 = 1363352400000000000LL;
   auto frame = [&](std::uint64_t seq, std::int64_t utc) {
     msg::RawImage m;
