@@ -231,14 +231,23 @@
 
     <!-- Raw images (1024x1024 MONO16 = 2 MiB): keep the newest 2 frames, so a slow reader
          skips frames instead of queueing them. Asynchronous publication keeps the camera
-         loop from blocking while ~32 fragments go out. Samples are unbounded: history
-         buffers start small and grow (PREALLOCATED_WITH_REALLOC) instead of preallocating
-         the worst case for every slot. The writer offers a 1 s deadline (cameras run at
-         >= 1 Hz) so that the deadline reader below can match; astrodeck::dds::Writer always
-         installs a listener, which Fast DDS 2.9.1 needs for writers with a deadline. -->
+         loop from blocking while ~32 fragments go out. The type is bounded (data at most
+         4 MiB, idl/sensor.idl), so Fast DDS uses fixed-size history buffers (PREALLOCATED:
+         a bounded type turns PREALLOCATED_WITH_REALLOC into it) of the bound: a larger
+         sample, or a DATA_FRAG announcing one, is dropped before anything is allocated for
+         it. The resource limits keep the preallocation small: 2 buffers at start (8 MiB),
+         at most max_samples. The writer offers a 1 s deadline (cameras run at >= 1 Hz) so
+         that the deadline reader below can match; astrodeck::dds::Writer always installs a
+         listener, which Fast DDS 2.9.1 needs for writers with a deadline. -->
     <data_writer profile_name="raw_image_writer">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>2</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>16</max_samples>
+          <max_instances>8</max_instances>
+          <max_samples_per_instance>2</max_samples_per_instance>
+          <allocated_samples>2</allocated_samples>
+        </resourceLimitsQos>
       </topic>
       <qos>
         <reliability>
@@ -249,15 +258,15 @@
         <deadline><period><sec>1</sec></period></deadline>
         <publishMode><kind>ASYNCHRONOUS</kind></publishMode>
       </qos>
-      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+      <historyMemoryPolicy>PREALLOCATED</historyMemoryPolicy>
     </data_writer>
     <!-- Recorders and viewers: no deadline. -->
     <data_reader profile_name="raw_image_reader">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>2</depth></historyQos>
         <resourceLimitsQos>
-          <max_samples>8</max_samples>
-          <max_instances>4</max_instances>
+          <max_samples>16</max_samples>
+          <max_instances>8</max_instances>
           <max_samples_per_instance>2</max_samples_per_instance>
           <allocated_samples>2</allocated_samples>
         </resourceLimitsQos>
@@ -266,15 +275,15 @@
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
       </qos>
-      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+      <historyMemoryPolicy>PREALLOCATED</historyMemoryPolicy>
     </data_reader>
     <!-- Sensor services: a camera silent for 2 s is reported (missed-deadline count). -->
     <data_reader profile_name="raw_image_reader_deadline">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>2</depth></historyQos>
         <resourceLimitsQos>
-          <max_samples>8</max_samples>
-          <max_instances>4</max_instances>
+          <max_samples>16</max_samples>
+          <max_instances>8</max_instances>
           <max_samples_per_instance>2</max_samples_per_instance>
           <allocated_samples>2</allocated_samples>
         </resourceLimitsQos>
@@ -284,7 +293,7 @@
         <durability><kind>VOLATILE</kind></durability>
         <deadline><period><sec>2</sec></period></deadline>
       </qos>
-      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+      <historyMemoryPolicy>PREALLOCATED</historyMemoryPolicy>
     </data_reader>
 
   </profiles>

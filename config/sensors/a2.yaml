@@ -33,4 +33,5 @@ service:
   calibration_frames: 0        # calibrate: solve after this many solved frames; 0 = on CALIBRATION_STOP
   max_position_age_s: 10       # older ship position: DEGRADED (weather: site.yaml weather.max_age_s)
   status_period_s: 1.0         # ServiceStatus heartbeat
+  candidate_threshold_arcsec: 60  # a re-calibration moved further waits for the operator (calibration accept)
   calibration: {min_frames: 3, min_stars_per_frame: 5, max_frame_residual_arcsec: 10}

@@ -451,6 +451,15 @@ std::string InstallationCalibration::Check() const {
   return "";
 }
 
+CalibrationChange CompareCalibrations(const InstallationCalibration& active, const InstallationCalibration& next) {
+  CalibrationChange change;
+  change.rotation_arcsec = RotationAngleBetween(active.R_deck_from_sensor, next.R_deck_from_sensor) * kRadToArcsec;
+  change.angles_arcsec.azimuth = WrapPi(next.angles.azimuth_rad - active.angles.azimuth_rad) * kRadToArcsec;
+  change.angles_arcsec.elevation = WrapPi(next.angles.elevation_rad - active.angles.elevation_rad) * kRadToArcsec;
+  change.angles_arcsec.roll = WrapPi(next.angles.roll_rad - active.angles.roll_rad) * kRadToArcsec;
+  return change;
+}
+
 InstallationCalibration MakeCalibration(SensorId sensor, const CalibrationResult& result, const DockReference& reference,
                                         RefractionModel refraction_model) {
   InstallationCalibration calibration;

@@ -26,6 +26,7 @@ ConfigIssues SensorServiceConfig::Validate() const {
   }
   detail::CheckPositive(issues, "max_position_age_s", max_position_age_s, 86400.0, " s");
   detail::CheckClosed(issues, "status_period_s", status_period_s, 0.05, 60.0, " s");
+  detail::CheckClosed(issues, "candidate_threshold_arcsec", candidate_threshold_arcsec, 0.0, 36000.0, " arcsec");
   AppendIssues(issues, calibration.Validate(), "calibration");
   return issues;
 }

@@ -46,7 +46,7 @@ struct HeadRun {
 };
 
 HeadRun RunHead(const ParsedArgs& args, SensorId head, const std::string& dir, const std::string& sensor_path,
-                const std::string& calibration_path) {
+                const std::string& calibration_path, const std::vector<std::string>& other_inputs) {
   HeadRun run;
   run.head = head;
   io::Loaded<InstallationCalibration> calibration = io::ReadCalibrationFile(calibration_path);
@@ -56,7 +56,7 @@ HeadRun RunHead(const ParsedArgs& args, SensorId head, const std::string& dir, c
                   SensorIdName(head));
   }
   run.calibration = calibration.value;
-  FolderRunner runner = OpenFolderRun(args, dir, sensor_path, OutputOptions{"out", "plot", "alignment"});
+  FolderRunner runner = OpenFolderRun(args, dir, sensor_path, OutputOptions{"out", "plot", "alignment"}, other_inputs);
   if (runner.folder.session.sensor != head) {
     throw Failure(dir + "/session.yaml: sensor " + std::string(SensorIdName(runner.folder.session.sensor)) +
                   ", given as " + SensorIdName(head));
@@ -128,6 +128,18 @@ int RunFuse(const std::vector<std::string>& argv) {
     }
   }
 
+  // No output may be any input: every head's calibration (an --out calibration-a1.yaml would
+  // destroy it), the fusion file, the rates, the other heads' folders and sensor files.
+  std::vector<std::string> all_inputs = {config_path};
+  if (const auto rates_path = args.Value("rates")) all_inputs.push_back(*rates_path);
+  for (const auto& [head, path] : calibrations) all_inputs.push_back(path);
+  for (const auto& [head, path] : sensors) all_inputs.push_back(path);
+  for (const FusionHeadConfig& head : config.value.heads) all_inputs.push_back(head.sensor_file);
+  for (const auto& [head, dir] : inputs) {
+    all_inputs.push_back(dir + "/frames.csv");
+    all_inputs.push_back(dir + "/session.yaml");
+  }
+
   // Every head through its pipeline, in configuration order.
   std::vector<HeadRun> runs;
   FusionEngine engine(config.value);
@@ -136,7 +148,7 @@ int RunFuse(const std::vector<std::string>& argv) {
     if (input == inputs.end()) continue;
     const auto sensor = sensors.find(head.id);
     runs.push_back(RunHead(args, head.id, input->second, sensor != sensors.end() ? sensor->second : head.sensor_file,
-                           calibrations.at(head.id)));
+                           calibrations.at(head.id), all_inputs));
     if (!engine.SetCalibration(runs.back().calibration)) {
       throw Failure(calibrations.at(head.id) + ": " + runs.back().calibration.Check());
     }

@@ -36,9 +36,10 @@ void CheckOutputs(const ParsedArgs& args, const OutputOptions& outputs, std::vec
 }  // namespace
 
 FolderRunner OpenFolderRun(const ParsedArgs& args, const std::string& dir, const std::string& sensor_path,
-                           const OutputOptions& outputs) {
+                           const OutputOptions& outputs, const std::vector<std::string>& other_inputs) {
   std::vector<std::string> inputs = {dir + "/frames.csv", dir + "/session.yaml", sensor_path,
                                      args.Value("catalog").value_or(app::DefaultCatalogPath())};
+  inputs.insert(inputs.end(), other_inputs.begin(), other_inputs.end());
   CheckOutputs(args, outputs, inputs);
   FolderRunner runner;
   io::Loaded<io::FrameFolder> folder = io::ReadFrameFolder(dir);

@@ -36,9 +36,10 @@ struct FolderRunner {
 using OutputOptions = std::vector<std::string>;  // names of options that are output files
 FolderRunner OpenFolderRun(const ParsedArgs& args, const std::string& dir, const OutputOptions& outputs = {});
 // The same with the sensor file given (`fuse` has one per head); the catalog and cache from
-// the kPipelineOptions in `args`.
+// the kPipelineOptions in `args`. `other_inputs`: the command's further input files (fuse:
+// the calibrations, the fusion file, the rates), which no output may be either.
 FolderRunner OpenFolderRun(const ParsedArgs& args, const std::string& dir, const std::string& sensor_path,
-                           const OutputOptions& outputs = {});
+                           const OutputOptions& outputs = {}, const std::vector<std::string>& other_inputs = {});
 
 // Runs every frame; `on_frame` sees each outcome in order. The first frame's prior is the
 // design installation with the session's reference attitude, when the session has one.

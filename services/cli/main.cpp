@@ -21,7 +21,7 @@ const Command kCommands[] = {
      astrodeck::cli::RunSimulate},
     {"calibrate", "dock calibration of a sensor's installation angles from its frame folder",
      astrodeck::cli::RunCalibrate},
-    {"calibration", "start, stop or abort a running sensor service's dock calibration (DDS)",
+    {"calibration", "start, stop, abort, accept or reject a running sensor service's dock calibration (DDS)",
      astrodeck::cli::RunCalibration},
     {"solve", "the sensor attitude for every frame of a frame folder, as CSV",
      astrodeck::cli::RunSolve},

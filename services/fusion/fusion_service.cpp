@@ -36,6 +36,7 @@ FusionService::FusionService(const ServiceOptions& options)
       participant_(options.participant),
       observations_(participant_, dds::topics::kStarObservations.name, dds::kObservationDeadlineReaderProfile),
       calibrations_(participant_, dds::topics::kInstallationCalibration),
+      sensor_status_(participant_, dds::topics::kServiceStatus),
       rates_(participant_, dds::topics::kAngularRate),
       ship_(participant_, dds::topics::kShipAttitude),
       mounts_(participant_, dds::topics::kRadarMountAttitude),
@@ -60,16 +61,64 @@ void FusionService::SetError(const std::string& error) {
 }
 
 void FusionService::PollCalibrations() {
-  for (const msg::InstallationCalibration& m : calibrations_.TakeAll()) {
-    const InstallationCalibration calibration = dds::CalibrationFromMsg(m);
-    bool configured = false;
-    for (const FusionHeadConfig& head : config_.heads) configured |= head.id == calibration.sensor;
-    if (!configured) continue;  // another fusion's head
+  auto configured = [&](SensorId id) {
+    for (const FusionHeadConfig& head : config_.heads) {
+      if (head.id == id) return true;
+    }
+    return false;
+  };
+  for (auto& stamped : sensor_status_.TakeAllStamped()) {
+    const msg::ServiceStatus& m = stamped.sample;
+    if (m.kind() != msg::SERVICE_KIND_SENSOR || m.sensor_id() < 1 || m.sensor_id() > kMaxSensorHeads) continue;
+    if (m.participant_guid() != stamped.writer_participant) continue;  // a spoof, or a replayed recording
+    sensor_service_[static_cast<SensorId>(m.sensor_id())] = stamped.writer_participant;
+  }
+  std::set<SensorId> changed;
+  for (auto& stamped : calibrations_.TakeAllStamped()) {
+    const InstallationCalibration calibration = dds::CalibrationFromMsg(stamped.sample);
+    if (!configured(calibration.sensor)) continue;  // another fusion's head
+    offered_calibrations_[calibration.sensor][stamped.writer_participant] = calibration;
+    changed.insert(calibration.sensor);
+  }
+  for (auto& [head, offers] : offered_calibrations_) {
+    const char* name = SensorIdName(head);
+    std::string chosen;
+    const auto service = sensor_service_.find(head);
+    if (service != sensor_service_.end()) {
+      // Only the head's own service; older writers (a restarted service) are forgotten.
+      for (auto it = offers.begin(); it != offers.end();) {
+        if (it->first == service->second) {
+          ++it;
+          continue;
+        }
+        if (reported_claims_.insert({head, it->first}).second) {
+          SetError(std::string("calibration of ") + name + " from participant " + it->first + " ignored: the " + name +
+                   " service is " + service->second);
+        }
+        it = offers.erase(it);
+      }
+      if (offers.count(service->second) != 0) chosen = service->second;
+    } else if (!offers.empty()) {
+      const auto current = calibration_writer_.find(head);
+      chosen = current != calibration_writer_.end() && offers.count(current->second) != 0 ? current->second
+                                                                                          : offers.begin()->first;
+      if (offers.size() > 1 && reported_claims_.insert({head, "several"}).second) {
+        std::string list;
+        for (const auto& [writer, calibration] : offers) list += (list.empty() ? "" : ", ") + writer;
+        SetError(std::to_string(offers.size()) + " writers claim the calibration of " + name + " (participants " + list +
+                 "): using " + chosen + "'s until the " + name + " service's status names one");
+      }
+    }
+    if (chosen.empty()) continue;
+    const bool new_writer = calibration_writer_[head] != chosen;
+    if (!new_writer && changed.count(head) == 0) continue;
+    const InstallationCalibration& calibration = offers.at(chosen);
+    calibration_writer_[head] = chosen;
     if (!engine_.SetCalibration(calibration)) {
-      SetError(std::string("calibration of ") + SensorIdName(calibration.sensor) + " rejected: " + calibration.Check());
+      SetError(std::string("calibration of ") + name + " rejected: " + calibration.Check());
       continue;
     }
-    Log(std::string("calibration of ") + SensorIdName(calibration.sensor) + " received");
+    Log(std::string("calibration of ") + name + " received from participant " + chosen);
   }
 }
 
@@ -191,6 +240,7 @@ void FusionService::PublishStatus(std::int64_t now_ns) {
                                                   : msg::SERVICE_STATE_ERROR);
   m.frames_processed(epochs_);
   m.frames_rejected(rejected_);
+  m.participant_guid(participant_.guid_prefix());
   m.utc_unix_ns(now_ns);
   std::string text = last_status_ == FusionStatus::kFused ? last_error_
                      : last_error_.empty()                  ? last_reason_

@@ -73,12 +73,21 @@ class FusionService {
   dds::Participant participant_;
   dds::Reader<msg::StarObservations> observations_;
   dds::Reader<msg::InstallationCalibration> calibrations_;
+  dds::Reader<msg::ServiceStatus> sensor_status_;  // which participant is each head's service
   dds::Reader<msg::AngularRate> rates_;
   dds::Writer<msg::ShipAttitude> ship_;
   dds::Writer<msg::RadarMountAttitude> mounts_;
   dds::Writer<msg::HeadAlignment> alignment_;
   dds::Writer<msg::ServiceStatus> status_;
 
+  // Calibrations by head and writer participant, the writer whose one is in use, and each
+  // head's service participant (a ServiceStatus written by the participant it announces).
+  // A calibration from anyone but the head's service is not used once the service is known;
+  // until then, two writers claiming one head are reported and the first one is kept.
+  std::map<SensorId, std::map<std::string, InstallationCalibration>> offered_calibrations_;
+  std::map<SensorId, std::string> calibration_writer_;
+  std::map<SensorId, std::string> sensor_service_;
+  std::set<std::pair<SensorId, std::string>> reported_claims_;
   std::map<SensorId, HeadFrame> latest_;             // each head's latest frame
   std::map<SensorId, std::chrono::steady_clock::time_point> received_at_;  // when it arrived
   std::uint64_t deadline_missed_seen_ = 0;

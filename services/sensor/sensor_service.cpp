@@ -1,6 +1,8 @@
 #include "sensor_service.hpp"
 
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <cstdio>
 #include <exception>
 #include <stdexcept>
@@ -68,6 +70,7 @@ SensorService::SensorService(const ServiceOptions& options)
       attitudes_(participant_, dds::topics::kSensorAttitude),
       ship_attitudes_(participant_, dds::topics::kShipAttitude),
       calibrations_(participant_, dds::topics::kInstallationCalibration),
+      candidates_(participant_, dds::topics::kCalibrationCandidate),
       status_(participant_, dds::topics::kServiceStatus),
       run_(*resources_->pipeline, DeckFromSensor(InstallationAnglesFromDeg(resources_->setup.sensor.design_installation))),
       dock_(DockSettings(resources_->setup, service_config_)),
@@ -77,30 +80,55 @@ SensorService::SensorService(const ServiceOptions& options)
     position_.value = environment_.site;
     weather_.value = environment_.weather;
   }
-  // The last calibration, if any: a missing file is normal before the first dock run; a
-  // damaged one is reported and not used.
-  const std::string path = CalibrationPath();
-  std::FILE* probe = std::fopen(path.c_str(), "r");
-  if (probe != nullptr) {
-    std::fclose(probe);
-    io::Loaded<InstallationCalibration> loaded = io::ReadCalibrationFile(path);
-    if (!loaded.ok()) {
-      SetError("calibration not loaded: " + loaded.ErrorText());
-    } else if (loaded.value.sensor != sensor_id_) {
-      SetError(path + ": calibration of sensor " + SensorIdName(loaded.value.sensor) + ", not loaded");
-    } else {
-      calibration_ = loaded.value;
-      run_.SetInstallation(calibration_->R_deck_from_sensor);
-      Log(sensor_id_, "loaded calibration " + path);
-    }
-  } else {
-    Log(sensor_id_, "no calibration at " + path + " yet (dock calibration writes it)");
-  }
-  if (calibration_) PublishCalibration();
+  LoadStoredCalibrations();
   if (service_config_.start_mode == SensorServiceMode::kCalibrate) StartCalibration("configured start_mode calibrate");
 }
 
 SensorService::~SensorService() = default;
+
+void SensorService::LoadStoredCalibrations() {
+  // The active calibration, if any: a missing file is normal before the first dock run; a
+  // damaged one is reported and not used. A candidate left waiting is offered again.
+  auto load = [&](const std::string& path, const char* what) -> std::optional<InstallationCalibration> {
+    std::FILE* probe = std::fopen(path.c_str(), "r");
+    if (probe == nullptr) return std::nullopt;
+    std::fclose(probe);
+    io::Loaded<InstallationCalibration> loaded = io::ReadCalibrationFile(path);
+    if (!loaded.ok()) {
+      SetError(std::string(what) + " not loaded: " + loaded.ErrorText());
+      return std::nullopt;
+    }
+    if (loaded.value.sensor != sensor_id_) {
+      SetError(path + ": " + what + " of sensor " + SensorIdName(loaded.value.sensor) + ", not loaded");
+      return std::nullopt;
+    }
+    Log(sensor_id_, std::string("loaded ") + what + " " + path);
+    return loaded.value;
+  };
+  const std::string path = CalibrationPath();
+  calibration_ = load(path, "calibration");
+  if (calibration_) {
+    run_.SetInstallation(calibration_->R_deck_from_sensor);
+    PublishCalibration();
+  } else {
+    Log(sensor_id_, "no calibration at " + path + " yet (dock calibration writes it)");
+  }
+  candidate_ = load(CandidatePath(), "candidate calibration");
+  if (candidate_) {
+    if (!candidates_.Write(dds::CalibrationMsg(*candidate_, dds::NowUtcUnixNs()))) SetError("candidate not written");
+    Log(sensor_id_, "a candidate calibration waits for the operator: astrodeck calibration accept|reject --sensor " +
+                        std::string(SensorIdName(sensor_id_)));
+  }
+}
+
+std::string SensorService::CandidatePath() const {
+  std::string path = CalibrationPath();
+  const std::string suffix = ".yaml";
+  if (path.size() > suffix.size() && path.compare(path.size() - suffix.size(), suffix.size(), suffix) == 0) {
+    path.resize(path.size() - suffix.size());
+  }
+  return path + ".candidate.yaml";
+}
 
 std::string SensorService::CalibrationPath() const {
   if (!options_.calibration_file.empty()) return options_.calibration_file;
@@ -247,22 +275,71 @@ void SensorService::FinishCalibration() {
     return;
   }
   const InstallationCalibration& calibration = *outcome.calibration;
-  const CalibrationResult& result = outcome.result;
+  for (const std::string& warning : outcome.result.warnings) Log(sensor_id_, "warning: " + warning);
+  // A moved installation is the operator's decision: a knocked mount, or a wrong reference.
+  if (calibration_) {
+    const CalibrationChange change = CompareCalibrations(*calibration_, calibration);
+    if (change.rotation_arcsec > service_config_.candidate_threshold_arcsec) {
+      OfferCandidate(calibration, change.rotation_arcsec);
+      return;
+    }
+  }
+  if (Activate(calibration, "dock calibration") && candidate_) {
+    Log(sensor_id_, "the earlier candidate calibration is discarded: a new calibration agrees with the active one");
+    DropCandidate();
+  }
+}
+
+bool SensorService::Activate(const InstallationCalibration& calibration, const std::string& why) {
   std::string error;
   const std::string path = CalibrationPath();
   if (!io::WriteCalibrationFile(path, calibration, &error)) {
-    SetError("calibration computed but not saved: " + error);  // keep the previous one in use
-    return;
+    SetError("calibration not saved: " + error);  // keep the previous one in use
+    return false;
   }
   calibration_ = calibration;
   run_.SetInstallation(calibration.R_deck_from_sensor);
-  char text[200];
-  std::snprintf(text, sizeof text, "calibration saved to %s: A %.6f E %.6f g %.6f deg, %d frames, %d stars",
-                path.c_str(), calibration.angles.azimuth_rad * kRadToDeg, calibration.angles.elevation_rad * kRadToDeg,
-                calibration.angles.roll_rad * kRadToDeg, result.frames_used, result.stars_used);
+  char text[320];
+  std::snprintf(text, sizeof text, "calibration saved to %s and in use (%s): A %.6f E %.6f g %.6f deg, %d frames, %d stars",
+                path.c_str(), why.c_str(), calibration.angles.azimuth_rad * kRadToDeg,
+                calibration.angles.elevation_rad * kRadToDeg, calibration.angles.roll_rad * kRadToDeg,
+                calibration.frames_used, calibration.stars_used);
   Log(sensor_id_, text);
-  for (const std::string& warning : result.warnings) Log(sensor_id_, "warning: " + warning);
   PublishCalibration();
+  return true;
+}
+
+void SensorService::OfferCandidate(const InstallationCalibration& calibration, double moved_arcsec) {
+  std::string error;
+  const std::string path = CandidatePath();
+  if (!io::WriteCalibrationFile(path, calibration, &error)) {
+    SetError("candidate calibration not saved: " + error);
+    return;
+  }
+  candidate_ = calibration;
+  if (!candidates_.Write(dds::CalibrationMsg(calibration, dds::NowUtcUnixNs()))) SetError("candidate not written");
+  char text[256];
+  std::snprintf(text, sizeof text,
+                "candidate calibration: moved %.1f arcsec from the active one (limit %.1f), saved to %s, not in use; "
+                "astrodeck calibration accept|reject --sensor %s",
+                moved_arcsec, service_config_.candidate_threshold_arcsec, path.c_str(), SensorIdName(sensor_id_));
+  SetError(text);
+}
+
+void SensorService::AcceptCandidate(const std::string& why) {
+  if (!candidate_) {
+    SetError("CALIBRATION_ACCEPT (" + why + ") without a candidate calibration: ignored");
+    return;
+  }
+  if (Activate(*candidate_, "candidate accepted, " + why)) DropCandidate();
+}
+
+void SensorService::DropCandidate() {
+  if (!candidate_) return;
+  if (!candidates_.Dispose(dds::CalibrationMsg(*candidate_, 0))) SetError("candidate not withdrawn");
+  const std::string path = CandidatePath();
+  if (std::remove(path.c_str()) != 0 && errno != ENOENT) SetError("cannot remove " + path + ": " + std::strerror(errno));
+  candidate_.reset();
 }
 
 void SensorService::PublishCalibration() {
@@ -290,6 +367,17 @@ void SensorService::HandleCommands() {
       case msg::CALIBRATION_ABORT:
         AbortCalibration(id);
         break;
+      case msg::CALIBRATION_ACCEPT:
+        AcceptCandidate(id);
+        break;
+      case msg::CALIBRATION_REJECT:
+        if (candidate_) {
+          Log(sensor_id_, "candidate calibration rejected (" + id + "); the active one stays");
+          DropCandidate();
+        } else {
+          SetError("CALIBRATION_REJECT (" + id + ") without a candidate calibration: ignored");
+        }
+        break;
       case msg::CALIBRATION_COMMAND_NONE:
         break;
     }
@@ -311,10 +399,13 @@ void SensorService::PublishStatus(std::int64_t now_ns) {
     degraded = text + (degraded.empty() ? "" : "; " + degraded);
   }
   if (!calibration_ && !dock_.collecting()) degraded += std::string(degraded.empty() ? "" : "; ") + "no installation calibration";
+  if (candidate_) degraded += std::string(degraded.empty() ? "" : "; ") + "a candidate calibration waits for the operator";
   m.state(degraded.empty() ? msg::SERVICE_STATE_OK : msg::SERVICE_STATE_DEGRADED);
   m.frame_rate_hz(static_cast<double>(recent_frames_.size()) / 5.0);
   m.frames_processed(frames_processed_);
   m.frames_rejected(frames_rejected_);
+  m.frames_ignored(frames_ignored_);
+  m.participant_guid(participant_.guid_prefix());
   m.utc_unix_ns(now_ns);
   std::string text = degraded.empty() ? last_error_ : degraded + (last_error_.empty() ? "" : " | last error: " + last_error_);
   if (text.size() > kMaxErrorLength) text.resize(kMaxErrorLength);
@@ -334,7 +425,17 @@ void SensorService::Run(const std::atomic<bool>& stop) {
         PollInputs();
         HandleCommands();
         for (const msg::RawImage& image : images_.TakeAll()) {
-          if (image.sensor_id() != static_cast<std::uint32_t>(sensor_id_)) continue;  // the other sensor's
+          if (image.sensor_id() != static_cast<std::uint32_t>(sensor_id_)) {
+            // Another head's (all heads share the topic) or no head at all: counted, and an id
+            // that is no head is logged once.
+            ++frames_ignored_;
+            if ((image.sensor_id() < 1 || image.sensor_id() > kMaxSensorHeads) &&
+                unknown_sensors_logged_.insert(image.sensor_id()).second) {
+              Log(sensor_id_, "ignoring raw images with sensor_id " + std::to_string(image.sensor_id()) +
+                                  " (no such head; counted in ServiceStatus.frames_ignored)");
+            }
+            continue;
+          }
           PollInputs();
           HandleImage(image);
         }

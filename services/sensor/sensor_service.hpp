@@ -12,6 +12,7 @@
 #include <deque>
 #include <memory>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -67,6 +68,14 @@ class SensorService {
   void StartCalibration(const std::string& why);
   void FinishCalibration();
   void AbortCalibration(const std::string& why);
+  // Saves `calibration` as the active one (atomically, .bak kept) and uses it; false when it
+  // could not be saved (the previous one stays in use).
+  bool Activate(const InstallationCalibration& calibration, const std::string& why);
+  void OfferCandidate(const InstallationCalibration& calibration, double moved_arcsec);
+  void AcceptCandidate(const std::string& why);
+  // Forgets the pending candidate: its file and its topic instance.
+  void DropCandidate();
+  void LoadStoredCalibrations();
   void PublishShipAttitude(std::int64_t frame_ns, const FrameSolution& solution);
   void PublishCalibration();
   void PublishStatus(std::int64_t now_ns);
@@ -74,6 +83,8 @@ class SensorService {
   // Degradation reasons for a frame at `frame_ns` (empty: inputs fresh).
   std::string InputProblems(std::int64_t frame_ns) const;
   std::string CalibrationPath() const;
+  // The waiting candidate: calibration-a1.yaml -> calibration-a1.candidate.yaml.
+  std::string CandidatePath() const;
 
   ServiceOptions options_;
   std::unique_ptr<io::SensorResources> resources_;
@@ -92,6 +103,7 @@ class SensorService {
   dds::Writer<msg::SensorAttitude> attitudes_;
   dds::Writer<msg::ShipAttitude> ship_attitudes_;
   dds::Writer<msg::InstallationCalibration> calibrations_;
+  dds::Writer<msg::InstallationCalibration> candidates_;
   dds::Writer<msg::ServiceStatus> status_;
 
   Latest<SiteConfig> position_;
@@ -100,12 +112,15 @@ class SensorService {
   std::uint32_t reference_id_ = 0;  // the latest reference's topic key
 
   SensorRun run_;  // pipeline, tracker and fallback prior (reference attitude x installation)
-  std::optional<InstallationCalibration> calibration_;
+  std::optional<InstallationCalibration> calibration_;  // active
+  std::optional<InstallationCalibration> candidate_;    // waiting for the operator
   DockCalibration dock_;
   double raw_image_deadline_s_ = 0.0;  // from the reader's QoS profile; 0: none
 
   std::uint64_t frames_processed_ = 0;
   std::uint64_t frames_rejected_ = 0;
+  std::uint64_t frames_ignored_ = 0;             // another sensor_id
+  std::set<std::uint32_t> unknown_sensors_logged_;  // sensor_ids that are no head, logged once
   std::uint64_t deadline_missed_seen_ = 0;
   bool frames_stopped_ = false;  // the raw-image deadline was missed since the last frame
   std::string last_error_;

@@ -178,4 +178,19 @@ TEST(FuseCli, AnInputWithoutACalibrationOrAnUnknownHeadIsAUsageError) {
   EXPECT_THAT(run.err, HasSubstr("expected HEAD=VALUE"));
 }
 
+// An --out (or --plot, --alignment) that is one of fuse's inputs, here a head's calibration
+// file or the rates, is refused before any frame runs, and the file is untouched.
+TEST(FuseCli, AnOutputThatIsACalibrationOrTheRatesIsRefusedBeforeTheRun) {
+  const std::string calibration = CalibrationDir() + "/cal-A2.yaml";
+  const std::string before = Slurp(calibration);
+  RunResult run = RunAstrodeck(FuseArgs() + " --out " + calibration);
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_THAT(run.err, HasSubstr("cal-A2.yaml: is also an input"));
+  EXPECT_THAT(run.err, ::testing::Not(HasSubstr("frames")));  // refused before the first head ran
+  EXPECT_EQ(Slurp(calibration), before);
+  run = RunAstrodeck(FuseArgs() + " --alignment " + SolveDataDir() + "/sea/rates.csv");
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_THAT(run.err, HasSubstr("rates.csv: is also an input"));
+}
+
 }  // namespace

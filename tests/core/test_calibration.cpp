@@ -232,5 +232,25 @@ TEST(InstallationCalibration, CheckCatchesInconsistentRecords) {
   EXPECT_THAT(c.Check(), HasSubstr("not a rotation"));
 }
 
+TEST(CalibrationChange, IsTheRotationBetweenTheInstallationsAndEachAngle) {
+  InstallationCalibration active;
+  active.angles = {kPi - 1e-7, 0.6, -0.01};  // azimuth just below 180 deg: the change wraps
+  active.R_deck_from_sensor = DeckFromSensor(active.angles);
+  InstallationCalibration next = active;
+  EXPECT_NEAR(CompareCalibrations(active, next).rotation_arcsec, 0.0, 1e-6);
+  next.angles.azimuth_rad += 90.0 * kArcsecToRad;
+  next.angles.roll_rad -= 30.0 * kArcsecToRad;
+  next.R_deck_from_sensor = DeckFromSensor(next.angles);
+  const CalibrationChange change = CompareCalibrations(active, next);
+  EXPECT_NEAR(change.angles_arcsec.azimuth, 90.0, 1e-6);
+  EXPECT_NEAR(change.angles_arcsec.elevation, 0.0, 1e-6);
+  EXPECT_NEAR(change.angles_arcsec.roll, -30.0, 1e-6);
+  // The azimuth turn is about the deck's vertical, the roll about the boresight (40 deg from
+  // that vertical's normal plane): the rotation lies between |90 - 30| and 90 + 30 arcsec.
+  EXPECT_GT(change.rotation_arcsec, 60.0);
+  EXPECT_LT(change.rotation_arcsec, 120.0);
+  EXPECT_NEAR(CompareCalibrations(next, active).rotation_arcsec, change.rotation_arcsec, 1e-6);
+}
+
 }  // namespace
 }  // namespace astrodeck

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "astrodeck/core/config.hpp"
+#include "astrodeck/core/service_config.hpp"
 
 namespace astrodeck {
 namespace {
@@ -20,6 +21,20 @@ TEST(ConfigValidate, DefaultsAreValid) {
   EXPECT_TRUE(WeatherConfig{}.Validate().empty());
   EXPECT_TRUE(EarthOrientationConfig{}.Validate().empty());
   EXPECT_TRUE(FusionConfig{}.Validate().empty());
+  EXPECT_TRUE(SensorServiceConfig{}.Validate().empty());
+}
+
+TEST(ConfigValidate, CandidateThresholdIsAnAngleFromZeroToTenDegrees) {
+  SensorServiceConfig config;
+  config.candidate_threshold_arcsec = 0.0;  // every re-calibration waits for the operator
+  EXPECT_TRUE(config.Validate().empty());
+  config.candidate_threshold_arcsec = -1.0;
+  const ConfigIssues issues = config.Validate();
+  ASSERT_EQ(issues.size(), 1u);
+  EXPECT_EQ(issues[0].key, "candidate_threshold_arcsec");
+  EXPECT_EQ(issues[0].allowed, "[0, 36000] arcsec");
+  config.candidate_threshold_arcsec = std::nan("");
+  EXPECT_TRUE(HasIssue(config.Validate(), "candidate_threshold_arcsec"));
 }
 
 TEST(ConfigValidate, NegativeFocalLengthNamesKeyValueAndRange) {

@@ -13,6 +13,7 @@
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
@@ -289,7 +290,71 @@ TEST(Reader, StampedSamplesCarryTheWritersSourceTimeInOrder) {
     if (i > 0) {
       EXPECT_GE(got[i].source_unix_ns, got[i - 1].source_unix_ns);
     }
+    // The writer's identity is its participant, not the reader's.
+    EXPECT_EQ(got[i].writer_participant, a.guid_prefix());
   }
+  EXPECT_NE(a.guid_prefix(), b.guid_prefix());
+  EXPECT_EQ(a.guid_prefix().size(), 24u);
+}
+
+// A sample that does not parse (a bad encapsulation byte, a boolean of 7) is dropped by the
+// reader, which goes on with the next one. Before SafePubSubType, fastcdr's exception escaped
+// take() and the sample stayed in the history: every later take threw again.
+TEST(Reader, AMalformedSampleIsDroppedAndTheNextOneIsRead) {
+  namespace fdds = eprosima::fastdds::dds;
+  const std::string topic_name = TestTopic();
+  Participant hostile(LocalOptions("hostile"));
+  Participant good(LocalOptions("good"));
+  Participant b(LocalOptions("b"));
+  Reader<msg::HeadAlignment> reader(b, topic_name, kStreamReaderProfile);
+  Writer<msg::HeadAlignment> writer(good, topic_name, kStreamWriterProfile);
+  fdds::TypeSupport type(new test::RawBytesType("astrodeck::msg::HeadAlignment", 4096));
+  ASSERT_EQ(type.register_type(hostile.native()), ReturnCode_t::RETCODE_OK);
+  fdds::Topic* topic = hostile.native()->create_topic(topic_name, type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+  ASSERT_NE(topic, nullptr);
+  fdds::Publisher* publisher = hostile.native()->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+  fdds::DataWriterQos qos;
+  ASSERT_EQ(publisher->get_datawriter_qos_from_profile(kStreamWriterProfile, qos), ReturnCode_t::RETCODE_OK);
+  fdds::DataWriter* raw = publisher->create_datawriter(topic, qos);
+  ASSERT_NE(raw, nullptr);
+  ASSERT_TRUE(reader.WaitForMatched(seconds(5), 2));
+  // A good sample's bytes, then two ways of breaking them.
+  msg::HeadAlignment sample;
+  sample.first_sensor_id(1);
+  sample.second_sensor_id(2);
+  sample.alarm(true);
+  TypeSupportFor<msg::HeadAlignment>::type support;
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(support.getSerializedSizeProvider(&sample)());
+  ASSERT_TRUE(support.serialize(&sample, &payload));
+  std::vector<std::uint8_t> bad_encapsulation(payload.data, payload.data + payload.length);
+  bad_encapsulation.at(0) = 0x05;
+  std::vector<std::uint8_t> bad_boolean(payload.data, payload.data + payload.length);
+  bool found = false;
+  for (std::size_t i = 4; i < bad_boolean.size(); ++i) {
+    if (bad_boolean[i] == 1 && i != 4 && i != 8) {  // the alarm flag (the keys are 1 and 2)
+      bad_boolean[i] = 7;
+      found = true;
+      break;
+    }
+  }
+  ASSERT_TRUE(found);
+  ASSERT_TRUE(raw->write(&bad_encapsulation));
+  ASSERT_TRUE(raw->write(&bad_boolean));
+  sample.alarm(false);
+  sample.epochs(42);
+  ASSERT_TRUE(writer.Write(sample));
+  std::vector<msg::HeadAlignment> got;
+  const auto deadline = steady_clock::now() + seconds(5);
+  while (got.empty() && steady_clock::now() < deadline) {
+    reader.WaitForData(milliseconds(100));
+    ASSERT_NO_THROW(for (auto& m : reader.TakeAll()) got.push_back(std::move(m)));
+  }
+  ASSERT_EQ(got.size(), 1u);
+  EXPECT_EQ(got[0].epochs(), 42u);
+  ASSERT_NO_THROW(EXPECT_TRUE(reader.TakeAll().empty()));
+  publisher->delete_datawriter(raw);
+  hostile.native()->delete_publisher(publisher);
+  hostile.native()->delete_topic(topic);
 }
 
 TEST(CalibrationTopic, LateReaderGetsLatestCalibrationOfEachSensor) {
@@ -324,6 +389,29 @@ TEST(CalibrationTopic, LateReaderGetsLatestCalibrationOfEachSensor) {
     }
   }
   EXPECT_NE(got[0].sensor_id(), got[1].sensor_id());
+}
+
+// A decided candidate calibration is disposed: late joiners get only the other sensor's.
+TEST(CalibrationTopic, ADisposedCalibrationNoLongerReachesLateReaders) {
+  Participant service(LocalOptions("service"));
+  Writer<msg::InstallationCalibration> writer(service, TestTopic(), kCalibrationWriterProfile);
+  ASSERT_TRUE(writer.Write(Calibration(msg::SENSOR_ID_A1, 10.0)));
+  ASSERT_TRUE(writer.Write(Calibration(msg::SENSOR_ID_A2, 20.0)));
+  ASSERT_TRUE(writer.Dispose(Calibration(msg::SENSOR_ID_A1, 0.0)));  // only the key counts
+
+  Participant late(LocalOptions("late"));
+  Reader<msg::InstallationCalibration> reader(late, TestTopic(), kCalibrationReaderProfile);
+  std::vector<msg::InstallationCalibration> got;
+  const auto deadline = steady_clock::now() + seconds(5);
+  while (got.empty() && steady_clock::now() < deadline) {
+    if (reader.WaitForData(milliseconds(100))) {
+      for (auto& c : reader.TakeAll()) got.push_back(std::move(c));
+    }
+  }
+  std::this_thread::sleep_for(milliseconds(200));
+  for (auto& c : reader.TakeAll()) got.push_back(std::move(c));
+  ASSERT_EQ(got.size(), 1U);
+  EXPECT_EQ(got[0].sensor_id(), msg::SENSOR_ID_A2);
 }
 
 TEST(StreamTopic, LateReaderGetsNoOldSamples) {

@@ -205,6 +205,8 @@ msg::ServiceStatus MakeServiceStatus() {
   std::string error = "camera A2: frame timeout; ";
   while (error.size() < 256) error.push_back(static_cast<char>('a' + error.size() % 26));
   m.last_error(error);
+  m.participant_guid("010f1a2b3c4d5e6f70819203");
+  m.frames_ignored(77);
   return m;
 }
 
@@ -362,6 +364,8 @@ void ExpectEq(const msg::ServiceStatus& a, const msg::ServiceStatus& b) {
   EXPECT_EQ(a.frames_rejected(), b.frames_rejected());
   EXPECT_EQ(a.utc_unix_ns(), b.utc_unix_ns());
   EXPECT_EQ(a.last_error().to_string(), b.last_error().to_string());
+  EXPECT_EQ(a.participant_guid().to_string(), b.participant_guid().to_string());
+  EXPECT_EQ(a.frames_ignored(), b.frames_ignored());
 }
 
 void ExpectEq(const msg::CalibrationCommand& a, const msg::CalibrationCommand& b) {

@@ -7,7 +7,12 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+
 #include <chrono>
+#include <cstring>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -30,6 +35,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
+using eprosima::fastrtps::types::ReturnCode_t;
 using Clock = std::chrono::steady_clock;
 
 std::vector<std::string> SensorArgs(int sensor, std::uint32_t domain, const std::string& calibration_file,
@@ -365,6 +371,189 @@ TEST(SensorService, AReferenceSpoofedDuringACalibrationAbortsIt) {
   EXPECT_TRUE(a2.Running());
 }
 
+std::string ReadText(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// A re-calibration that moved the installation beyond service.candidate_threshold_arcsec (60")
+// is not made active: it waits as a candidate (file and topic) until the operator accepts it;
+// accept makes it active and keeps the old one as .bak. A fake InstallationCalibration for the
+// same sensor from another participant is ignored by the tool, which names the writer.
+TEST(SensorService, AMovedInstallationWaitsForTheOperatorsAccept) {
+  const std::uint32_t domain = test::TestDomainId();
+  const std::string d = std::to_string(domain);
+  const std::string dir = ::testing::TempDir() + "astrodeck_service_candidate_" + std::to_string(::getpid());
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string cal = dir + "/cal-a2.yaml";
+  const std::string candidate_file = dir + "/cal-a2.candidate.yaml";
+  // The active calibration from an earlier dock period: 0.1 deg of azimuth from today's mount.
+  InstallationCalibration old;
+  old.sensor = SensorId::kA2;
+  old.angles = InstallationAnglesFromDeg({274.9246 + 0.1, 35.1031, 0.0789});
+  old.R_deck_from_sensor = DeckFromSensor(old.angles);
+  old.sigma_arcsec = {0.5, 0.5, 5.0};
+  old.covariance_sensor = Mat3::Identity() * 1e-11;
+  old.frames_used = 20;
+  std::string error;
+  ASSERT_TRUE(io::WriteCalibrationFile(cal, old, &error)) << error;
+  const std::string old_text = ReadText(cal);
+
+  const Participant participant(test::LocalParticipantOptions(domain));
+  Writer<msg::InstallationCalibration> fake(participant, topics::kInstallationCalibration);
+  Reader<msg::ServiceStatus> status(participant, topics::kServiceStatus);
+  test::ChildProcess a2(SensorArgs(2, domain, cal, "measure", 0));
+  ASSERT_TRUE(status.WaitForMatched(std::chrono::seconds(30)));
+  const std::string dds_args = " --domain " + d + " --dds-profile " + kParticipantProfileLocal;
+  auto cli = [&](const std::string& args, const std::string& name) {
+    const std::string command = std::string(ASTRODECK_EXE) + " calibration " + args + " --sensor A2" + dds_args + " >" +
+                                dir + "/" + name + ".out 2>" + dir + "/" + name + ".err";
+    const int code = std::system(command.c_str());
+    return WIFEXITED(code) ? WEXITSTATUS(code) : -1;
+  };
+  ASSERT_EQ(cli("start", "start"), 0);
+  {
+    std::vector<std::string> argv = {ASTRODECK_EXE, "simulate", "config/scenarios/paper-dock.yaml", "--publish", "--rate",
+                                     "1", "--frames", "12", "--wait-for-readers", "1", "--domain", d, "--dds-profile",
+                                     kParticipantProfileLocal};
+    test::ChildProcess simulate(argv);
+    ASSERT_EQ(Finish(simulate, std::chrono::seconds(60)), 0);
+  }
+  std::this_thread::sleep_for(std::chrono::seconds(1));
+  ASSERT_EQ(cli("stop --timeout 20", "stop"), 0) << ReadText(dir + "/stop.err");
+  const std::string stopped = ReadText(dir + "/stop.out");
+  EXPECT_THAT(stopped, HasSubstr("A2 CANDIDATE installation: azimuth 274.92"));
+  EXPECT_THAT(stopped, HasSubstr("moved 36"));  // 0.1 deg = 360"
+  EXPECT_EQ(ReadText(cal), old_text);            // the active file is untouched
+  ASSERT_TRUE(fs::exists(candidate_file));
+  const auto candidate = io::ReadCalibrationFile(candidate_file);
+  ASSERT_TRUE(candidate.ok()) << candidate.ErrorText();
+  EXPECT_NEAR(candidate.value.angles.azimuth_rad * kRadToDeg, 274.9246, 1.0 / 3600);
+
+  // Someone else claims A2's calibration; the tool reports only the service's own.
+  InstallationCalibration forged = old;
+  forged.angles = InstallationAnglesFromDeg({50.0, 35.0, 0.0});
+  forged.R_deck_from_sensor = DeckFromSensor(forged.angles);
+  ASSERT_TRUE(fake.Write(CalibrationMsg(forged, NowUtcUnixNs())));
+  ASSERT_EQ(cli("accept --timeout 20", "accept"), 0) << ReadText(dir + "/accept.err");
+  const std::string accepted = ReadText(dir + "/accept.out");
+  EXPECT_THAT(accepted, HasSubstr("A2 active installation: azimuth 274.92"));
+  EXPECT_THAT(accepted, ::testing::Not(HasSubstr("azimuth 50.0")));
+  EXPECT_THAT(ReadText(dir + "/accept.err"), HasSubstr("ignored a calibration for A2"));
+  EXPECT_THAT(ReadText(dir + "/accept.err"), HasSubstr(participant.guid_prefix()));
+  const auto active = io::ReadCalibrationFile(cal);
+  ASSERT_TRUE(active.ok());
+  EXPECT_LT(RotationAngleBetween(active.value.R_deck_from_sensor, candidate.value.R_deck_from_sensor), 1e-12);
+  EXPECT_EQ(ReadText(cal + ".bak"), old_text);
+  EXPECT_FALSE(fs::exists(candidate_file));
+  // Nothing waits any more: a late reader of the candidate topic gets nothing, reject says so.
+  Reader<msg::InstallationCalibration> late(participant, topics::kCalibrationCandidate);
+  std::this_thread::sleep_for(std::chrono::seconds(2));
+  for (const auto& m : late.TakeAll()) EXPECT_NE(m.sensor_id(), 2u) << "a decided candidate is still offered";
+  ASSERT_EQ(cli("reject", "reject"), 0);
+  bool ignored = false;
+  const auto deadline = Clock::now() + std::chrono::seconds(10);
+  while (!ignored && Clock::now() < deadline) {
+    for (const auto& m : status.TakeAll()) {
+      if (std::string(m.last_error()).find("CALIBRATION_REJECT (request 1) without a candidate") != std::string::npos) {
+        ignored = true;
+        EXPECT_EQ(m.participant_guid().size(), 24u);
+      }
+    }
+    status.WaitForData(std::chrono::milliseconds(200));
+  }
+  EXPECT_TRUE(ignored);
+  EXPECT_TRUE(a2.Running());
+}
+
+std::uint64_t ResidentKiB(int pid) {
+  std::ifstream status("/proc/" + std::to_string(pid) + "/status");
+  for (std::string line; std::getline(status, line);) {
+    if (line.rfind("VmRSS:", 0) == 0) return std::stoull(line.substr(6));
+  }
+  return 0;
+}
+
+// Five 64 MiB RawImage samples (16x the type's bound) reach a sensor service: its reader drops
+// them before allocating anything (before the bound, its memory grew by ~260 MB and stayed),
+// and it goes on processing the next valid frame.
+TEST(SensorService, OversizedRawImagesAreDroppedBeforeAnythingIsAllocated) {
+  namespace fdds = eprosima::fastdds::dds;
+  const std::uint32_t domain = test::TestDomainId();
+  const Participant participant(test::LocalParticipantOptions(domain));
+  Writer<msg::RawImage> images(participant, topics::kRawImage);
+  Reader<msg::SensorAttitude> attitudes(participant, topics::kSensorAttitude);
+  const std::string dir = ::testing::TempDir() + "astrodeck_service_oversized_" + std::to_string(::getpid());
+  fs::create_directories(dir);
+  test::ChildProcess a1({ASTRODECK_SENSOR_EXE, "--config", "config/sensors/a1.yaml", "--environment", "config/site.yaml",
+                         "--calibration-file", dir + "/none.yaml", "--domain", std::to_string(domain), "--dds-profile",
+                         kParticipantProfileLocal, "--cache-dir", ASTRODECK_TEST_CACHE_DIR});
+  ASSERT_TRUE(images.WaitForMatched(std::chrono::seconds(30)));
+  ASSERT_TRUE(attitudes.WaitForMatched(std::chrono::seconds(10)));
+  auto valid_frame = [&](std::uint64_t seq) {
+    msg::RawImage m;
+    m.sensor_id(msg::SENSOR_ID_A1);
+    m.frame_seq(seq);
+    m.utc_unix_ns(1363352400000000000LL + static_cast<std::int64_t>(seq) * 100'000'000LL);
+    SetImage(cv::Mat(1024, 1024, CV_16UC1, cv::Scalar(300)), &m);
+    ASSERT_TRUE(images.Write(m));
+  };
+  auto wait_attitude = [&](std::uint64_t seq) {
+    const auto deadline = Clock::now() + std::chrono::seconds(30);
+    while (Clock::now() < deadline) {
+      for (const auto& m : attitudes.TakeAll()) {
+        if (m.frame_seq() == seq) return true;
+      }
+      attitudes.WaitForData(std::chrono::milliseconds(200));
+    }
+    return false;
+  };
+  valid_frame(1);  // the service has solved once: its buffers and caches are in place
+  ASSERT_TRUE(wait_attitude(1));
+  const std::uint64_t before_kib = ResidentKiB(a1.pid());
+
+  {
+    // A second participant: its RawImage type is the impostor.
+    const Participant hostile(test::LocalParticipantOptions(domain));
+    fdds::TypeSupport type(new test::RawBytesType(topics::kRawImage.type_name, 65u << 20));
+    ASSERT_EQ(type.register_type(hostile.native()), ReturnCode_t::RETCODE_OK);
+    fdds::Topic* topic = hostile.native()->create_topic(topics::kRawImage.name, type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+    ASSERT_NE(topic, nullptr);
+    fdds::Publisher* publisher = hostile.native()->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+    fdds::DataWriterQos qos;
+    ASSERT_EQ(publisher->get_datawriter_qos_from_profile(kRawImageWriterProfile, qos), ReturnCode_t::RETCODE_OK);
+    qos.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_RESERVE_MEMORY_MODE;
+    fdds::DataWriter* writer = publisher->create_datawriter(topic, qos);
+    ASSERT_NE(writer, nullptr);
+    const auto match_deadline = Clock::now() + std::chrono::seconds(10);
+    fdds::PublicationMatchedStatus matched;
+    while (writer->get_publication_matched_status(matched) == ReturnCode_t::RETCODE_OK && matched.current_count < 2 &&
+           Clock::now() < match_deadline) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+    ASSERT_GE(matched.current_count, 1);  // the service's raw-image reader
+    std::vector<std::uint8_t> sample(64u << 20, 0);
+    sample[1] = 0x01;  // CDR little-endian encapsulation
+    sample[4] = 1;     // sensor_id A1
+    for (int i = 0; i < 5; ++i) EXPECT_TRUE(writer->write(&sample));
+    // The next valid frame is processed: the oversized ones did not wedge the reader.
+    valid_frame(2);
+    EXPECT_TRUE(wait_attitude(2)) << "no attitude for the valid frame after the oversized ones";
+    const std::uint64_t after_kib = ResidentKiB(a1.pid());
+    EXPECT_LT(after_kib, before_kib + 48 * 1024) << "resident memory grew from " << before_kib / 1024 << " MiB to "
+                                                 << after_kib / 1024 << " MiB";
+    std::printf("sensor service resident memory: %llu MiB before, %llu MiB after five 64 MiB samples\n",
+                static_cast<unsigned long long>(before_kib / 1024), static_cast<unsigned long long>(after_kib / 1024));
+    publisher->delete_datawriter(writer);
+    hostile.native()->delete_publisher(publisher);
+    hostile.native()->delete_topic(topic);
+  }
+  EXPECT_TRUE(a1.Running());
+}
+
 // Missing and stale inputs: no position at all (frames cannot be placed on the sky: status
 // says so), then position and weather that age past their limits (used, but DEGRADED with
 // the ages). Data ages are measured against the frames' own times.
@@ -451,6 +640,26 @@ TEST(SensorService, MissingAndStaleInputsAreReportedAsDegraded) {
     }
   }
   EXPECT_EQ(statuses, 3);
+
+  // A frame for no head at all is counted (and logged once), never processed.
+  msg::RawImage stray;
+  stray.sensor_id(77);
+  stray.frame_seq(4);
+  stray.utc_unix_ns(t0 + 701'000'000'000LL);
+  SetImage(cv::Mat(1024, 1024, CV_16UC1, cv::Scalar(300)), &stray);
+  ASSERT_TRUE(images.Write(stray));
+  bool counted = false;
+  const auto count_deadline = Clock::now() + std::chrono::seconds(15);
+  while (!counted && Clock::now() < count_deadline) {
+    for (const auto& m : status.TakeAll()) {
+      if (m.frames_ignored() == 1u) {
+        counted = true;
+        EXPECT_EQ(m.frames_processed(), 3u);
+      }
+    }
+    status.WaitForData(std::chrono::milliseconds(200));
+  }
+  EXPECT_TRUE(counted) << "the stray frame was not counted in frames_ignored";
 }
 
 TEST(SensorService, BadConfigurationFailsAtStartNamingTheKey) {

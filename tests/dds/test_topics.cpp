@@ -34,7 +34,7 @@ TEST(TopicTable, NamesAreUniqueAndNamespaced) {
     EXPECT_TRUE(names.insert(spec.name).second) << spec.name;
     EXPECT_EQ(std::string(spec.name).rfind("astrodeck/", 0), 0u) << spec.name;
   }
-  EXPECT_EQ(names.size(), 13u);
+  EXPECT_EQ(names.size(), std::size(topics::kAll));
 }
 
 }  // namespace

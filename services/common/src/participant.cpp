@@ -76,6 +76,16 @@ void LoadQosProfiles(const std::string& xml_path) {
 
 namespace detail {
 
+std::string GuidPrefixHex(const unsigned char* octets12) {
+  static const char kHex[] = "0123456789abcdef";
+  std::string text(24, '0');
+  for (int i = 0; i < 12; ++i) {
+    text[2 * i] = kHex[octets12[i] >> 4];
+    text[2 * i + 1] = kHex[octets12[i] & 0xF];
+  }
+  return text;
+}
+
 // Owns the DomainParticipant, one Publisher, one Subscriber and the topics. Writers and
 // readers hold a shared_ptr to it, so it is destroyed after all of them.
 class ParticipantCore {
@@ -224,6 +234,10 @@ bool WriterCore::Write(const void* sample) {
   return Ok(writer_->write(const_cast<void*>(sample), fdds::HANDLE_NIL));
 }
 
+bool WriterCore::Dispose(const void* sample) {
+  return Ok(writer_->dispose(const_cast<void*>(sample), fdds::HANDLE_NIL));
+}
+
 bool WriterCore::WaitForMatched(std::chrono::milliseconds timeout, int count) const {
   return listener_->state.WaitForMatched(timeout, count);
 }
@@ -296,12 +310,13 @@ ReaderCore::~ReaderCore() {
   if (reader_ != nullptr) participant_->subscriber()->delete_datareader(reader_);
 }
 
-bool ReaderCore::TakeNext(void* sample, std::int64_t* source_unix_ns) {
+bool ReaderCore::TakeNext(void* sample, SampleMeta* meta) {
   fdds::SampleInfo info;
   while (Ok(reader_->take_next_sample(sample, &info))) {
     if (!info.valid_data) continue;
-    if (source_unix_ns != nullptr) {
-      *source_unix_ns = info.source_timestamp.to_ns();
+    if (meta != nullptr) {
+      meta->source_unix_ns = info.source_timestamp.to_ns();
+      meta->writer_participant = GuidPrefixHex(info.sample_identity.writer_guid().guidPrefix.value);
     }
     return true;
   }
@@ -352,5 +367,8 @@ Participant::Participant(const ParticipantOptions& options)
 std::uint32_t Participant::domain_id() const { return core_->domain_id(); }
 const std::string& Participant::profile() const { return core_->profile(); }
 fdds::DomainParticipant* Participant::native() const { return core_->participant(); }
+std::string Participant::guid_prefix() const {
+  return detail::GuidPrefixHex(core_->participant()->guid().guidPrefix.value);
+}
 
 }  // namespace astrodeck::dds

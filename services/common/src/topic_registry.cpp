@@ -124,8 +124,9 @@ const std::vector<TopicType>& TopicRegistry() {
       Entry<msg::CalibrationCommand>(topics::kCalibrationCommand),
       Entry<msg::HeadAlignment>(topics::kHeadAlignment),
       Entry<msg::AngularRate>(topics::kAngularRate),
+      Entry<msg::InstallationCalibration>(topics::kCalibrationCandidate),
   };
-  static_assert(std::size(topics::kAll) == 13, "a topic was added to kAll: register its type here");
+  static_assert(std::size(topics::kAll) == 14, "a topic was added to kAll: register its type here");
   return registry;
 }
 

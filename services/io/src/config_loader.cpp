@@ -158,6 +158,7 @@ void ReadService(MapReader map, SensorServiceConfig* out) {
   map.Read("calibration_frames", &out->calibration_frames, false);
   map.Read("max_position_age_s", &out->max_position_age_s, false);
   map.Read("status_period_s", &out->status_period_s, false);
+  map.Read("candidate_threshold_arcsec", &out->candidate_threshold_arcsec, false);
   map.Read("service_id", &out->service_id, false);
   MapReader calibration = map.Map("calibration", false);
   calibration.Read("min_frames", &out->calibration.min_frames, false);

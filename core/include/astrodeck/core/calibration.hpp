@@ -196,6 +196,16 @@ struct InstallationCalibration {
   std::string Check() const;
 };
 
+// How far a new calibration moved from the one in use: the angle of the rotation between the
+// two R_deck_from_sensor, and each installation angle's change (next - active, wrapped), arcsec.
+// A re-calibration in the same dock agrees to its sigmas; arcminutes mean a moved mount or a
+// wrong reference, which an operator must look at before the new one is used.
+struct CalibrationChange {
+  double rotation_arcsec = 0.0;
+  AngleTripleArcsec angles_arcsec;
+};
+CalibrationChange CompareCalibrations(const InstallationCalibration& active, const InstallationCalibration& next);
+
 // The dock reference a calibration is solved against: the theodolite heading and the level's
 // pitch and roll, with their 1 sigma (0: not given).
 struct DockReference {

@@ -29,6 +29,11 @@ struct SensorServiceConfig {
   double max_position_age_s = 10.0;
   // Heartbeat period of ServiceStatus, s.
   double status_period_s = 1.0;
+  // A new calibration whose installation moved more than this from the active one (rotation
+  // angle, arcsec) is saved and published as a candidate for the operator to accept or reject;
+  // the active one stays in use. 0: every re-calibration waits for the operator. The first
+  // calibration (none active) is used at once.
+  double candidate_threshold_arcsec = 60.0;
   // ServiceStatus.service_id; 0 = 100 + the sensor id.
   std::uint32_t service_id = 0;
   CalibrationConfig calibration;

@@ -46,6 +46,9 @@ class Participant {
   std::uint32_t domain_id() const;
   const std::string& profile() const;
   eprosima::fastdds::dds::DomainParticipant* native() const;
+  // This participant's GUID prefix, 24 lower-case hex digits: the writer identity that
+  // readers see on every sample it publishes (ServiceStatus.participant_guid).
+  std::string guid_prefix() const;
 
   // For Writer and Reader.
   const std::shared_ptr<detail::ParticipantCore>& core() const { return core_; }

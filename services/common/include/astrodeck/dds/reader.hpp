@@ -39,22 +39,27 @@ class Reader {
     while (core_->TakeNext(&sample)) samples.push_back(std::move(sample));
     return samples;
   }
-  // A sample with the writer's source timestamp (its system clock at write(), ns since 1970):
-  // for latency measurements between processes on one host.
+  // A sample with the writer's source timestamp (its system clock at write(), ns since 1970;
+  // for latency measurements between processes on one host) and the writer's participant
+  // (GUID prefix, 24 hex digits; compare with Participant::guid_prefix and
+  // ServiceStatus.participant_guid).
   struct Stamped {
     T sample;
     std::int64_t source_unix_ns = 0;
+    std::string writer_participant;
   };
   std::vector<Stamped> TakeAllStamped() {
     std::vector<Stamped> samples;
-    Stamped next;
-    while (core_->TakeNext(&next.sample, &next.source_unix_ns)) samples.push_back(std::move(next));
+    while (std::optional<Stamped> next = TakeOneStamped()) samples.push_back(std::move(*next));
     return samples;
   }
-  // Takes one sample with its source timestamp, if any.
+  // Takes one sample with its source timestamp and writer, if any.
   std::optional<Stamped> TakeOneStamped() {
     Stamped next;
-    if (!core_->TakeNext(&next.sample, &next.source_unix_ns)) return std::nullopt;
+    detail::SampleMeta meta;
+    if (!core_->TakeNext(&next.sample, &meta)) return std::nullopt;
+    next.source_unix_ns = meta.source_unix_ns;
+    next.writer_participant = std::move(meta.writer_participant);
     return next;
   }
   // Takes one sample, if any.

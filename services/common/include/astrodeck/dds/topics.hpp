@@ -91,12 +91,18 @@ inline constexpr TopicSpec kHeadAlignment{"astrodeck/head_alignment", kStreamWri
 // msg::AngularRate
 inline constexpr TopicSpec kAngularRate{"astrodeck/angular_rate", kStreamWriterProfile, kStreamReaderProfile,
                                         "astrodeck::msg::AngularRate"};
+// msg::InstallationCalibration: a new calibration that moved more than the sensor's
+// service.candidate_threshold_arcsec from the active one, waiting for the operator's accept
+// or reject (CalibrationCommand). Never used by fusion; disposed when decided.
+inline constexpr TopicSpec kCalibrationCandidate{"astrodeck/calibration_candidate", kCalibrationWriterProfile,
+                                                 kCalibrationReaderProfile,
+                                                 "astrodeck::msg::InstallationCalibration"};
 // Every topic above, for tools that handle all of them (recorders, monitors, tests).
 inline constexpr TopicSpec kAll[] = {
     kRawImage,          kStarObservations,   kSensorAttitude, kInstallationCalibration,
     kShipAttitude,      kRadarMountAttitude, kShipPosition,   kWeather,
     kReferenceAttitude, kServiceStatus,      kCalibrationCommand, kHeadAlignment,
-    kAngularRate,
+    kAngularRate,       kCalibrationCandidate,
 };
 
 }  // namespace topics

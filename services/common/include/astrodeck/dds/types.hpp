@@ -9,14 +9,33 @@
 
 namespace astrodeck::dds {
 
-// TypeSupportFor<T>::type is the generated PubSubType of message type T.
+// The generated PubSubType with a deserialize that never throws. fastddsgen 2.x code catches
+// only fastcdr's NotEnoughMemoryException: a sample with a bad encapsulation byte, or a
+// boolean that is neither 0 nor 1, throws BadParamException out of Fast DDS' take() into
+// the service, and the sample stays in the reader's history, so every later take() throws
+// again and the reader is wedged (found by tests/fuzz, target cdr). Here any exception is a
+// sample that does not parse: deserialize returns false and Fast DDS drops it.
+template <typename Generated>
+class SafePubSubType : public Generated {
+ public:
+  bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* payload, void* data) override {
+    try {
+      return Generated::deserialize(payload, data);
+    } catch (...) {
+      return false;
+    }
+  }
+};
+
+// TypeSupportFor<T>::type is the type support of message type T: the generated PubSubType,
+// made safe against malformed samples.
 template <typename T>
 struct TypeSupportFor;
 
-#define ASTRODECK_DDS_TYPE_SUPPORT(Type)    \
-  template <>                               \
-  struct TypeSupportFor<msg::Type> {        \
-    using type = msg::Type##PubSubType;     \
+#define ASTRODECK_DDS_TYPE_SUPPORT(Type)                 \
+  template <>                                            \
+  struct TypeSupportFor<msg::Type> {                     \
+    using type = SafePubSubType<msg::Type##PubSubType>;  \
   }
 
 ASTRODECK_DDS_TYPE_SUPPORT(RawImage);

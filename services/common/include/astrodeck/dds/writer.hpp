@@ -32,6 +32,8 @@ class Writer {
   // False if Fast DDS refused the sample (e.g. a reliable history stayed full for the
   // profile's max_blocking_time).
   [[nodiscard]] bool Write(const T& sample) { return core_->Write(&sample); }
+  // Disposes the instance with `sample`'s key: durable late joiners no longer receive it.
+  [[nodiscard]] bool Dispose(const T& sample) { return core_->Dispose(&sample); }
 
   // Waits until at least `count` readers are matched. False on timeout.
   bool WaitForMatched(std::chrono::milliseconds timeout, int count = 1) const {

@@ -28,6 +28,15 @@ struct EndpointCounters {
   std::uint64_t liveliness_lost = 0;    // reader only: times a writer stopped asserting liveliness
 };
 
+// Where a sample came from, from its SampleInfo.
+struct SampleMeta {
+  std::int64_t source_unix_ns = 0;  // the writer's source timestamp: its system clock at write(), ns since 1970
+  std::string writer_participant;   // the writer's GUID prefix (its participant), 24 hex digits
+};
+
+// A GUID prefix (12 octets) as 24 lower-case hex digits.
+std::string GuidPrefixHex(const unsigned char* octets12);
+
 class WriterCore {
  public:
   WriterCore(std::shared_ptr<ParticipantCore> participant, const std::string& topic_name,
@@ -37,6 +46,8 @@ class WriterCore {
   WriterCore& operator=(const WriterCore&) = delete;
 
   bool Write(const void* sample);
+  // Disposes the instance whose key fields `sample` holds (durable late joiners no longer get it).
+  bool Dispose(const void* sample);
   bool WaitForMatched(std::chrono::milliseconds timeout, int count) const;
   bool WaitForAcknowledgments(std::chrono::milliseconds timeout) const;
   EndpointCounters counters() const;
@@ -62,9 +73,9 @@ class ReaderCore {
   ReaderCore& operator=(const ReaderCore&) = delete;
 
   // Takes the next sample with valid data into `sample` (of the reader's type); false when
-  // none is left. Dispose/unregister notifications are skipped. `source_unix_ns`, when given,
-  // receives the writer's source timestamp (its system clock at write(), ns since 1970).
-  bool TakeNext(void* sample, std::int64_t* source_unix_ns = nullptr);
+  // none is left. Dispose/unregister notifications are skipped. `meta`, when given, receives
+  // where the sample came from.
+  bool TakeNext(void* sample, SampleMeta* meta = nullptr);
   bool WaitForData(std::chrono::milliseconds timeout) const;
   bool WaitForMatched(std::chrono::milliseconds timeout, int count) const;
   std::uint64_t UnreadCount() const;
