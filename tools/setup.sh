@@ -3,7 +3,10 @@
 #
 #   tools/setup.sh deps      install missing Debian packages only
 #   tools/setup.sh build     deps + configure + build (default)
-#   tools/setup.sh test      build + run the whole test suite with ctest
+#   tools/setup.sh test      build + run the whole test suite with ctest, then the
+#                            sanitizer stage below
+#   tools/setup.sh sanitize  the sanitizer stage alone: the core, pipeline and io tests and
+#                            the fuzz targets built with ASan+UBSan into build-asan/ and run
 #   tools/setup.sh demo      build + run the end-to-end demo
 #
 # Environment: BUILD_DIR (default build), BUILD_TYPE (default RelWithDebInfo),
@@ -74,6 +77,29 @@ install_node_deps() {
   fi
 }
 
+# The sanitizer stage. A sanitized build of everything takes over 25 minutes on 2 cores, so
+# this builds only what reads untrusted input or does the math (no DDS services or CLI tests):
+# the core, pipeline and io tests and the fuzz targets (tests/fuzz), and runs their ctest
+# labels. ASAN_BUILD_DIR (default build-asan).
+sanitize_stage() {
+  local dir="${ASAN_BUILD_DIR:-build-asan}" jobs start
+  jobs="$(nproc 2>/dev/null || echo 2)"
+  start=$(date +%s)
+  # -O1 -g1: the sanitizers' usual optimisation (fast enough for the pipeline tests) and line
+  # numbers in their reports, at about half the compile time of -O2 -g; assertions stay on.
+  cmake -S . -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS="-O1 -g1" -DASTRODECK_SANITIZE=ON \
+    -DASTRODECK_BUILD_BENCHMARKS=OFF >/dev/null
+  cmake --build "$dir" -j "$jobs" --target astrodeck_core_tests astrodeck_identification_tests \
+    astrodeck_io_tests astrodeck_mcap_tests astrodeck_fuzz
+  log "sanitizer build: $(( $(date +%s) - start )) s"
+  start=$(date +%s)
+  # Fast DDS 2.9.1 itself mismatches new/delete when a participant is deleted (the CDR fuzz
+  # target links it).
+  ASAN_OPTIONS="${ASAN_OPTIONS:-new_delete_type_mismatch=0}" UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1}" \
+    ctest --test-dir "$dir" --output-on-failure -j 2 --timeout 900 -L '^(core|pipeline|io|fuzz)$'
+  log "sanitizer tests: $(( $(date +%s) - start )) s"
+}
+
 configure_and_build() {
   local jobs
   jobs="$(nproc 2>/dev/null || echo 2)"
@@ -96,10 +122,15 @@ case "$cmd" in
       export ASAN_OPTIONS="${ASAN_OPTIONS:-new_delete_type_mismatch=0}"
     fi
     ctest --test-dir "$BUILD_DIR" --output-on-failure -j 2 --timeout 600
+    # A whole-tree sanitizer build (ASTRODECK_SANITIZE=ON) already covers the stage.
+    if [ "$SANITIZE" != "ON" ]; then sanitize_stage; fi
+    ;;
+  sanitize)
+    install_deps; sanitize_stage
     ;;
   demo)
     install_deps; configure_and_build
     "$here/tools/demo.sh" "$BUILD_DIR"
     ;;
-  *) echo "usage: tools/setup.sh [deps|build|test|demo]" >&2; exit 2 ;;
+  *) echo "usage: tools/setup.sh [deps|build|test|sanitize|demo]" >&2; exit 2 ;;
 esac
