@@ -47,9 +47,9 @@ head -4 "$here/out/paper-dock/A1-solve.csv"
 
 step "dock calibration of both sensors from their folders (the paper's Table 2, joint solve)"
 "$astrodeck" calibrate "$here/out/paper-dock/A1" --sensor config/sensors/a1.yaml --summary-only \
-  --out "$here/out/calibration-a1.yaml" --plot "$here/out/calibration-a1.svg"
+  --out "$here/out/calibration-a1.yaml" --plot "$here/out/calibration-a1.svg" --frames-csv "$here/out/calibration-a1-frames.csv"
 "$astrodeck" calibrate "$here/out/paper-dock/A2" --sensor config/sensors/a2.yaml --summary-only \
-  --out "$here/out/calibration-a2.yaml"
+  --out "$here/out/calibration-a2.yaml" --frames-csv "$here/out/calibration-a2-frames.csv"
 echo "true installation (scenario): A1 185.1093 / 39.3734 / -0.2262 deg, A2 274.9246 / 35.1031 / 0.0789 deg"
 
 step "the same night at the paper's noise level (paper-dock-real: 3\" seeing, the heads moving in their mounts)"
@@ -63,9 +63,22 @@ step "at sea: A1 and A2 exposing 50 ms apart on a rolling ship, with the ship's 
 "$astrodeck" simulate config/scenarios/at-sea.yaml --frames 150 --out "$here/out/at-sea" >/dev/null
 "$astrodeck" fuse --config config/fusion.yaml --input A1="$here/out/at-sea/A1" --input A2="$here/out/at-sea/A2" \
   --calibration A1="$here/out/calibration-a1.yaml" --calibration A2="$here/out/calibration-a2.yaml" \
-  --rates "$here/out/at-sea/rates.csv" --out "$here/out/fused.csv" --plot "$here/out/fused.svg"
+  --rates "$here/out/at-sea/rates.csv" --out "$here/out/fused.csv" --plot "$here/out/fused.svg" \
+  --alignment "$here/out/alignment.csv"
 head -3 "$here/out/fused.csv"
 echo "(out/fused.svg: the fused heading, pitch and roll beside each head alone)"
+
+step "the calibration and sea-trial report (one self-contained HTML file): out/report.html"
+for h in a1 a2; do
+  "$astrodeck" solve "$here/out/at-sea/${h^^}" --sensor config/sensors/$h.yaml \
+    --calibration "$here/out/calibration-$h.yaml" --out "$here/out/solve-sea-$h.csv"
+done
+"$astrodeck" report --calibration "$here/out/calibration-a1.yaml" --calibration "$here/out/calibration-a2.yaml" \
+  --calibration-frames A1="$here/out/calibration-a1-frames.csv" --calibration-frames A2="$here/out/calibration-a2-frames.csv" \
+  --solve A1="$here/out/solve-sea-a1.csv" --solve A2="$here/out/solve-sea-a2.csv" \
+  --fused "$here/out/fused.csv" --alignment "$here/out/alignment.csv" \
+  --snapshot A1="$here/out/at-sea/A1" --sensor A1=config/sensors/a1.yaml \
+  --snapshot A2="$here/out/at-sea/A2" --sensor A2=config/sensors/a2.yaml --out "$here/out/report.html"
 
 step "the whole system live: simulated cameras, two sensor services and fusion, each its own process over DDS, recorded"
 "$here/tools/live_run.sh" "$build" "$here/out/live" config/scenarios/paper-dock.yaml config/scenarios/at-sea.yaml \
@@ -80,6 +93,7 @@ echo "recordings (MCAP, open in Foxglove or replay with astrodeck replay): $live
 echo "  $live/dock-check.mcap, $live/at-sea.mcap"
 echo "calibrations: $live/calibration-a1.yaml, $live/calibration-a2.yaml; service logs: $live/*.log"
 echo "plots: $here/out/calibration-a1.svg (per-frame installation angles), $here/out/fused.svg (fused beside each head)"
+echo "report: $here/out/report.html (open it in a browser: verdict, tables, plots, star fields)"
 
 step "DDS topics other systems subscribe to"
 "$astrodeck" topics

@@ -21,12 +21,14 @@ BUILD_TYPE="${BUILD_TYPE:-RelWithDebInfo}"
 SANITIZE="${ASTRODECK_SANITIZE:-OFF}"
 
 # Every build and run dependency. Each is a Debian 12 package; nothing else is fetched.
+# chromium: the report test renders astrodeck report's HTML headless (tests/cli/test_report_cli.cpp).
 PACKAGES=(
   build-essential cmake ninja-build pkg-config
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools default-jre-headless
   libeigen3-dev libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
   libyaml-cpp-dev liberfa-dev libzstd-dev zlib1g-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  chromium
 )
 # The independent MCAP check (tools/mcap-check) runs on Node with npm packages pinned in its
 # package-lock.json. Debian's nodejs and npm when no node is installed (a machine that has

@@ -17,7 +17,15 @@ add_executable(astrodeck
   cmd_calibration.cpp
   cmd_record.cpp
   cmd_replay.cpp
+  cmd_report.cpp
   folder_run.cpp
 )
-target_compile_definitions(astrodeck PRIVATE ASTRODECK_VERSION="${PROJECT_VERSION}")
-target_link_libraries(astrodeck PRIVATE astrodeck::app astrodeck::core astrodeck::io astrodeck::dds astrodeck::record astrodeck_cli_simulate astrodeck::warnings)
+# The git revision at configure time, for the report's inputs ("unknown" outside a git checkout).
+execute_process(COMMAND git describe --always --dirty --abbrev=12 WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}"
+  OUTPUT_VARIABLE _astrodeck_git_revision OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET RESULT_VARIABLE _git_result)
+if(NOT _git_result EQUAL 0 OR _astrodeck_git_revision STREQUAL "")
+  set(_astrodeck_git_revision "unknown")
+endif()
+target_compile_definitions(astrodeck PRIVATE ASTRODECK_VERSION="${PROJECT_VERSION}"
+  ASTRODECK_GIT_REVISION="${_astrodeck_git_revision}")
+target_link_libraries(astrodeck PRIVATE astrodeck::app astrodeck::core astrodeck::io astrodeck::dds astrodeck::record astrodeck::report astrodeck_cli_simulate astrodeck::warnings)

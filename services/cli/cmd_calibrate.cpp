@@ -6,10 +6,11 @@
 #include "astrodeck/core/calibration.hpp"
 #include "astrodeck/core/dock_calibration.hpp"
 #include "astrodeck/io/calibration_file.hpp"
+#include "astrodeck/io/result_files.hpp"
 #include "astrodeck/io/atomic_file.hpp"
 #include "commands.hpp"
 #include "folder_run.hpp"
-#include "svg_plot.hpp"
+#include "astrodeck/report/svg_plot.hpp"
 
 namespace astrodeck::cli {
 namespace {
@@ -22,6 +23,7 @@ std::vector<OptionSpec> Options() {
   options.push_back({"max-frame-residual", "ARCSEC", "reject frames with a larger RMS residual, default 10"});
   options.push_back({"summary-only", "", "print the summary without the per-frame table"});
   options.push_back({"plot", "FILE.svg", "picture of the per-frame angles about the joint estimate"});
+  options.push_back({"frames-csv", "FILE", "the per-frame table as CSV (for astrodeck report --calibration-frames)"});
   return options;
 }
 
@@ -84,7 +86,7 @@ void PrintTable(const CalibrationResult& result, const InstallationCalibration& 
 // Per-frame installation angles minus the joint estimate, arcsec, against time since the
 // first frame; rejected frames in red, +-1 std shaded.
 std::string CalibrationPlot(const CalibrationResult& result, SensorId sensor) {
-  SvgPanel panels[3];
+  report::SvgPanel panels[3];
   const char* const titles[3] = {"azimuth - estimate (arcsec)", "elevation - estimate (arcsec)", "roll - estimate (arcsec)"};
   const double bands[3] = {result.std_arcsec.azimuth, result.std_arcsec.elevation, result.std_arcsec.roll};
   for (int k = 0; k < 3; ++k) {
@@ -104,7 +106,7 @@ std::string CalibrationPlot(const CalibrationResult& result, SensorId sensor) {
       panels[k].highlight.push_back(!f.accepted);
     }
   }
-  return SvgStripChart(std::string("dock calibration of ") + SensorIdName(sensor) +
+  return report::SvgStripChart(std::string("dock calibration of ") + SensorIdName(sensor) +
                            ": per-frame installation about the joint estimate (shaded: 1 std; red: rejected)",
                        "seconds since the first frame", {panels[0], panels[1], panels[2]});
 }
@@ -133,7 +135,7 @@ int RunCalibrate(const std::vector<std::string>& argv) {
   if (const auto x = args.Number("max-frame-residual", 0.01, 3600, " arcsec")) config.max_frame_residual_arcsec = *x;
 
   const std::string dir = args.positionals()[0];
-  FolderRunner runner = OpenFolderRun(args, dir, OutputOptions{"out", "plot"});
+  FolderRunner runner = OpenFolderRun(args, dir, OutputOptions{"out", "plot", "frames-csv"});
   const auto& reference = runner.folder.session.reference_attitude;
   if (!reference) {
     throw Failure(dir + "/session.yaml: no reference_attitude: dock calibration needs the theodolite heading and "
@@ -162,6 +164,10 @@ int RunCalibrate(const std::vector<std::string>& argv) {
   if (const auto plot = args.Value("plot")) {
     if (!io::WriteFileAtomic(*plot, CalibrationPlot(result, calibration.sensor), &error)) throw Failure(error);
     std::fprintf(stderr, "wrote %s\n", plot->c_str());
+  }
+  if (const auto frames_csv = args.Value("frames-csv")) {
+    if (!io::WriteFileAtomic(*frames_csv, io::FormatCalibrationFramesCsv(result), &error)) throw Failure(error);
+    std::fprintf(stderr, "wrote %s\n", frames_csv->c_str());
   }
   std::fprintf(stderr, "wrote %s\n", out.c_str());
   return 0;

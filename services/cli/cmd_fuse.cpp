@@ -15,7 +15,7 @@
 #include "astrodeck/io/rate_file.hpp"
 #include "commands.hpp"
 #include "folder_run.hpp"
-#include "svg_plot.hpp"
+#include "astrodeck/report/svg_plot.hpp"
 #include "text_util.hpp"
 
 namespace astrodeck::cli {
@@ -263,12 +263,12 @@ int RunFuse(const std::vector<std::string>& argv) {
     std::fputs(csv.str().c_str(), stdout);
   }
   if (const auto plot = args.Value("plot")) {
-    std::vector<SvgPanel> panels;
+    std::vector<report::SvgPanel> panels;
     for (int k = 0; k < 3; ++k) {
       std::vector<double> values;
       for (const Vec3& a : fused_angles) values.push_back(a[k]);
       const double median = Median(values);
-      SvgPanel panel;
+      report::SvgPanel panel;
       char title[128];
       std::snprintf(title, sizeof title, "%s about the fused median %.6f deg (arcsec)", kAxisNames[k], median * kRadToDeg);
       panel.title = title;
@@ -276,7 +276,7 @@ int RunFuse(const std::vector<std::string>& argv) {
       panel.x = t_fused;
       for (double v : values) panel.y.push_back(WrapPi(v - median) * kRadToArcsec);
       for (std::size_t h = 0; h < runs.size(); ++h) {
-        SvgSeries series;
+        report::SvgSeries series;
         series.name = std::string(SensorIdName(runs[h].head)) + " alone";
         series.color = kHeadColors[static_cast<std::size_t>(runs[h].head) - 1];
         series.x = t_single[h];
@@ -286,7 +286,7 @@ int RunFuse(const std::vector<std::string>& argv) {
       panels.push_back(panel);
     }
     std::string error;
-    if (!io::WriteFileAtomic(*plot, SvgStripChart("ship attitude: fused and each head alone", "seconds since the first epoch", panels),
+    if (!io::WriteFileAtomic(*plot, report::SvgStripChart("ship attitude: fused and each head alone", "seconds since the first epoch", panels),
                              &error)) {
       throw Failure(error);
     }

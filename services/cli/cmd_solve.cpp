@@ -10,7 +10,7 @@
 #include "astrodeck/io/calibration_file.hpp"
 #include "commands.hpp"
 #include "folder_run.hpp"
-#include "svg_plot.hpp"
+#include "astrodeck/report/svg_plot.hpp"
 #include "text_util.hpp"
 
 namespace astrodeck::cli {
@@ -27,10 +27,10 @@ std::vector<OptionSpec> Options() {
 // Each series about its median (a heading of 120 deg and a roll of 5 deg share no scale).
 std::string AnglePlot(const std::string& title, const std::vector<std::string>& names, const std::vector<double>& t,
                       const std::vector<std::vector<double>>& series) {
-  std::vector<SvgPanel> panels;
+  std::vector<report::SvgPanel> panels;
   for (std::size_t k = 0; k < names.size(); ++k) {
     const double median = Median(series[k]);
-    SvgPanel panel;
+    report::SvgPanel panel;
     char label[96];
     std::snprintf(label, sizeof label, "%s about its median %.6f deg (deg)", names[k].c_str(), median);
     panel.title = label;
@@ -38,7 +38,7 @@ std::string AnglePlot(const std::string& title, const std::vector<std::string>& 
     for (double v : series[k]) panel.y.push_back(v - median);
     panels.push_back(std::move(panel));
   }
-  return SvgStripChart(title, "seconds since the first frame", panels);
+  return report::SvgStripChart(title, "seconds since the first frame", panels);
 }
 
 }  // namespace

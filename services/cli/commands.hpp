@@ -34,5 +34,6 @@ int RunCalibrate(const std::vector<std::string>& args);
 int RunCalibration(const std::vector<std::string>& args);
 int RunRecord(const std::vector<std::string>& args);
 int RunReplay(const std::vector<std::string>& args);
+int RunReport(const std::vector<std::string>& args);
 
 }  // namespace astrodeck::cli

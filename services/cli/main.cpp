@@ -32,10 +32,8 @@ const Command kCommands[] = {
      astrodeck::cli::RunRecord},
     {"replay", "republish an MCAP recording on its DDS topics; --info checks it",
      astrodeck::cli::RunReplay},
+    {"report", "the calibration and sea-trial report: one self-contained HTML file", astrodeck::cli::RunReport},
 };
-
-// Capabilities that later issues add; listed so users know the shape of the tool.
-const char* const kPlanned[] = {"report"};
 
 void PrintHelp(std::FILE* out) {
   std::fprintf(out,
@@ -48,10 +46,8 @@ void PrintHelp(std::FILE* out) {
   for (const Command& command : kCommands) {
     std::fprintf(out, "  %-12s %s\n", command.name, command.summary);
   }
-  std::fprintf(out, "\nnot in this build yet:");
-  for (const char* name : kPlanned) std::fprintf(out, " %s", name);
   std::fprintf(out,
-               "\n\n"
+               "\n"
                "Run 'astrodeck <command> --help' for a command's options.\n"
                "Exit codes: 0 success, 1 failure, 2 usage error.\n");
 }
@@ -77,12 +73,6 @@ int main(int argc, char** argv) {
     if (name != command.name) continue;
     return astrodeck::app::RunGuarded(std::string("astrodeck ") + command.name, "astrodeck ",
                                       [&] { return command.run(args); });
-  }
-  for (const char* planned : kPlanned) {
-    if (name == planned) {
-      std::fprintf(stderr, "astrodeck: '%s' is not in this build yet\n", planned);
-      return astrodeck::app::kExitFailure;
-    }
   }
   std::fprintf(stderr, "astrodeck: unknown command '%s' (see astrodeck --help)\n", name.c_str());
   return astrodeck::app::kExitUsage;

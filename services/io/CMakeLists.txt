@@ -11,6 +11,7 @@ add_library(astrodeck_io
   src/calibration_file.cpp
   src/sensor_resources.cpp
   src/rate_file.cpp
+  src/result_files.cpp
 )
 add_library(astrodeck::io ALIAS astrodeck_io)
 target_include_directories(astrodeck_io PUBLIC

@@ -25,17 +25,18 @@ inline std::string Slurp(const std::string& path) {
   return buffer.str();
 }
 
-// `args` is passed through the shell after the executable's path.
-inline RunResult RunAstrodeck(const std::string& args) {
+// `command` is run by the shell, its stdout and stderr captured.
+inline RunResult RunCommand(const std::string& command) {
   const std::string base = ::testing::TempDir() + "astrodeck_cli_" + std::to_string(::getpid());
-  const std::string command =
-      std::string(ASTRODECK_EXE) + " " + args + " >" + base + ".out 2>" + base + ".err";
-  const int status = std::system(command.c_str());
+  const int status = std::system((command + " >" + base + ".out 2>" + base + ".err").c_str());
   RunResult result;
   result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   result.out = Slurp(base + ".out");
   result.err = Slurp(base + ".err");
   return result;
 }
+
+// `args` is passed through the shell after the executable's path.
+inline RunResult RunAstrodeck(const std::string& args) { return RunCommand(std::string(ASTRODECK_EXE) + " " + args); }
 
 }  // namespace astrodeck::testing

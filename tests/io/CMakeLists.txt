@@ -5,7 +5,9 @@ astrodeck_add_gtest(astrodeck_io_tests
           test_frame_folder.cpp
           test_pipeline_files.cpp
           test_rate_file.cpp
-  LIBS astrodeck::io
+          test_result_files.cpp
+          test_report.cpp
+  LIBS astrodeck::io astrodeck::report
   LABELS io)
 
 astrodeck_add_gtest(astrodeck_mcap_tests

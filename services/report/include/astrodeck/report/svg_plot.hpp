@@ -1,4 +1,4 @@
-// A small SVG strip chart for the command line's pictures (no plotting library): stacked
+// A small SVG strip chart for the command line's pictures and the report (no plotting library): stacked
 // panels sharing an x axis, each a series of points with a zero line and a +-band.
 #pragma once
 
@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-namespace astrodeck::cli {
+namespace astrodeck::report {
 
 // A further series in a panel, drawn as a line with its name in the panel's legend.
 struct SvgSeries {
@@ -29,6 +29,23 @@ struct SvgPanel {
   std::vector<SvgSeries> series;
 };
 
+// Text for HTML and SVG: & < > " ' escaped (titles hold file names).
+inline std::string XmlEscape(const std::string& text) {
+  std::string out;
+  out.reserve(text.size());
+  for (char c : text) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      case '\'': out += "&#39;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
 inline std::string SvgNumber(double v) {
   char text[32];
   std::snprintf(text, sizeof text, "%.6g", v);
@@ -42,7 +59,7 @@ inline std::string SvgStripChart(const std::string& title, const std::string& x_
   std::ostringstream svg;
   svg << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << width << "\" height=\"" << height
       << "\" font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
-  svg << "<text x=\"" << left << "\" y=\"22\" font-size=\"15\">" << title << "</text>\n";
+  svg << "<text x=\"" << left << "\" y=\"22\" font-size=\"15\">" << XmlEscape(title) << "</text>\n";
   for (std::size_t p = 0; p < panels.size(); ++p) {
     const SvgPanel& panel = panels[p];
     const double y0 = top + p * (panel_height + gap);
@@ -67,7 +84,7 @@ inline std::string SvgStripChart(const std::string& title, const std::string& x_
     }
     svg << "<line x1=\"" << left << "\" x2=\"" << width - right << "\" y1=\"" << SvgNumber(py(0)) << "\" y2=\""
         << SvgNumber(py(0)) << "\" stroke=\"#444\"/>\n";
-    svg << "<text x=\"" << left << "\" y=\"" << y0 - 6 << "\">" << panel.title << "</text>\n";
+    svg << "<text x=\"" << left << "\" y=\"" << y0 - 6 << "\">" << XmlEscape(panel.title) << "</text>\n";
     svg << "<text x=\"" << left - 6 << "\" y=\"" << SvgNumber(py(y_abs) + 12) << "\" text-anchor=\"end\">"
         << SvgNumber(y_abs) << "</text>\n";
     svg << "<text x=\"" << left - 6 << "\" y=\"" << SvgNumber(py(-y_abs)) << "\" text-anchor=\"end\">"
@@ -84,18 +101,18 @@ inline std::string SvgStripChart(const std::string& title, const std::string& x_
         svg << SvgNumber(px(series->x[i])) << "," << SvgNumber(py(series->y[i])) << " ";
       }
       svg << "\"/>\n<text x=\"" << SvgNumber(legend_x) << "\" y=\"" << y0 - 6 << "\" text-anchor=\"end\" fill=\""
-          << series->color << "\">" << series->name << "</text>\n";
+          << series->color << "\">" << XmlEscape(series->name) << "</text>\n";
       legend_x -= 12.0 + 7.0 * static_cast<double>(series->name.size());
     }
     if (!panel.series.empty() && !panel.name.empty()) {
       svg << "<text x=\"" << SvgNumber(legend_x) << "\" y=\"" << y0 - 6 << "\" text-anchor=\"end\" fill=\"#1f4e8c\">"
-          << panel.name << "</text>\n";
+          << XmlEscape(panel.name) << "</text>\n";
     }
     if (p + 1 == panels.size()) {
       svg << "<text x=\"" << left << "\" y=\"" << y0 + panel_height + 16 << "\">" << SvgNumber(x_min) << "</text>\n";
       svg << "<text x=\"" << width - right << "\" y=\"" << y0 + panel_height + 16 << "\" text-anchor=\"end\">"
           << SvgNumber(x_max) << "</text>\n";
-      svg << "<text x=\"" << width / 2 << "\" y=\"" << y0 + panel_height + 16 << "\" text-anchor=\"middle\">" << x_label
+      svg << "<text x=\"" << width / 2 << "\" y=\"" << y0 + panel_height + 16 << "\" text-anchor=\"middle\">" << XmlEscape(x_label)
           << "</text>\n";
     }
   }
@@ -103,4 +120,4 @@ inline std::string SvgStripChart(const std::string& title, const std::string& x_
   return svg.str();
 }
 
-}  // namespace astrodeck::cli
+}  // namespace astrodeck::report
