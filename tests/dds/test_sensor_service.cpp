@@ -118,6 +118,37 @@ TEST(SensorService, TwoServicesCalibrateFromALiveSimulatorAndSurviveBadFrames) {
       EXPECT_TRUE(replied(1, this_seq) && replied(2, this_seq)) << "no answer to bad frame " << this_seq;
     }
   };
+  // A service's attitude writer matches this reader a moment after this reader matched it
+  // (each side learns of the other from its own discovery message); until then its samples are
+  // dropped. So warm up with a bad frame per head, sent again until both answered; the totals
+  // below allow for the answers lost before that.
+  constexpr std::uint64_t kWarmUpSeq = 80000;
+  int warm_up_sent = 0;
+  for (int attempt = 0; attempt < 15 && !(replied(1, kWarmUpSeq) && replied(2, kWarmUpSeq)); ++attempt) {
+    for (std::uint32_t sensor : {msg::SENSOR_ID_A1, msg::SENSOR_ID_A2}) {
+      msg::RawImage image;
+      image.sensor_id(sensor);
+      image.frame_seq(kWarmUpSeq);
+      image.utc_unix_ns(1363352400000000000LL);
+      SetImage(cv::Mat(480, 640, CV_16UC1, cv::Scalar(300)), &image);
+      EXPECT_TRUE(bad_images.Write(image));
+    }
+    ++warm_up_sent;
+    const auto wait_until = Clock::now() + std::chrono::seconds(2);
+    while (Clock::now() < wait_until && !(replied(1, kWarmUpSeq) && replied(2, kWarmUpSeq))) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      drain();
+    }
+  }
+  ASSERT_TRUE(replied(1, kWarmUpSeq) && replied(2, kWarmUpSeq)) << "the services never answered a frame";
+  auto warm_up_replies = [&](std::uint32_t sensor) {
+    int n = 0;
+    for (const auto& m : got.attitudes[sensor]) n += m.frame_seq() == kWarmUpSeq ? 1 : 0;
+    return n;
+  };
+  auto lost_before_match = [&](std::uint32_t sensor) {
+    return static_cast<std::size_t>(warm_up_sent - warm_up_replies(sensor));
+  };
   send_bad(90000);
 
   test::ChildProcess simulate({ASTRODECK_EXE, "simulate", "config/scenarios/paper-dock.yaml", "--publish", "--domain",
@@ -144,7 +175,7 @@ TEST(SensorService, TwoServicesCalibrateFromALiveSimulatorAndSurviveBadFrames) {
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
       for (const auto& m : drain()) {
         if (m.utc_unix_ns() <= exit_ns) continue;
-        const bool agrees = m.frames_processed() == got.attitudes[m.sensor_id()].size();
+        const bool agrees = m.frames_processed() == got.attitudes[m.sensor_id()].size() + lost_before_match(m.sensor_id());
         settled[m.sensor_id()] = agrees ? settled[m.sensor_id()] + 1 : 0;
       }
     }
@@ -192,7 +223,7 @@ TEST(SensorService, TwoServicesCalibrateFromALiveSimulatorAndSurviveBadFrames) {
     }
     EXPECT_EQ(bad, 4);
     EXPECT_GE(ok, kFrames * 3 / 4);
-    EXPECT_EQ(ok + bad, received);  // every simulated frame that arrived was solved
+    EXPECT_EQ(ok + bad + warm_up_replies(sensor), received);  // every simulated frame that arrived was solved
     std::printf("[measured] service A%u: %d of %d frames received and solved\n", sensor, ok, kFrames);
 
     // After calibrating, the single-sensor ship attitude is the dock heading, level deck.
@@ -211,7 +242,7 @@ TEST(SensorService, TwoServicesCalibrateFromALiveSimulatorAndSurviveBadFrames) {
     EXPECT_EQ(s.kind(), msg::SERVICE_KIND_SENSOR);
     EXPECT_EQ(s.mode(), msg::SERVICE_MODE_MEASURING);
     EXPECT_GE(s.frames_rejected(), 4u);
-    EXPECT_EQ(s.frames_processed(), static_cast<std::uint64_t>(received));
+    EXPECT_EQ(s.frames_processed(), static_cast<std::uint64_t>(received) + lost_before_match(sensor));
   }
   EXPECT_TRUE(a1.Running());
   EXPECT_TRUE(a2.Running());
