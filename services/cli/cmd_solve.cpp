@@ -21,6 +21,7 @@ std::vector<OptionSpec> Options() {
   options.push_back({"calibration", "FILE", "installation calibration: adds the single-sensor ship attitude columns"});
   options.push_back({"out", "FILE", "write the CSV here (atomically) instead of stdout"});
   options.push_back({"plot", "FILE.svg", "picture of the solved angles over time (ship attitude with --calibration)"});
+  options.push_back({"timings", "FILE.csv", "per-frame stage times: file,decode_ms,extract_ms,identify_ms,attitude_ms,total_ms"});
   return options;
 }
 
@@ -67,7 +68,7 @@ int RunSolve(const std::vector<std::string>& argv) {
     if (!loaded.ok()) throw Failure("calibration:\n" + loaded.ErrorText());
     calibration = loaded.value;
   }
-  FolderRunner runner = OpenFolderRun(args, args.positionals()[0], OutputOptions{"out", "plot"});
+  FolderRunner runner = OpenFolderRun(args, args.positionals()[0], OutputOptions{"out", "plot", "timings"});
   if (calibration && calibration->sensor != runner.resources->setup.sensor.id) {
     throw Failure(*args.Value("calibration") + ": calibration of sensor " + SensorIdName(calibration->sensor) +
                   ", not of " + SensorIdName(runner.resources->setup.sensor.id));
@@ -85,8 +86,20 @@ int RunSolve(const std::vector<std::string>& argv) {
   const std::int64_t t0 = runner.folder.frames.empty() ? 0 : UnixNsFromUtc(runner.folder.frames.front().utc);
   int tracked = 0, lost_in_space = 0;
   std::vector<double> track_ms, lis_ms;
+  // Wall time per stage (ms): decode the PNG, extraction, identification (tracking and/or
+  // lost-in-space, with the reference vectors), attitude, and the whole frame.
+  std::ostringstream timings;
+  timings << "file,decode_ms,extract_ms,identify_ms,attitude_ms,total_ms\n";
+  std::vector<double> stage_ms[5];
   RunFrames(runner, !args.Flag("no-tracking"), "solve", [&](const FrameOutcome& outcome) {
     const FrameSolution& s = outcome.solution;
+    const double stages[5] = {outcome.decode_ms, s.extraction_ms, s.identification_ms, s.attitude_ms, outcome.total_ms};
+    timings << CsvField(outcome.record->file);
+    for (int k = 0; k < 5; ++k) {
+      timings << "," << FormatFixed(stages[k], 3);
+      stage_ms[k].push_back(stages[k]);
+    }
+    timings << "\n";
     ++by_status[FrameStatusName(s.status)];
     csv << CsvField(outcome.record->file) << "," << FormatIso8601Utc(outcome.record->utc, 3) << ","
         << FrameStatusName(s.status) << "," << IdentificationModeName(s.mode) << "," << s.detected << ","
@@ -139,6 +152,12 @@ int RunSolve(const std::vector<std::string>& argv) {
     std::string error;
     if (!io::WriteFileAtomic(*plot, svg, &error)) throw Failure(error);
   }
+  if (const auto path = args.Value("timings")) {
+    std::string error;
+    if (!io::WriteFileAtomic(*path, timings.str(), &error)) throw Failure(error);
+  }
+  std::fprintf(stderr, "median per frame: decode %.2f ms, extract %.2f ms, identify %.2f ms, attitude %.2f ms, total %.2f ms\n",
+               Median(stage_ms[0]), Median(stage_ms[1]), Median(stage_ms[2]), Median(stage_ms[3]), Median(stage_ms[4]));
   std::string summary;
   for (const auto& [status, count] : by_status) summary += " " + status + " " + std::to_string(count);
   std::fprintf(stderr, "%zu frames:%s; ok by tracking %d (median %.2f ms), lost-in-space %d (median %.2f ms)\n",

@@ -1,5 +1,6 @@
 #include "folder_run.hpp"
 
+#include <chrono>
 #include <cstdio>
 
 #include "astrodeck/io/atomic_file.hpp"
@@ -80,13 +81,18 @@ void RunFrames(FolderRunner& runner, bool tracking, const std::string& label,
   for (const io::FrameRecord& record : runner.folder.frames) {
     FrameOutcome outcome;
     outcome.record = &record;
+    const auto start = std::chrono::steady_clock::now();
     const io::FrameImage image = io::LoadFrameImage(runner.folder, record, &shape);
+    const auto decoded = std::chrono::steady_clock::now();
     if (!image.ok) {
       outcome.solution.status = FrameStatus::kBadImage;
       outcome.solution.reason = image.error;
     } else {
       outcome.solution = run.Process(image.image, io::ConditionsOf(runner.folder, record));
     }
+    const auto done_at = std::chrono::steady_clock::now();
+    outcome.decode_ms = std::chrono::duration<double, std::milli>(decoded - start).count();
+    outcome.total_ms = std::chrono::duration<double, std::milli>(done_at - start).count();
     on_frame(outcome);
     progress.Update(++done);
   }

@@ -21,6 +21,8 @@ extern const std::vector<OptionSpec> kPipelineOptions;
 struct FrameOutcome {
   const io::FrameRecord* record = nullptr;
   FrameSolution solution;  // kBadImage with the loader's reason when the image did not load
+  double decode_ms = 0.0;  // reading and decoding the PNG (wall time)
+  double total_ms = 0.0;   // decode and the whole per-frame path (wall time)
 };
 
 struct FolderRunner {

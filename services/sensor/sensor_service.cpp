@@ -1,5 +1,6 @@
 #include "sensor_service.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -200,6 +201,7 @@ std::string SensorService::InputProblems(std::int64_t frame_ns) const {
 }
 
 void SensorService::HandleImage(const msg::RawImage& image) {
+  const auto started = std::chrono::steady_clock::now();
   ++frames_processed_;
   recent_frames_.push_back(std::chrono::steady_clock::now());
   frames_stopped_ = false;
@@ -210,6 +212,7 @@ void SensorService::HandleImage(const msg::RawImage& image) {
   FrameSolution solution;
   std::string error;
   const cv::Mat pixels = dds::ImageFromMsg(image, &error);
+  const auto decoded = std::chrono::steady_clock::now();
   if (pixels.empty()) {
     solution.status = FrameStatus::kBadImage;
     solution.reason = "bad image: " + error;
@@ -239,6 +242,11 @@ void SensorService::HandleImage(const msg::RawImage& image) {
   }
 
   if (dock_.collecting() && dock_.Add(solution, "frame " + std::to_string(seq), utc)) FinishCalibration();
+  const auto finished = std::chrono::steady_clock::now();
+  using Ms = std::chrono::duration<double, std::milli>;
+  recent_stage_ms_.push_back({Ms(decoded - started).count(), solution.extraction_ms, solution.identification_ms,
+                              solution.attitude_ms, Ms(finished - started).count()});
+  if (recent_stage_ms_.size() > 100) recent_stage_ms_.pop_front();
 }
 
 void SensorService::PublishShipAttitude(std::int64_t frame_ns, const FrameSolution& solution) {
@@ -405,6 +413,18 @@ void SensorService::PublishStatus(std::int64_t now_ns) {
   m.frames_processed(frames_processed_);
   m.frames_rejected(frames_rejected_);
   m.frames_ignored(frames_ignored_);
+  double medians[5] = {0, 0, 0, 0, 0};
+  for (int k = 0; k < 5 && !recent_stage_ms_.empty(); ++k) {
+    std::vector<double> values;
+    for (const auto& stages : recent_stage_ms_) values.push_back(stages[static_cast<std::size_t>(k)]);
+    std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2), values.end());
+    medians[k] = values[values.size() / 2];
+  }
+  m.median_decode_ms(medians[0]);
+  m.median_extract_ms(medians[1]);
+  m.median_identify_ms(medians[2]);
+  m.median_attitude_ms(medians[3]);
+  m.median_total_ms(medians[4]);
   m.participant_guid(participant_.guid_prefix());
   m.utc_unix_ns(now_ns);
   std::string text = degraded.empty() ? last_error_ : degraded + (last_error_.empty() ? "" : " | last error: " + last_error_);

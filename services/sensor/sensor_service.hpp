@@ -6,6 +6,7 @@
 // Never throws out of Run(): a bad frame or input becomes a status and a last_error.
 #pragma once
 
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cstdint>
@@ -126,6 +127,8 @@ class SensorService {
   std::string last_error_;
   std::string degraded_reason_;
   std::deque<std::chrono::steady_clock::time_point> recent_frames_;
+  // The last 100 frames' stage times (ms): decode, extract, identify, attitude, total.
+  std::deque<std::array<double, 5>> recent_stage_ms_;
   std::chrono::steady_clock::time_point next_status_{};
 };
 

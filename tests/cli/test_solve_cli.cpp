@@ -247,6 +247,36 @@ TEST(SolveCli, ACalibrationAddsTheSingleSensorShipAttitude) {
   EXPECT_GT(checked, static_cast<int>(rows.size()) * 8 / 10);
 }
 
+// --timings: one row per frame with every stage's time, consistent with each other (the
+// stages are parts of the total), and the medians on stderr. Only the shape and the sums are
+// checked here: the times themselves are measured by the benchmarks, not by tests.
+TEST(SolveCli, TimingsGiveEveryStagePerFrameAndTheMedians) {
+  const std::string dir = TempDir("timings");
+  const auto run = RunAstrodeck("solve " + SolveDataDir() + "/dock/A1 --sensor config/sensors/a1.yaml --out " + dir +
+                                "/solve.csv --timings " + dir + "/timings.csv" + CacheOption());
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_THAT(run.err, HasSubstr("median per frame: decode "));
+  EXPECT_THAT(run.err, HasSubstr(" ms, total "));
+  const std::vector<CsvRow> rows = ParseCsv(Slurp(dir + "/timings.csv"));
+  const std::vector<CsvRow> solved = ParseCsv(Slurp(dir + "/solve.csv"));
+  ASSERT_EQ(rows.size(), solved.size());
+  ASSERT_FALSE(rows.empty());
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    EXPECT_EQ(rows[i].at("file"), solved[i].at("file"));
+    // Each stage lies inside the frame's total. (Not their sum: a lost-in-space frame's
+    // identification times the attitude fits it makes, which the attitude stage also counts.)
+    for (const char* stage : {"decode_ms", "extract_ms", "identify_ms", "attitude_ms"}) {
+      EXPECT_GE(Num(rows[i], stage), 0.0) << stage;
+      EXPECT_GE(Num(rows[i], "total_ms") + 0.01, Num(rows[i], stage)) << stage << " of " << rows[i].at("file");
+    }
+    EXPECT_GT(Num(rows[i], "decode_ms"), 0.0);
+    EXPECT_GE(Num(rows[i], "total_ms") + 0.01, Num(rows[i], "decode_ms") + Num(rows[i], "extract_ms"));
+  }
+  const auto self = RunAstrodeck("solve " + SolveDataDir() + "/dock/A1 --sensor config/sensors/a1.yaml --out " + dir +
+                                 "/same.csv --timings " + dir + "/same.csv" + CacheOption());
+  EXPECT_EQ(self.exit_code, 1);  // two outputs may not be one file
+}
+
 TEST(SolveCli, AMismatchedCalibrationIsRefused) {
   InstallationCalibration calibration;
   calibration.sensor = SensorId::kA2;

@@ -9,6 +9,7 @@
 #include <cstring>
 #include <filesystem>
 #include <map>
+#include <set>
 
 #include "astrodeck/dds/cdr.hpp"
 #include "astrodeck/dds/convert.hpp"
@@ -93,12 +94,27 @@ class RecordedStreams : public ::testing::Test {
   // first), while `astrodeck record` records `outputs`; returns the new recording's path once
   // the sample `done` says the services have published their last output.
   template <typename T>
-  std::string ReplayAndRecord(const std::string& recording, const std::string& topics, const std::string& outputs,
-                              Reader<T>* watch, int services, const std::function<bool(const T&)>& done) {
+  std::string ReplayAndRecord(const Participant& participant, const std::string& recording, const std::string& topics,
+                              const std::string& outputs, Reader<T>* watch, int services,
+                              const std::function<bool(const T&)>& done) {
     const std::string out = (dir_ / "replayed.mcap").string();
     test::ChildProcess recorder = Start({ASTRODECK_EXE, "record", "--out", out, "--topics", outputs});
     // Every service and the recorder are up once this reader sees them all as writers.
     EXPECT_TRUE(watch->WaitForMatched(std::chrono::seconds(60), services)) << "the services did not come up";
+    // `watch` seeing a service's writer does not mean that writer has taken in `watch` yet, and
+    // until it has, its outputs are dropped (volatile). This participant announces its readers
+    // in order over reliable discovery: a status from every service, on a reader announced
+    // after `watch`, means each of them has matched `watch` too.
+    Reader<msg::ServiceStatus> status(participant, topics::kServiceStatus);
+    std::set<std::uint32_t> heard;
+    const auto status_deadline = Clock::now() + std::chrono::seconds(30);
+    while (static_cast<int>(heard.size()) < services && Clock::now() < status_deadline) {
+      if (!status.WaitForData(std::chrono::milliseconds(200))) continue;
+      for (const msg::ServiceStatus& m : status.TakeAll()) {
+        if (m.kind() == msg::SERVICE_KIND_SENSOR || m.kind() == msg::SERVICE_KIND_FUSION) heard.insert(m.service_id());
+      }
+    }
+    EXPECT_GE(static_cast<int>(heard.size()), services) << "not every service's status arrived";
     test::ChildProcess replay =
         Start({ASTRODECK_EXE, "replay", recording, "--topics", topics, "--wait", "30"});
     bool finished = false;
@@ -172,7 +188,7 @@ TEST_F(RecordedStreams, FusionReproducesTheRecordedSeaRun) {
   test::ChildProcess fusion = Start({ASTRODECK_FUSION_EXE, "--config", "config/fusion.yaml"});
   // The watch reader matches fusion's writer; the recorder is a reader, seen by fusion.
   const std::string out = ReplayAndRecord<msg::ShipAttitude>(
-      recording, "star_observations,installation_calibration,angular_rate", "ship_attitude,head_alignment", &ships, 1,
+      participant, recording, "star_observations,installation_calibration,angular_rate", "ship_attitude,head_alignment", &ships, 1,
       [&](const msg::ShipAttitude& m) { return m.source_id() == msg::SOURCE_ID_FUSED && m.utc_unix_ns() >= last_epoch; });
   const std::map<std::int64_t, msg::ShipAttitude> replayed = Fused(out);
   ExpectFusedAsRecorded(recorded, replayed, 0.95);
@@ -201,7 +217,7 @@ TEST_F(RecordedStreams, FusionDegradesAndRecoversOnTheRecordedFault) {
   Reader<msg::ShipAttitude> ships(participant, topics::kShipAttitude);
   test::ChildProcess fusion = Start({ASTRODECK_FUSION_EXE, "--config", "config/fusion.yaml"});
   const std::string out = ReplayAndRecord<msg::ShipAttitude>(
-      recording, "star_observations,installation_calibration,angular_rate", "ship_attitude", &ships, 1,
+      participant, recording, "star_observations,installation_calibration,angular_rate", "ship_attitude", &ships, 1,
       [&](const msg::ShipAttitude& m) { return m.source_id() == msg::SOURCE_ID_FUSED && m.utc_unix_ns() >= last_epoch; });
   const std::map<std::int64_t, msg::ShipAttitude> replayed = Fused(out);
   EXPECT_NE(phases(replayed).find("FsF"), std::string::npos) << phases(replayed);
@@ -228,7 +244,7 @@ TEST_F(RecordedStreams, FusionInDockGivesTheReferenceAttitude) {
   Reader<msg::ShipAttitude> ships(participant, topics::kShipAttitude);
   test::ChildProcess fusion = Start({ASTRODECK_FUSION_EXE, "--config", "config/fusion.yaml"});
   const std::string out = ReplayAndRecord<msg::ShipAttitude>(
-      recording, "star_observations,installation_calibration", "ship_attitude", &ships, 1,
+      participant, recording, "star_observations,installation_calibration", "ship_attitude", &ships, 1,
       [&](const msg::ShipAttitude& m) { return m.source_id() == msg::SOURCE_ID_FUSED && m.utc_unix_ns() >= last_epoch; });
   const std::map<std::int64_t, msg::ShipAttitude> replayed = Fused(out);
   ExpectFusedAsRecorded(recorded, replayed, 0.95);
@@ -275,7 +291,7 @@ TEST_F(RecordedStreams, SensorServicesReproduceTheirAttitudesFromRecordedImages)
   }
   std::map<std::pair<std::uint32_t, std::int64_t>, msg::SensorAttitude> seen;
   const std::string out = ReplayAndRecord<msg::SensorAttitude>(
-      recording, "raw_image,reference_attitude,weather,ship_position", "sensor_attitude,star_observations", &attitudes, 2,
+      participant, recording, "raw_image,reference_attitude,weather,ship_position", "sensor_attitude,star_observations", &attitudes, 2,
       [&](const msg::SensorAttitude& m) {
         seen[{m.sensor_id(), m.utc_unix_ns()}] = m;
         for (const auto& [key, original] : recorded) {

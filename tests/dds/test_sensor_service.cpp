@@ -243,6 +243,16 @@ TEST(SensorService, TwoServicesCalibrateFromALiveSimulatorAndSurviveBadFrames) {
     EXPECT_EQ(s.mode(), msg::SERVICE_MODE_MEASURING);
     EXPECT_GE(s.frames_rejected(), 4u);
     EXPECT_EQ(s.frames_processed(), static_cast<std::uint64_t>(received) + lost_before_match(sensor));
+    // Per-stage medians over the last 100 frames: each frame's total holds its stages, so
+    // the total's median is at least each stage's.
+    EXPECT_GT(s.median_extract_ms(), 0.0);
+    EXPECT_GT(s.median_decode_ms(), 0.0);
+    for (double stage : {s.median_decode_ms(), s.median_extract_ms(), s.median_identify_ms(), s.median_attitude_ms()}) {
+      EXPECT_GE(s.median_total_ms(), stage);
+    }
+    std::printf("[measured] service A%u medians: decode %.2f, extract %.2f, identify %.2f, attitude %.2f, total %.2f ms\n",
+                sensor, s.median_decode_ms(), s.median_extract_ms(), s.median_identify_ms(), s.median_attitude_ms(),
+                s.median_total_ms());
   }
   EXPECT_TRUE(a1.Running());
   EXPECT_TRUE(a2.Running());

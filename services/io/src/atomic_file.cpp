@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <filesystem>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -189,6 +190,17 @@ bool CheckOutputPath(const std::string& path, const std::vector<std::string>& in
         *error = path + ": is also an input (" + input + "); writing it would destroy that input: choose another file";
         return false;
       }
+    }
+    return true;
+  }
+  // Not there yet: it may still be named twice (two outputs given one file), by a path that
+  // resolves to the same place.
+  std::error_code ignored;
+  const std::filesystem::path target = std::filesystem::weakly_canonical(path, ignored);
+  for (const std::string& input : inputs) {
+    if (!target.empty() && std::filesystem::weakly_canonical(input, ignored) == target) {
+      *error = path + ": is also an input or output (" + input + "): choose another file";
+      return false;
     }
   }
   return true;

@@ -536,13 +536,13 @@ std::string SnapshotSvg(const Snapshot& snapshot, int width_px) {
   if (snapshot.image.empty()) return "<p>no image</p>\n";
   cv::Mat image;
   snapshot.image.convertTo(image, CV_32F);
-  // Stretch between the 1st and the 99.9th percentile, then a square root so that faint stars
-  // show beside bright ones.
+  // Stretch between the median (the sky: black) and the 99.97th percentile (the stars' cores),
+  // then a square root so that faint stars show beside bright ones.
   cv::Mat sorted = image.reshape(1, 1).clone();
   cv::sort(sorted, sorted, cv::SORT_EVERY_ROW | cv::SORT_ASCENDING);
   const int n = sorted.cols;
-  const float lo = sorted.at<float>(0, std::clamp(n / 100, 0, n - 1));
-  const float hi = std::max(lo + 1.0f, sorted.at<float>(0, std::clamp(n - 1 - n / 1000, 0, n - 1)));
+  const float lo = sorted.at<float>(0, n / 2);
+  const float hi = std::max(lo + 1.0f, sorted.at<float>(0, std::clamp(n - 1 - n / 3000, 0, n - 1)));
   cv::Mat scaled = (image - lo) / (hi - lo);
   cv::threshold(scaled, scaled, 1.0, 1.0, cv::THRESH_TRUNC);
   cv::max(scaled, 0.0, scaled);

@@ -92,7 +92,7 @@ std::vector<Verdict> Judge(const ReportInputs& inputs);
 // The whole page.
 std::string RenderReportHtml(const ReportInputs& inputs);
 
-// The snapshot as an SVG element: the image (stretched between its 1st and 99.9th percentile,
+// The snapshot as an SVG element: the image (stretched between its median and 99.97th percentile,
 // scaled to `width_px`) as a PNG data URI, a circle and "HIP n, V m" at each identified star.
 std::string SnapshotSvg(const Snapshot& snapshot, int width_px);
 
