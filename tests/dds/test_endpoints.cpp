@@ -317,7 +317,15 @@ TEST(Reader, AMalformedSampleIsDroppedAndTheNextOneIsRead) {
   ASSERT_EQ(publisher->get_datawriter_qos_from_profile(kStreamWriterProfile, qos), ReturnCode_t::RETCODE_OK);
   fdds::DataWriter* raw = publisher->create_datawriter(topic, qos);
   ASSERT_NE(raw, nullptr);
-  ASSERT_TRUE(reader.WaitForMatched(seconds(5), 2));
+  // The writers' side of the match (a reader seeing a writer does not mean the writer sees it).
+  ASSERT_TRUE(writer.WaitForMatched(seconds(10)));
+  fdds::PublicationMatchedStatus matched;
+  const auto match_deadline = steady_clock::now() + seconds(10);
+  while (raw->get_publication_matched_status(matched) == ReturnCode_t::RETCODE_OK && matched.current_count < 1 &&
+         steady_clock::now() < match_deadline) {
+    std::this_thread::sleep_for(milliseconds(20));
+  }
+  ASSERT_GE(matched.current_count, 1);
   // A good sample's bytes, then two ways of breaking them.
   msg::HeadAlignment sample;
   sample.first_sensor_id(1);

@@ -510,6 +510,18 @@ TEST(SensorService, AMovedInstallationWaitsForTheOperatorsAccept) {
   EXPECT_TRUE(a2.Running());
 }
 
+// A status from the service on `status`, a reader created after the test's other readers,
+// means the service has matched those too: a participant announces its readers in order over
+// reliable discovery. (A reader seeing a writer does not mean the writer sees the reader, and
+// until it does, its volatile samples are dropped.)
+bool WaitForAStatus(Reader<msg::ServiceStatus>& status, std::chrono::seconds limit) {
+  const auto deadline = Clock::now() + limit;
+  while (Clock::now() < deadline) {
+    if (status.WaitForData(std::chrono::milliseconds(200)) && !status.TakeAll().empty()) return true;
+  }
+  return false;
+}
+
 std::uint64_t ResidentKiB(int pid) {
   std::ifstream status("/proc/" + std::to_string(pid) + "/status");
   for (std::string line; std::getline(status, line);) {
@@ -533,7 +545,8 @@ TEST(SensorService, OversizedRawImagesAreDroppedBeforeAnythingIsAllocated) {
                          "--calibration-file", dir + "/none.yaml", "--domain", std::to_string(domain), "--dds-profile",
                          kParticipantProfileLocal, "--cache-dir", ASTRODECK_TEST_CACHE_DIR});
   ASSERT_TRUE(images.WaitForMatched(std::chrono::seconds(30)));
-  ASSERT_TRUE(attitudes.WaitForMatched(std::chrono::seconds(10)));
+  Reader<msg::ServiceStatus> status(participant, topics::kServiceStatus);  // after `attitudes`
+  ASSERT_TRUE(WaitForAStatus(status, std::chrono::seconds(30)));
   auto valid_frame = [&](std::uint64_t seq) {
     msg::RawImage m;
     m.sensor_id(msg::SENSOR_ID_A1);
@@ -604,8 +617,8 @@ TEST(SensorService, MissingAndStaleInputsAreReportedAsDegraded) {
   Writer<msg::RawImage> images(participant, topics::kRawImage);
   Writer<msg::ShipPosition> positions(participant, topics::kShipPosition);
   Writer<msg::Weather> weather(participant, topics::kWeather);
-  Reader<msg::ServiceStatus> status(participant, topics::kServiceStatus);
   Reader<msg::SensorAttitude> attitudes(participant, topics::kSensorAttitude);
+  Reader<msg::ServiceStatus> status(participant, topics::kServiceStatus);  // after `attitudes`: see WaitForAStatus
   const std::string dir = ::testing::TempDir() + "astrodeck_service_stale_" + std::to_string(::getpid());
   fs::create_directories(dir);
   test::ChildProcess a1({ASTRODECK_SENSOR_EXE, "--config", "config/sensors/a1.yaml", "--calibration-file",
@@ -614,10 +627,9 @@ TEST(SensorService, MissingAndStaleInputsAreReportedAsDegraded) {
   ASSERT_TRUE(images.WaitForMatched(std::chrono::seconds(30)));
   ASSERT_TRUE(positions.WaitForMatched(std::chrono::seconds(10)));
   ASSERT_TRUE(weather.WaitForMatched(std::chrono::seconds(10)));
-  // Volatile topics: frame 1's attitude and status are lost if they are published before the
-  // service's writers have matched these readers (each endpoint pair is discovered separately).
-  ASSERT_TRUE(attitudes.WaitForMatched(std::chrono::seconds(10)));
-  ASSERT_TRUE(status.WaitForMatched(std::chrono::seconds(10)));
+  // Volatile topics: frame 1's attitude is lost if it is published before the service's
+  // writer has matched this test's reader.
+  ASSERT_TRUE(WaitForAStatus(status, std::chrono::seconds(30)));
   const std::int64_t t0 = 1363352400000000000LL;
   auto frame = [&](std::uint64_t seq, std::int64_t utc) {
     msg::RawImage m;
