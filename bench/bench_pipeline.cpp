@@ -130,8 +130,10 @@ int main(int argc, char** argv) {
                 "identification times, errors against truth and RMS(error) / RMS(sigma) per axis.\n");
     return 0;
   }
-  // One thread per sensor, as the services run it (app/opencv_threads.hpp).
-  if (const char* threads = std::getenv("ASTRODECK_BENCH_CV_THREADS")) cv::setNumThreads(std::atoi(threads));
+  // One core per sensor, as the services run it (astrodeck-sensor --opencv-threads 0): the
+  // timings are one core's. ASTRODECK_BENCH_CV_THREADS=N gives OpenCV N threads instead.
+  const char* threads = std::getenv("ASTRODECK_BENCH_CV_THREADS");
+  cv::setNumThreads(threads != nullptr ? std::atoi(threads) : 0);
   const int frames = argc > 1 ? std::atoi(argv[1]) : 200;
   if (frames <= 0) {
     std::fprintf(stderr, "astrodeck_bench_pipeline: FRAMES must be a positive integer, not '%s' (see --help)\n", argv[1]);

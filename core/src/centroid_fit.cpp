@@ -1,7 +1,6 @@
 #include "centroid_fit.hpp"
 
 #include <Eigen/Dense>
-
 #include <cmath>
 #include <vector>
 
@@ -11,38 +10,57 @@ namespace {
 using Vec6 = Eigen::Matrix<double, 6, 1>;
 using Mat6 = Eigen::Matrix<double, 6, 6>;
 
-// The Levenberg-Marquardt loop both fits share. `normal_equations(p, &N, &g)` fills the
-// weighted Gauss-Newton normal matrix N = sum w J J^T and gradient g = sum w (v - m) J at p;
-// `chi2(p)` is the weighted sum of squared residuals; `valid(p)` refuses a step outside the
-// model's domain; `small(step)` says the step is converged. A step is taken when it does not
-// raise chi2 (lambda then shrinks); up to 8 damping increases per iteration. When no step
-// lowers chi2 the fit is at its minimum (to precision): converged. Returns convergence.
-template <typename NormalEquations, typename Chi2, typename Valid, typename Small>
-bool LevenbergMarquardt(Vec6* p, int max_iterations, NormalEquations normal_equations, Chi2 chi2_at, Valid valid,
-                        Small small) {
-  double chi2 = chi2_at(*p);
+// The weighted Gauss-Newton normal equations at a parameter vector, and its chi2: one pass
+// over the samples fills all three, so an accepted step's evaluation is the next iteration's.
+struct NormalEquations {
+  Mat6 normal = Mat6::Zero();    // sum w J J^T
+  Vec6 gradient = Vec6::Zero();  // sum w (v - m) J
+  double chi2 = 0.0;             // sum w (v - m)^2
+  void Add(const Vec6& jacobian, double residual, double weight) {
+    // The lower triangle only (21 terms), mirrored in Finish(): this is the inner loop of
+    // every fit, and Eigen's generic rank update is several times slower at 6 x 6.
+    for (int col = 0; col < 6; ++col) {
+      const double wj = weight * jacobian[col];
+      for (int row = col; row < 6; ++row) normal(row, col) += wj * jacobian[row];
+    }
+    gradient += (weight * residual) * jacobian;
+    chi2 += weight * residual * residual;
+  }
+  void Finish() { normal.triangularView<Eigen::StrictlyUpper>() = normal.transpose(); }
+};
+
+// The Levenberg-Marquardt loop both fits share. `evaluate(p, &eq)` fills the normal
+// equations and chi2 at p; `valid(p)` refuses a step outside the model's domain; `small(step)`
+// says the step is converged. A step is taken when it does not raise chi2 (lambda then
+// shrinks); up to 8 damping increases per iteration. When no step lowers chi2 the fit is at
+// its minimum (to precision): converged. Returns convergence; `at_solution` holds the normal
+// equations at the returned p (the covariance's). Each trial point is evaluated once, with
+// its Jacobian: steps are almost always taken, so that evaluation is the next iteration's.
+template <typename Evaluate, typename Valid, typename Small>
+bool LevenbergMarquardt(Vec6* p, int max_iterations, Evaluate evaluate, Valid valid, Small small,
+                        NormalEquations* at_solution) {
+  NormalEquations current;
+  evaluate(*p, &current);
   double lambda = 1e-3;
   bool converged = false;
-  Mat6 normal;
-  Vec6 gradient;
   for (int iteration = 0; iteration < max_iterations && !converged; ++iteration) {
-    normal_equations(*p, &normal, &gradient);
     bool improved = false;
     for (int attempt = 0; attempt < 8 && !improved; ++attempt) {
-      Mat6 damped = normal;
+      Mat6 damped = current.normal;
       damped.diagonal() *= 1.0 + lambda;
-      const Vec6 step = damped.ldlt().solve(gradient);
+      const Vec6 step = damped.ldlt().solve(current.gradient);
       const Vec6 candidate = *p + step;
       if (!step.allFinite() || !valid(candidate)) {
         lambda *= 10.0;
         continue;
       }
-      const double candidate_chi2 = chi2_at(candidate);
-      if (candidate_chi2 <= chi2) {
+      NormalEquations trial;
+      evaluate(candidate, &trial);
+      if (trial.chi2 <= current.chi2) {
         improved = true;
         converged = small(step);
         *p = candidate;
-        chi2 = candidate_chi2;
+        current = trial;
         lambda = std::max(lambda * 0.1, 1e-7);
       } else {
         lambda *= 10.0;
@@ -50,22 +68,44 @@ bool LevenbergMarquardt(Vec6* p, int max_iterations, NormalEquations normal_equa
     }
     if (!improved) converged = true;
   }
+  *at_solution = current;
   return converged;
 }
 
 // ---- streak ----------------------------------------------------------------------------------
 
+// erf(x) from exp(-x^2), which the model's Jacobian needs anyway: Abramowitz and Stegun
+// 7.1.26, |error| <= 1.5e-7. In the model that is 1.5e-7 of the trail's peak, under 1e-5 of
+// a pixel's noise at the brightest, so the fit cannot tell; the library's erf was a third of
+// a trailed star's fit.
+inline double ErfFromGaussian(double x, double exp_minus_x2) {
+  const double t = 1.0 / (1.0 + 0.3275911 * std::abs(x));
+  const double poly =
+      t *
+      (0.254829592 + t * (-0.284496736 + t * (1.421413741 + t * (-1.453152027 + t * 1.061405429))));
+  return std::copysign(1.0 - poly * exp_minus_x2, x);
+}
+
+// exp(-u^2) at a segment end, 0 beyond |u| = 6 (e^-36 = 2e-16: there erf is +-1 to the last
+// bit and the end adds nothing). Inside a long trail most pixels are that far from both ends.
+inline double EndGaussian(double u) {
+  return u * u > 36.0 ? 0.0 : std::exp(-u * u);
+}
+
 struct StreakSample {
-  double c, r, value, weight;
+  double c, r, value, weight;  // weight: inverse pixel variance, 1/ADU^2
 };
 
 // The usable pixels within the streak's reach of its start, with inverse-variance weights.
-std::vector<StreakSample> StreakSamples(const cv::Mat& residual, const cv::Mat& labels, int label, double s, double h0,
-                                        const StreakStart& start, const PixelNoise& noise) {
+std::vector<StreakSample> StreakSamples(const cv::Mat& residual, const cv::Mat& labels, int label,
+                                        double s, double h0, const StreakStart& start,
+                                        const PixelNoise& noise) {
   const double reach = h0 * 1.5 + 4.0 * s + 2.0;
-  const Box b = ClipBox(static_cast<int>(std::floor(start.col - reach)), static_cast<int>(std::floor(start.row - reach)),
-                        static_cast<int>(std::ceil(start.col + reach)), static_cast<int>(std::ceil(start.row + reach)),
-                        residual.cols, residual.rows);
+  const Box b =
+      ClipBox(static_cast<int>(std::floor(start.col - reach)),
+              static_cast<int>(std::floor(start.row - reach)),
+              static_cast<int>(std::ceil(start.col + reach)),
+              static_cast<int>(std::ceil(start.row + reach)), residual.cols, residual.rows);
   std::vector<StreakSample> samples;
   const double ca0 = std::cos(start.angle_rad), sa0 = std::sin(start.angle_rad);
   for (int r = b.y0; r <= b.y1; ++r) {
@@ -77,56 +117,54 @@ std::vector<StreakSample> StreakSamples(const cv::Mat& residual, const cv::Mat& 
       const double along = dx * ca0 + dy * sa0, across = -dx * sa0 + dy * ca0;
       if (std::abs(along) > h0 * 1.5 + 4.0 * s || std::abs(across) > 4.0 * s + 1.0) continue;
       const double v = res[c];
-      samples.push_back({static_cast<double>(c), static_cast<double>(r), v, 1.0 / noise.Variance(v)});
+      samples.push_back(
+          {static_cast<double>(c), static_cast<double>(r), v, 1.0 / noise.Variance(v)});
     }
   }
   return samples;
 }
 
-// The blurred-segment model (see centroid_fit.hpp) and its analytic Jacobian. Set() takes the
-// parameters once per evaluation of all samples (the angle's sine and cosine, the flux per
-// unit length); the per-sample call evaluates only what it needs (the end-point Gaussians
-// only for the Jacobian).
+// The blurred-segment model (see centroid_fit.hpp) and its analytic Jacobian over all samples,
+// accumulated into the normal equations.
 class StreakModel {
  public:
-  explicit StreakModel(double s) : s2_(s * s), inv_sqrt2_s_(kSqrtHalf / s), norm_(kInvSqrtTwoPi / s) {}
+  StreakModel(double s, const std::vector<StreakSample>& samples)
+      : s2_(s * s), inv_sqrt2_s_(kSqrtHalf / s), norm_(kInvSqrtTwoPi / s), samples_(samples) {}
 
-  void Set(const Vec6& q) {
-    q_ = q;
-    cphi_ = std::cos(q[3]);
-    sphi_ = std::sin(q[3]);
-    k_ = q[4] / (2.0 * q[2]);
-  }
-
-  double operator()(const StreakSample& x, Vec6* jacobian) const {
-    const double dx = x.c - q_[0], dy = x.r - q_[1];
-    const double a = dx * cphi_ + dy * sphi_;
-    const double t = -dx * sphi_ + dy * cphi_;
-    const double h = q_[2];
-    const double g = norm_ * std::exp(-0.5 * t * t / s2_);
-    const double e = 0.5 * (std::erf((a + h) * inv_sqrt2_s_) - std::erf((a - h) * inv_sqrt2_s_));
-    const double model = q_[5] + k_ * g * e;
-    if (jacobian != nullptr) {
-      const double n_plus = norm_ * std::exp(-0.5 * (a + h) * (a + h) / s2_);
-      const double n_minus = norm_ * std::exp(-0.5 * (a - h) * (a - h) / s2_);
-      const double de_da = n_plus - n_minus;
-      const double de_dh = n_plus + n_minus;
-      const double dg_dt = -t / s2_ * g;
+  void Evaluate(const Vec6& q, NormalEquations* eq) const {
+    const double cphi = std::cos(q[3]), sphi = std::sin(q[3]);
+    const double h = q[2];
+    const double k = q[4] / (2.0 * h);  // flux per unit length
+    const double inv_s2 = 1.0 / s2_, inv_2h = 0.5 / h, inv_2h2 = 0.5 / (h * h);
+    for (const StreakSample& x : samples_) {
+      const double dx = x.c - q[0], dy = x.r - q[1];
+      const double a = dx * cphi + dy * sphi;  // along the segment
+      const double t = dy * cphi - dx * sphi;  // across it
+      const double g = norm_ * std::exp(-0.5 * t * t * inv_s2);
+      // The segment's ends: u = (a +- h) / (sqrt(2) s), N((a +- h); s) = norm exp(-u^2).
+      const double u_plus = (a + h) * inv_sqrt2_s_, u_minus = (a - h) * inv_sqrt2_s_;
+      const double gauss_plus = EndGaussian(u_plus), gauss_minus = EndGaussian(u_minus);
+      const double e =
+          0.5 * (ErfFromGaussian(u_plus, gauss_plus) - ErfFromGaussian(u_minus, gauss_minus));
+      const double de_da = norm_ * (gauss_plus - gauss_minus);
+      const double de_dh = norm_ * (gauss_plus + gauss_minus);
+      const double dg_dt = -t * inv_s2 * g;
       // da/dcol = -cos, da/drow = -sin, dt/dcol = sin, dt/drow = -cos, da/dphi = t, dt/dphi = -a
-      (*jacobian)[0] = k_ * (dg_dt * sphi_ * e + g * de_da * -cphi_);
-      (*jacobian)[1] = k_ * (dg_dt * -cphi_ * e + g * de_da * -sphi_);
-      (*jacobian)[2] = q_[4] * g * (de_dh / (2.0 * h) - e / (2.0 * h * h));
-      (*jacobian)[3] = k_ * (dg_dt * -a * e + g * de_da * t);
-      (*jacobian)[4] = g * e / (2.0 * h);
-      (*jacobian)[5] = 1.0;
+      Vec6 j;
+      j[0] = k * (dg_dt * sphi * e - g * de_da * cphi);
+      j[1] = k * (-dg_dt * cphi * e - g * de_da * sphi);
+      j[2] = q[4] * g * (de_dh * inv_2h - e * inv_2h2);
+      j[3] = k * (g * de_da * t - dg_dt * a * e);
+      j[4] = g * e * inv_2h;
+      j[5] = 1.0;
+      eq->Add(j, x.value - (q[5] + k * g * e), x.weight);
     }
-    return model;
+    eq->Finish();
   }
 
  private:
   double s2_, inv_sqrt2_s_, norm_;
-  Vec6 q_ = Vec6::Zero();
-  double cphi_ = 1.0, sphi_ = 0.0, k_ = 0.0;
+  const std::vector<StreakSample>& samples_;
 };
 
 // ---- round spot ------------------------------------------------------------------------------
@@ -164,8 +202,10 @@ class SpotModel {
         py_(static_cast<std::size_t>(box.y1 - box.y0 + 1)) {}
 
   void SetParameters(const Vec6& q) {
-    for (int c = box_.x0; c <= box_.x1; ++c) px_[static_cast<std::size_t>(c - box_.x0)] = PixelFraction(c, q[1], q[3]);
-    for (int r = box_.y0; r <= box_.y1; ++r) py_[static_cast<std::size_t>(r - box_.y0)] = PixelFraction(r, q[2], q[4]);
+    for (int c = box_.x0; c <= box_.x1; ++c)
+      px_[static_cast<std::size_t>(c - box_.x0)] = PixelFraction(c, q[1], q[3]);
+    for (int r = box_.y0; r <= box_.y1; ++r)
+      py_[static_cast<std::size_t>(r - box_.y0)] = PixelFraction(r, q[2], q[4]);
   }
   const AxisProfile& X(int c) const { return px_[static_cast<std::size_t>(c - box_.x0)]; }
   const AxisProfile& Y(int r) const { return py_[static_cast<std::size_t>(r - box_.y0)]; }
@@ -196,8 +236,8 @@ bool StartAmplitude(const std::vector<SpotSample>& samples, const SpotModel& mod
 
 }  // namespace
 
-bool WeightedCentroid(const cv::Mat& residual, const cv::Mat& labels, int label, const Covariance& weight,
-                      const Covariance& spot, double* col, double* row) {
+bool WeightedCentroid(const cv::Mat& residual, const cv::Mat& labels, int label,
+                      const Covariance& weight, const Covariance& spot, double* col, double* row) {
   const double det = weight.Det();
   if (!(det > 0.0)) return false;
   const double ia = weight.rr / det, ib = -weight.cr / det, ic = weight.cc / det;  // W^-1
@@ -214,7 +254,8 @@ bool WeightedCentroid(const cv::Mat& residual, const cv::Mat& labels, int label,
   for (int iteration = 0; iteration < 100; ++iteration) {
     const int cx = static_cast<int>(std::lround(x));
     const int cy = static_cast<int>(std::lround(y));
-    const Box b = ClipBox(cx - half_c, cy - half_r, cx + half_c, cy + half_r, residual.cols, residual.rows);
+    const Box b =
+        ClipBox(cx - half_c, cy - half_r, cx + half_c, cy + half_r, residual.cols, residual.rows);
     double s0 = 0.0, sx = 0.0, sy = 0.0;
     for (int r = b.y0; r <= b.y1; ++r) {
       const float* res = residual.ptr<float>(r);
@@ -237,7 +278,8 @@ bool WeightedCentroid(const cv::Mat& residual, const cv::Mat& labels, int label,
     const double step_y = m21 * mx + m22 * my;
     x += step_x;
     y += step_y;
-    if (!std::isfinite(x) || !std::isfinite(y) || std::hypot(x - start_col, y - start_row) > max_wander) {
+    if (!std::isfinite(x) || !std::isfinite(y) ||
+        std::hypot(x - start_col, y - start_row) > max_wander) {
       return false;
     }
     if (std::abs(step_x) < 1e-5 && std::abs(step_y) < 1e-5) {
@@ -249,48 +291,32 @@ bool WeightedCentroid(const cv::Mat& residual, const cv::Mat& labels, int label,
   return false;
 }
 
-bool StreakFit(const cv::Mat& residual, const cv::Mat& labels, int label, double psf_sigma, const PixelNoise& noise,
-               int max_iterations, const StreakStart& start, StreakFitResult* out) {
+bool StreakFit(const cv::Mat& residual, const cv::Mat& labels, int label, double psf_sigma,
+               const PixelNoise& noise, int max_iterations, const StreakStart& start,
+               StreakFitResult* out) {
   const double s = std::sqrt(psf_sigma * psf_sigma + 1.0 / 12.0);
   // A uniform segment of half-length h has variance h^2 / 3 along it, plus the PSF's.
-  const double h0 = std::sqrt(3.0 * std::max(start.sigma_major_px * start.sigma_major_px - s * s, 0.25));
-  const std::vector<StreakSample> samples = StreakSamples(residual, labels, label, s, h0, start, noise);
+  const double h0 =
+      std::sqrt(3.0 * std::max(start.sigma_major_px * start.sigma_major_px - s * s, 0.25));
+  const std::vector<StreakSample> samples =
+      StreakSamples(residual, labels, label, s, h0, start, noise);
   if (samples.size() < 20) return false;
 
-  StreakModel model(s);
-  auto normal_equations = [&](const Vec6& q, Mat6* normal, Vec6* gradient) {
-    model.Set(q);
-    normal->setZero();
-    if (gradient != nullptr) gradient->setZero();
-    for (const StreakSample& x : samples) {
-      Vec6 j;
-      const double d = x.value - model(x, &j);
-      normal->selfadjointView<Eigen::Lower>().rankUpdate(j, x.weight);
-      if (gradient != nullptr) gradient->noalias() += x.weight * d * j;
-    }
-    *normal = normal->selfadjointView<Eigen::Lower>();  // the upper triangle from the lower
-  };
-  auto chi2_at = [&](const Vec6& q) {
-    model.Set(q);
-    double chi2 = 0.0;
-    for (const StreakSample& x : samples) {
-      const double d = x.value - model(x, nullptr);
-      chi2 += x.weight * d * d;
-    }
-    return chi2;
-  };
+  StreakModel model(s, samples);
+  auto evaluate = [&](const Vec6& q, NormalEquations* eq) { model.Evaluate(q, eq); };
   Vec6 p;
   p << start.col, start.row, h0, start.angle_rad, std::max(start.flux_adu, 1.0), 0.0;
+  NormalEquations at_solution;
   const bool converged = LevenbergMarquardt(
-      &p, max_iterations, normal_equations, chi2_at,
-      [](const Vec6& q) { return q[2] > 0.25 && q[4] > 0.0; },
-      [](const Vec6& step) { return std::abs(step[0]) < 1e-4 && std::abs(step[1]) < 1e-4; });
-  const bool plausible = std::hypot(p[0] - start.col, p[1] - start.row) < 2.0 + 0.5 * h0 && p[2] < 3.0 * h0 + 3.0;
+      &p, max_iterations, evaluate, [](const Vec6& q) { return q[2] > 0.25 && q[4] > 0.0; },
+      [](const Vec6& step) { return std::abs(step[0]) < 1e-4 && std::abs(step[1]) < 1e-4; },
+      &at_solution);
+  const bool plausible =
+      std::hypot(p[0] - start.col, p[1] - start.row) < 2.0 + 0.5 * h0 && p[2] < 3.0 * h0 + 3.0;
   if (!converged || !plausible) return false;
 
   // Covariance of the centre from the Gauss-Newton normal matrix at the solution.
-  Mat6 normal;
-  normal_equations(p, &normal, nullptr);
+  const Mat6& normal = at_solution.normal;
   const Mat6 covariance = normal.inverse();
   if (!covariance.allFinite()) return false;
   const double cphi = std::cos(p[3]), sphi = std::sin(p[3]);
@@ -304,8 +330,8 @@ bool StreakFit(const cv::Mat& residual, const cv::Mat& labels, int label, double
   return true;
 }
 
-bool GaussianFit(const cv::Mat& residual, const cv::Mat& labels, int label, double psf_sigma, const PixelNoise& noise,
-                 int max_iterations, double* col, double* row) {
+bool GaussianFit(const cv::Mat& residual, const cv::Mat& labels, int label, double psf_sigma,
+                 const PixelNoise& noise, int max_iterations, double* col, double* row) {
   const double sigma_eff = std::sqrt(psf_sigma * psf_sigma + 1.0 / 12.0);
   const int half = std::max(3, static_cast<int>(std::ceil(3.0 * sigma_eff)) + 1);
   const int cx = static_cast<int>(std::lround(*col));
@@ -331,36 +357,26 @@ bool GaussianFit(const cv::Mat& residual, const cv::Mat& labels, int label, doub
   model.SetParameters(p);
   if (!StartAmplitude(samples, model, &p)) return false;
 
-  auto normal_equations = [&](const Vec6& q, Mat6* normal, Vec6* gradient) {
+  auto evaluate = [&](const Vec6& q, NormalEquations* eq) {
     model.SetParameters(q);
-    normal->setZero();
-    gradient->setZero();
     for (const SpotSample& s : samples) {
       const AxisProfile& ax = model.X(s.c);
       const AxisProfile& ay = model.Y(s.r);
       Vec6 j;
-      j << ax.value * ay.value, q[0] * ax.d_mu * ay.value, q[0] * ax.value * ay.d_mu, q[0] * ax.d_sigma * ay.value,
-          q[0] * ax.value * ay.d_sigma, 1.0;
-      const double residual_value = s.value - (q[5] + q[0] * ax.value * ay.value);
-      normal->noalias() += s.weight * j * j.transpose();
-      gradient->noalias() += s.weight * residual_value * j;
+      j << ax.value * ay.value, q[0] * ax.d_mu * ay.value, q[0] * ax.value * ay.d_mu,
+          q[0] * ax.d_sigma * ay.value, q[0] * ax.value * ay.d_sigma, 1.0;
+      eq->Add(j, s.value - (q[5] + q[0] * ax.value * ay.value), s.weight);
     }
+    eq->Finish();
   };
-  auto chi2_at = [&](const Vec6& q) {
-    model.SetParameters(q);
-    double chi2 = 0.0;
-    for (const SpotSample& s : samples) {
-      const double m = q[5] + q[0] * model.X(s.c).value * model.Y(s.r).value;
-      chi2 += s.weight * (s.value - m) * (s.value - m);
-    }
-    return chi2;
-  };
+  NormalEquations at_solution;
   const bool converged = LevenbergMarquardt(
-      &p, max_iterations, normal_equations, chi2_at,
-      [](const Vec6& q) { return q[3] > 0.05 && q[4] > 0.05; },
-      [](const Vec6& step) { return std::abs(step[1]) < 1e-5 && std::abs(step[2]) < 1e-5; });
-  const bool plausible = p[0] > 0.0 && p[3] > 0.3 * psf_sigma && p[3] < 4.0 * psf_sigma && p[4] > 0.3 * psf_sigma &&
-                         p[4] < 4.0 * psf_sigma && std::abs(p[1] - *col) < 1.0 && std::abs(p[2] - *row) < 1.0;
+      &p, max_iterations, evaluate, [](const Vec6& q) { return q[3] > 0.05 && q[4] > 0.05; },
+      [](const Vec6& step) { return std::abs(step[1]) < 1e-5 && std::abs(step[2]) < 1e-5; },
+      &at_solution);
+  const bool plausible = p[0] > 0.0 && p[3] > 0.3 * psf_sigma && p[3] < 4.0 * psf_sigma &&
+                         p[4] > 0.3 * psf_sigma && p[4] < 4.0 * psf_sigma &&
+                         std::abs(p[1] - *col) < 1.0 && std::abs(p[2] - *row) < 1.0;
   if (!converged || !plausible) return false;
   *col = p[1];
   *row = p[2];
