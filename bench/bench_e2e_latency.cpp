@@ -123,7 +123,11 @@ int main(int argc, char** argv) {
 
   // Source times by (sensor, exposure utc).
   std::map<std::pair<std::uint32_t, std::int64_t>, std::int64_t> image_ns, observation_ns;
-  std::vector<std::pair<std::int64_t, std::int64_t>> fused;  // (epoch utc, ShipAttitude source time)
+  struct Fused {
+    std::int64_t epoch_ns, ship_ns;  // epoch utc, ShipAttitude source time
+    bool single;                     // status single (DEGRADED): a head missing or left out
+  };
+  std::vector<Fused> fused;
   std::map<msg::SolutionStatus, int> statuses;
   std::vector<double> transport_ms;  // raw image written -> taken here (at most 5 ms of polling)
   while (simulate.Running()) {
@@ -139,20 +143,24 @@ int main(int argc, char** argv) {
       if (s.sample.source_id() != msg::SOURCE_ID_FUSED) continue;
       ++statuses[s.sample.status()];
       if (s.sample.status() == msg::SOLUTION_OK || s.sample.status() == msg::SOLUTION_DEGRADED) {
-        fused.emplace_back(s.sample.utc_unix_ns(), s.source_unix_ns);
+        fused.push_back({s.sample.utc_unix_ns(), s.source_unix_ns, s.sample.status() == msg::SOLUTION_DEGRADED});
       }
     }
   }
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
   for (const auto& s : ships.TakeAllStamped()) {
     if (s.sample.source_id() == msg::SOURCE_ID_FUSED && s.sample.status() != msg::SOLUTION_NO_SOLUTION) {
-      fused.emplace_back(s.sample.utc_unix_ns(), s.source_unix_ns);
+      ++statuses[s.sample.status()];
+      fused.push_back({s.sample.utc_unix_ns(), s.source_unix_ns, s.sample.status() == msg::SOLUTION_DEGRADED});
     }
   }
 
-  std::vector<double> end_to_end_ms, sensor_ms[2];
+  // The whole run, and split: epochs fused from both heads, and single-head epochs (fusion
+  // publishes those only once it has waited out the missing head, so their latency includes
+  // that wait; in paper-dock A2 stops 40 frames before A1).
+  std::vector<double> end_to_end_ms, both_heads_ms, single_ms, sensor_ms[2];
   int unmatched = 0;
-  for (const auto& [epoch, ship_ns] : fused) {
+  for (const auto& [epoch, ship_ns, single] : fused) {
     std::int64_t newest = 0;
     for (auto it = image_ns.begin(); it != image_ns.end(); ++it) {
       const std::int64_t utc = it->first.second;
@@ -163,6 +171,7 @@ int main(int argc, char** argv) {
       continue;
     }
     end_to_end_ms.push_back(static_cast<double>(ship_ns - newest) * 1e-6);
+    (single ? single_ms : both_heads_ms).push_back(end_to_end_ms.back());
   }
   for (const auto& [key, obs_ns] : observation_ns) {
     const auto image = image_ns.find(key);
@@ -173,6 +182,8 @@ int main(int argc, char** argv) {
   std::printf("end-to-end latency, %s, %s frames per head at real time (2 cores, shared memory):\n", scenario.c_str(),
               frames.c_str());
   Print("raw image -> fused ShipAttitude", end_to_end_ms);
+  Print("  of which fused from both heads", both_heads_ms);
+  Print("  of which single (a head missing)", single_ms);
   Print("raw image -> this probe (transport, 2 MiB)", transport_ms);
   Print("raw image -> StarObservations, A1 (sensor)", sensor_ms[0]);
   Print("raw image -> StarObservations, A2 (sensor)", sensor_ms[1]);
