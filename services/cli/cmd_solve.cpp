@@ -2,12 +2,14 @@
 // attitude relative to DP for every frame of a folder, one CSV row per frame.
 #include <algorithm>
 #include <cstdio>
+#include <chrono>
 #include <map>
 #include <sstream>
 
 #include "astrodeck/core/format.hpp"
 #include "astrodeck/io/atomic_file.hpp"
 #include "astrodeck/io/calibration_file.hpp"
+#include "astrodeck/io/frame_prefetch.hpp"
 #include "commands.hpp"
 #include "folder_run.hpp"
 #include "astrodeck/report/svg_plot.hpp"
@@ -91,6 +93,7 @@ int RunSolve(const std::vector<std::string>& argv) {
   std::ostringstream timings;
   timings << "file,decode_ms,extract_ms,identify_ms,attitude_ms,total_ms\n";
   std::vector<double> stage_ms[5];
+  const auto run_start = std::chrono::steady_clock::now();
   RunFrames(runner, !args.Flag("no-tracking"), "solve", [&](const FrameOutcome& outcome) {
     const FrameSolution& s = outcome.solution;
     const double stages[5] = {outcome.decode_ms, s.extraction_ms, s.identification_ms, s.attitude_ms, outcome.total_ms};
@@ -136,6 +139,7 @@ int RunSolve(const std::vector<std::string>& argv) {
     }
     csv << "," << CsvField(s.reason) << "\n";
   });
+  const double run_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - run_start).count();
 
   if (const auto out = args.Value("out")) {
     std::string error;
@@ -158,6 +162,11 @@ int RunSolve(const std::vector<std::string>& argv) {
   }
   std::fprintf(stderr, "median per frame: decode %.2f ms, extract %.2f ms, identify %.2f ms, attitude %.2f ms, total %.2f ms\n",
                Median(stage_ms[0]), Median(stage_ms[1]), Median(stage_ms[2]), Median(stage_ms[3]), Median(stage_ms[4]));
+  // The run's own wall time (the catalog and database loads before it excluded): decodes
+  // overlap the solving, so this is less than the frames' totals added up.
+  std::fprintf(stderr, "throughput: %zu frames in %.2f s, %.0f frames/s (images decoded ahead in %d threads)\n",
+               runner.folder.frames.size(), run_s, run_s > 0.0 ? static_cast<double>(runner.folder.frames.size()) / run_s : 0.0,
+               io::FramePrefetcher::DefaultWorkers());
   std::string summary;
   for (const auto& [status, count] : by_status) summary += " " + status + " " + std::to_string(count);
   std::fprintf(stderr, "%zu frames:%s; ok by tracking %d (median %.2f ms), lost-in-space %d (median %.2f ms)\n",

@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "astrodeck/io/atomic_file.hpp"
+#include "astrodeck/io/frame_prefetch.hpp"
 #include "astrodeck/io/identification_cache.hpp"
 #include "astrodeck/app/program.hpp"
 #include "progress.hpp"
@@ -77,22 +78,23 @@ void RunFrames(FolderRunner& runner, bool tracking, const std::string& label,
   ProgressBar progress(label, static_cast<long>(runner.folder.frames.size()));
   long done = 0;
   const CameraConfig& camera = runner.resources->setup.sensor.camera;
-  const io::ImageShape shape{camera.width_px, camera.height_px};
-  for (const io::FrameRecord& record : runner.folder.frames) {
+  const int workers = io::FramePrefetcher::DefaultWorkers();
+  io::FramePrefetcher prefetch(runner.folder, io::ImageShape{camera.width_px, camera.height_px}, workers, 2 * workers);
+  for (std::size_t i = 0; i < runner.folder.frames.size(); ++i) {
+    const io::FrameRecord& record = runner.folder.frames[i];
     FrameOutcome outcome;
     outcome.record = &record;
+    const io::PrefetchedImage image = prefetch.Take(i);
     const auto start = std::chrono::steady_clock::now();
-    const io::FrameImage image = io::LoadFrameImage(runner.folder, record, &shape);
-    const auto decoded = std::chrono::steady_clock::now();
-    if (!image.ok) {
+    if (!image.image.ok) {
       outcome.solution.status = FrameStatus::kBadImage;
-      outcome.solution.reason = image.error;
+      outcome.solution.reason = image.image.error;
     } else {
-      outcome.solution = run.Process(image.image, io::ConditionsOf(runner.folder, record));
+      outcome.solution = run.Process(image.image.image, io::ConditionsOf(runner.folder, record));
     }
-    const auto done_at = std::chrono::steady_clock::now();
-    outcome.decode_ms = std::chrono::duration<double, std::milli>(decoded - start).count();
-    outcome.total_ms = std::chrono::duration<double, std::milli>(done_at - start).count();
+    outcome.decode_ms = image.decode_ms;
+    outcome.total_ms =
+        image.decode_ms + std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     on_frame(outcome);
     progress.Update(++done);
   }

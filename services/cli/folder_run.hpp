@@ -21,8 +21,9 @@ extern const std::vector<OptionSpec> kPipelineOptions;
 struct FrameOutcome {
   const io::FrameRecord* record = nullptr;
   FrameSolution solution;  // kBadImage with the loader's reason when the image did not load
-  double decode_ms = 0.0;  // reading and decoding the PNG (wall time)
-  double total_ms = 0.0;   // decode and the whole per-frame path (wall time)
+  double decode_ms = 0.0;  // reading and decoding the PNG (wall time, in its decode thread)
+  double total_ms = 0.0;   // decode plus the whole per-frame path: the frame's own cost (the
+                           // decodes run ahead in other threads, so a run takes less than the sum)
 };
 
 struct FolderRunner {
@@ -44,7 +45,9 @@ FolderRunner OpenFolderRun(const ParsedArgs& args, const std::string& dir, const
                            const OutputOptions& outputs = {}, const std::vector<std::string>& other_inputs = {});
 
 // Runs every frame; `on_frame` sees each outcome in order. The first frame's prior is the
-// design installation with the session's reference attitude, when the session has one.
+// design installation with the session's reference attitude, when the session has one. The
+// images are decoded ahead in worker threads (frame_prefetch.hpp); the frames are processed
+// in order on the calling thread, so the outcomes are those of a sequential run.
 void RunFrames(FolderRunner& runner, bool tracking, const std::string& label,
                const std::function<void(const FrameOutcome&)>& on_frame);
 

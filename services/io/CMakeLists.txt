@@ -7,6 +7,7 @@ add_library(astrodeck_io
   src/catalog_file.cpp
   src/atomic_file.cpp
   src/frame_folder.cpp
+  src/frame_prefetch.cpp
   src/identification_cache.cpp
   src/calibration_file.cpp
   src/sensor_resources.cpp
@@ -16,9 +17,10 @@ add_library(astrodeck_io
 add_library(astrodeck::io ALIAS astrodeck_io)
 target_include_directories(astrodeck_io PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+find_package(Threads REQUIRED)
 target_link_libraries(astrodeck_io
   PUBLIC astrodeck::core
-  PRIVATE yaml-cpp astrodeck::warnings)
+  PRIVATE yaml-cpp Threads::Threads astrodeck::warnings)
 
 # astrodeck::sim_truth — the simulator's truth file. A separate target with its own include
 # folder so that estimation code cannot read truth by accident: only code that links this

@@ -3,6 +3,7 @@ astrodeck_add_gtest(astrodeck_io_tests
           test_config_loader.cpp
           test_catalog_file.cpp
           test_frame_folder.cpp
+          test_frame_prefetch.cpp
           test_pipeline_files.cpp
           test_rate_file.cpp
           test_result_files.cpp
