@@ -11,6 +11,7 @@ add_library(astrodeck_core
   src/render.cpp
   src/extraction.cpp
   src/centroid_fit.cpp
+  src/components.cpp
   src/scenario.cpp
   src/ship_motion.cpp
   src/simulator.cpp

@@ -14,6 +14,7 @@
 
 #include "astrodeck/core/frames.hpp"
 #include "centroid_fit.hpp"
+#include "components.hpp"
 #include "validation.hpp"
 
 namespace astrodeck {
@@ -366,9 +367,9 @@ struct detail::ExtractionWorkspace {
   cv::Mat residual;   // CV_32F image - background, hot pixels patched
   cv::Mat detection;  // CV_32F residual smoothed by the PSF (matched_filter)
   cv::Mat mask;       // CV_8U detection > threshold
-  cv::Mat labels;     // CV_32S
-  cv::Mat stats;
-  cv::Mat centroids;
+  cv::Mat labels;     // CV_32S, the labeller's (0 = background)
+  detail::ComponentLabeller labeller;
+  const std::vector<detail::ComponentBox>* components = nullptr;  // label k is (*components)[k - 1]
   cv::Mat level_grid, noise_grid, threshold_grid;  // CV_32F, tiles
   cv::Mat level_rows, threshold_rows;             // grids interpolated along x
   std::vector<float> samples;
@@ -579,9 +580,11 @@ class FrameExtraction {
   // 5. Components: each one screened (too large, single pixel, too small, cosmic ray), then
   // measured; brightest first.
   void MeasureComponents() {
-    const int n_labels = cv::connectedComponentsWithStats(work_.mask, work_.labels, work_.stats, work_.centroids, 8, CV_32S);
-    result_.candidates = std::max(0, n_labels - 1);
-    for (int label = 1; label < n_labels; ++label) {
+    work_.components = &work_.labeller.Label(work_.mask);
+    work_.labels = work_.labeller.labels();
+    const int n_labels = static_cast<int>(work_.components->size());
+    result_.candidates = n_labels;
+    for (int label = 1; label <= n_labels; ++label) {
       if (std::optional<DetectedStar> star = MeasureComponent(label)) result_.stars.push_back(*star);
     }
     std::sort(result_.stars.begin(), result_.stars.end(),
@@ -598,12 +601,12 @@ class FrameExtraction {
   std::optional<DetectedStar> MeasureComponent(int label) {
     Component k;
     k.label = label;
-    const int* s = work_.stats.ptr<int>(label);
-    k.left = s[cv::CC_STAT_LEFT];
-    k.top = s[cv::CC_STAT_TOP];
-    k.box_w = s[cv::CC_STAT_WIDTH];
-    k.box_h = s[cv::CC_STAT_HEIGHT];
-    k.area = s[cv::CC_STAT_AREA];
+    const detail::ComponentBox& box = (*work_.components)[static_cast<std::size_t>(label - 1)];
+    k.left = box.left;
+    k.top = box.top;
+    k.box_w = box.width;
+    k.box_h = box.height;
+    k.area = box.area;
     if (Rejected(&k)) return std::nullopt;
     DetectedStar star;
     star.area_px = k.area;

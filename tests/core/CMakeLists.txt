@@ -11,5 +11,8 @@ astrodeck_add_gtest(astrodeck_core_tests
           test_calibration.cpp
           test_dock_calibration.cpp
           test_fusion.cpp
+          test_components.cpp
   LIBS astrodeck::core
   LABELS core)
+# The run-based component labeller is internal to core (core/src/components.hpp).
+target_include_directories(astrodeck_core_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
