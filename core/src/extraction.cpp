@@ -15,6 +15,7 @@
 #include "astrodeck/core/frames.hpp"
 #include "centroid_fit.hpp"
 #include "components.hpp"
+#include "pixel_loops.hpp"
 #include "validation.hpp"
 
 namespace astrodeck {
@@ -139,7 +140,7 @@ std::vector<Tap> AxisTaps(const std::vector<double>& centres, int size, Interpol
 }
 
 // Grid (ny x nx, CV_32F) interpolated along x at every column: ny rows of `width` values.
-void InterpolateRows(const cv::Mat& grid, const std::vector<Tap>& taps_x, cv::Mat& rows) {
+ASTRODECK_PIXEL_LOOP void InterpolateRows(const cv::Mat& grid, const std::vector<Tap>& taps_x, cv::Mat& rows) {
   const int width = static_cast<int>(taps_x.size());
   rows.create(grid.rows, width, CV_32F);
   for (int j = 0; j < grid.rows; ++j) {
@@ -154,7 +155,7 @@ void InterpolateRows(const cv::Mat& grid, const std::vector<Tap>& taps_x, cv::Ma
 }
 
 // One full-resolution row from the x-interpolated rows.
-void InterpolateColumn(const cv::Mat& rows, const Tap& t, float* out) {
+ASTRODECK_PIXEL_LOOP void InterpolateColumn(const cv::Mat& rows, const Tap& t, float* out) {
   const float* r0 = rows.ptr<float>(t.index[0]);
   const float* r1 = rows.ptr<float>(t.index[1]);
   const float* r2 = rows.ptr<float>(t.index[2]);
@@ -170,6 +171,31 @@ void InterpolateColumn(const cv::Mat& rows, const Tap& t, float* out) {
     std::copy(block.begin(), block.end(), out + x);
   }
   for (; x < n; ++x) out[x] = w0 * r0[x] + w1 * r1[x] + w2 * r2[x] + w3 * r3[x];
+}
+
+// residual = image - level, one row of n pixels.
+template <typename Pixel>
+ASTRODECK_PIXEL_LOOP void SubtractRow(const Pixel* in, const float* level, float* out, int n) {
+  int c = 0;
+  for (; c + kLanes <= n; c += kLanes) {
+    std::array<float, kLanes> block;
+    for (int k = 0; k < kLanes; ++k) block[static_cast<std::size_t>(k)] = static_cast<float>(in[c + k]) - level[c + k];
+    std::copy(block.begin(), block.end(), out + c);
+  }
+  for (; c < n; ++c) out[c] = static_cast<float>(in[c]) - level[c];
+}
+
+// mask = 255 where detection > threshold, else 0; one row of n pixels.
+ASTRODECK_PIXEL_LOOP void ThresholdRow(const float* detection, const float* threshold, std::uint8_t* out, int n) {
+  int c = 0;
+  for (; c + 2 * kLanes <= n; c += 2 * kLanes) {
+    std::array<std::uint8_t, 2 * kLanes> block;
+    for (int k = 0; k < 2 * kLanes; ++k) {
+      block[static_cast<std::size_t>(k)] = detection[c + k] > threshold[c + k] ? 255 : 0;
+    }
+    std::copy(block.begin(), block.end(), out + c);
+  }
+  for (; c < n; ++c) out[c] = detection[c] > threshold[c] ? 255 : 0;
 }
 
 double GridAt(const cv::Mat& grid, const Tap& tx, const Tap& ty) {
@@ -201,7 +227,7 @@ struct ClippedMoments {
 };
 
 template <typename Pixel, bool CountSaturated>
-ClippedMoments ClippedPass(const cv::Mat& image, int x0, int x1, int y0, int y1, double centre,
+ASTRODECK_PIXEL_LOOP ClippedMoments ClippedPass(const cv::Mat& image, int x0, int x1, int y0, int y1, double centre,
                            double half, double saturation) {
   const float c0 = static_cast<float>(centre);
   const float h = static_cast<float>(half);
@@ -463,17 +489,7 @@ class FrameExtraction {
     float* level_row = work_.row_buffer.data();
     for (int r = 0; r < height_; ++r) {
       InterpolateColumn(work_.level_rows, cubic_y_[static_cast<std::size_t>(r)], level_row);
-      const Pixel* in = image_.ptr<Pixel>(r);
-      float* out = work_.residual.ptr<float>(r);
-      int c = 0;
-      for (; c + kLanes <= width_; c += kLanes) {
-        std::array<float, kLanes> block;
-        for (int k = 0; k < kLanes; ++k) {
-          block[static_cast<std::size_t>(k)] = static_cast<float>(in[c + k]) - level_row[c + k];
-        }
-        std::copy(block.begin(), block.end(), out + c);
-      }
-      for (; c < width_; ++c) out[c] = static_cast<float>(in[c]) - level_row[c];
+      SubtractRow(image_.ptr<Pixel>(r), level_row, work_.residual.ptr<float>(r), width_);
     }
   }
 
@@ -563,17 +579,7 @@ class FrameExtraction {
     float* threshold_row = work_.row_buffer.data();
     for (int r = 0; r < height_; ++r) {
       InterpolateColumn(work_.threshold_rows, linear_y_[static_cast<std::size_t>(r)], threshold_row);
-      const float* det = detection->ptr<float>(r);
-      std::uint8_t* out = work_.mask.ptr<std::uint8_t>(r);
-      int c = 0;
-      for (; c + 2 * kLanes <= width_; c += 2 * kLanes) {
-        std::array<std::uint8_t, 2 * kLanes> block;
-        for (int k = 0; k < 2 * kLanes; ++k) {
-          block[static_cast<std::size_t>(k)] = det[c + k] > threshold_row[c + k] ? 255 : 0;
-        }
-        std::copy(block.begin(), block.end(), out + c);
-      }
-      for (; c < width_; ++c) out[c] = det[c] > threshold_row[c] ? 255 : 0;
+      ThresholdRow(detection->ptr<float>(r), threshold_row, work_.mask.ptr<std::uint8_t>(r), width_);
     }
   }
 
