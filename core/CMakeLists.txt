@@ -34,3 +34,10 @@ target_link_libraries(astrodeck_core
   PUBLIC Eigen3::Eigen OpenCV::core OpenCV::imgproc OpenCV::imgcodecs ERFA::erfa
   PRIVATE astrodeck::warnings)
 set_target_properties(astrodeck_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# The streak fit's per-lane loop (centroid_fit.cpp, pixel_loops.hpp) vectorises only when the
+# compiler may evaluate both sides of its selects, which GCC refuses while it must keep
+# floating-point traps exact. Nothing here uses traps, and the flag changes no value.
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  set_source_files_properties(src/centroid_fit.cpp PROPERTIES COMPILE_OPTIONS "-fno-trapping-math")
+endif()

@@ -1,7 +1,11 @@
 #include "centroid_fit.hpp"
 
+#include "pixel_loops.hpp"
+
 #include <Eigen/Dense>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <vector>
 
 namespace astrodeck::detail {
@@ -74,11 +78,52 @@ bool LevenbergMarquardt(Vec6* p, int max_iterations, Evaluate evaluate, Valid va
 
 // ---- streak ----------------------------------------------------------------------------------
 
+// The streak model is evaluated kFitLanes samples at a time, each lane with its own sums, in
+// plain loops the compiler turns into vector code (ASTRODECK_PIXEL_LOOP: AVX2 where the CPU
+// has it). Lanes keep every sum in a fixed order, so no floating-point reassociation is
+// needed; the lanes are added at the end.
+constexpr int kFitLanes = 4;
+
+// exp(x) for x <= 0, in a form that vectorises (the library's exp is a call): x = n ln2 + r
+// with |r| <= ln2 / 2 (Cody and Waite's two-part ln2), e^r by its Taylor series to r^12
+// (truncation < 2e-16 relative), and 2^n written into the exponent bits. Within 2 ulp of the
+// library's; below -700 it returns e^-700 (1e-304).
+ASTRODECK_INLINE double ExpNonPositive(double x) {
+  constexpr double kLog2e = 1.4426950408889634074;
+  constexpr double kLn2Hi = 6.93147180369123816490e-01, kLn2Lo = 1.90821492927058770002e-10;
+  constexpr double kRound = 6755399441055744.0;  // 1.5 * 2^52: adding it rounds to an integer
+  x = std::max(x, -700.0);
+  const double shifted = x * kLog2e + kRound;
+  const double n = shifted - kRound;
+  const double r = (x - n * kLn2Hi) - n * kLn2Lo;
+  double p = 1.0 / 479001600.0;  // 1 / 12!
+  p = p * r + 1.0 / 39916800.0;
+  p = p * r + 1.0 / 3628800.0;
+  p = p * r + 1.0 / 362880.0;
+  p = p * r + 1.0 / 40320.0;
+  p = p * r + 1.0 / 5040.0;
+  p = p * r + 1.0 / 720.0;
+  p = p * r + 1.0 / 120.0;
+  p = p * r + 1.0 / 24.0;
+  p = p * r + 1.0 / 6.0;
+  p = p * r + 0.5;
+  p = p * r + 1.0;
+  p = p * r + 1.0;
+  // In [2^52, 2^53) the spacing of doubles is 1, so shifted's bits are kRound's plus n.
+  std::int64_t shifted_bits = 0, round_bits = 0;
+  std::memcpy(&shifted_bits, &shifted, sizeof shifted);
+  std::memcpy(&round_bits, &kRound, sizeof kRound);
+  const std::int64_t scale_bits = (shifted_bits - round_bits + 1023) << 52;  // 2^n
+  double scale = 0.0;
+  std::memcpy(&scale, &scale_bits, sizeof scale);
+  return p * scale;
+}
+
 // erf(x) from exp(-x^2), which the model's Jacobian needs anyway: Abramowitz and Stegun
 // 7.1.26, |error| <= 1.5e-7. In the model that is 1.5e-7 of the trail's peak, under 1e-5 of
 // a pixel's noise at the brightest, so the fit cannot tell; the library's erf was a third of
 // a trailed star's fit.
-inline double ErfFromGaussian(double x, double exp_minus_x2) {
+ASTRODECK_INLINE double ErfFromGaussian(double x, double exp_minus_x2) {
   const double t = 1.0 / (1.0 + 0.3275911 * std::abs(x));
   const double poly =
       t *
@@ -87,26 +132,29 @@ inline double ErfFromGaussian(double x, double exp_minus_x2) {
 }
 
 // exp(-u^2) at a segment end, 0 beyond |u| = 6 (e^-36 = 2e-16: there erf is +-1 to the last
-// bit and the end adds nothing). Inside a long trail most pixels are that far from both ends.
-inline double EndGaussian(double u) {
-  return u * u > 36.0 ? 0.0 : std::exp(-u * u);
+// bit and the end adds nothing).
+ASTRODECK_INLINE double EndGaussian(double u) {
+  const double g = ExpNonPositive(-u * u);
+  return u * u > 36.0 ? 0.0 : g;
 }
 
-struct StreakSample {
-  double c, r, value, weight;  // weight: inverse pixel variance, 1/ADU^2
+// The usable pixels within the streak's reach of its start, with inverse-variance weights
+// (1/ADU^2), as arrays padded to whole blocks of kFitLanes (padding: weight 0 at the start).
+struct StreakSamples {
+  std::vector<double> col, row, value, weight;
+  std::size_t used = 0;  // samples before the padding
 };
 
-// The usable pixels within the streak's reach of its start, with inverse-variance weights.
-std::vector<StreakSample> StreakSamples(const cv::Mat& residual, const cv::Mat& labels, int label,
-                                        double s, double h0, const StreakStart& start,
-                                        const PixelNoise& noise) {
+StreakSamples CollectStreakSamples(const cv::Mat& residual, const cv::Mat& labels, int label,
+                                   double s, double h0, const StreakStart& start,
+                                   const PixelNoise& noise) {
   const double reach = h0 * 1.5 + 4.0 * s + 2.0;
   const Box b =
       ClipBox(static_cast<int>(std::floor(start.col - reach)),
               static_cast<int>(std::floor(start.row - reach)),
               static_cast<int>(std::ceil(start.col + reach)),
               static_cast<int>(std::ceil(start.row + reach)), residual.cols, residual.rows);
-  std::vector<StreakSample> samples;
+  StreakSamples samples;
   const double ca0 = std::cos(start.angle_rad), sa0 = std::sin(start.angle_rad);
   for (int r = b.y0; r <= b.y1; ++r) {
     const float* res = residual.ptr<float>(r);
@@ -117,54 +165,102 @@ std::vector<StreakSample> StreakSamples(const cv::Mat& residual, const cv::Mat& 
       const double along = dx * ca0 + dy * sa0, across = -dx * sa0 + dy * ca0;
       if (std::abs(along) > h0 * 1.5 + 4.0 * s || std::abs(across) > 4.0 * s + 1.0) continue;
       const double v = res[c];
-      samples.push_back(
-          {static_cast<double>(c), static_cast<double>(r), v, 1.0 / noise.Variance(v)});
+      samples.col.push_back(c);
+      samples.row.push_back(r);
+      samples.value.push_back(v);
+      samples.weight.push_back(1.0 / noise.Variance(v));
     }
+  }
+  samples.used = samples.col.size();
+  while (samples.col.size() % kFitLanes != 0) {
+    samples.col.push_back(start.col);
+    samples.row.push_back(start.row);
+    samples.value.push_back(0.0);
+    samples.weight.push_back(0.0);
   }
   return samples;
 }
 
-// The blurred-segment model (see centroid_fit.hpp) and its analytic Jacobian over all samples,
-// accumulated into the normal equations.
-class StreakModel {
- public:
-  StreakModel(double s, const std::vector<StreakSample>& samples)
-      : s2_(s * s), inv_sqrt2_s_(kSqrtHalf / s), norm_(kInvSqrtTwoPi / s), samples_(samples) {}
+// The parameters' derived values for one evaluation.
+struct StreakTerms {
+  double col, row, h, flux, offset;
+  double cphi, sphi, k;  // angle's cosine and sine; flux per unit length F / (2h)
+  double inv_s2, inv_sqrt2_s, norm, inv_2h, inv_2h2;
+};
 
-  void Evaluate(const Vec6& q, NormalEquations* eq) const {
-    const double cphi = std::cos(q[3]), sphi = std::sin(q[3]);
-    const double h = q[2];
-    const double k = q[4] / (2.0 * h);  // flux per unit length
-    const double inv_s2 = 1.0 / s2_, inv_2h = 0.5 / h, inv_2h2 = 0.5 / (h * h);
-    for (const StreakSample& x : samples_) {
-      const double dx = x.c - q[0], dy = x.r - q[1];
-      const double a = dx * cphi + dy * sphi;  // along the segment
-      const double t = dy * cphi - dx * sphi;  // across it
-      const double g = norm_ * std::exp(-0.5 * t * t * inv_s2);
+// The blurred-segment model (see centroid_fit.hpp) and its analytic Jacobian over all samples,
+// accumulated into the normal equations: the lower triangle (21), the gradient (6) and chi2,
+// per lane.
+ASTRODECK_PIXEL_LOOP void AccumulateStreak(const StreakSamples& samples, const StreakTerms& m,
+                                           double sums[28][kFitLanes]) {
+  for (std::size_t base = 0; base < samples.col.size(); base += kFitLanes) {
+    double j[6][kFitLanes], residual[kFitLanes], weight[kFitLanes];
+    for (int k = 0; k < kFitLanes; ++k) {
+      const std::size_t i = base + static_cast<std::size_t>(k);
+      const double dx = samples.col[i] - m.col, dy = samples.row[i] - m.row;
+      const double a = dx * m.cphi + dy * m.sphi;  // along the segment
+      const double t = dy * m.cphi - dx * m.sphi;  // across it
+      const double g = m.norm * ExpNonPositive(-0.5 * t * t * m.inv_s2);
       // The segment's ends: u = (a +- h) / (sqrt(2) s), N((a +- h); s) = norm exp(-u^2).
-      const double u_plus = (a + h) * inv_sqrt2_s_, u_minus = (a - h) * inv_sqrt2_s_;
+      const double u_plus = (a + m.h) * m.inv_sqrt2_s, u_minus = (a - m.h) * m.inv_sqrt2_s;
       const double gauss_plus = EndGaussian(u_plus), gauss_minus = EndGaussian(u_minus);
       const double e =
           0.5 * (ErfFromGaussian(u_plus, gauss_plus) - ErfFromGaussian(u_minus, gauss_minus));
-      const double de_da = norm_ * (gauss_plus - gauss_minus);
-      const double de_dh = norm_ * (gauss_plus + gauss_minus);
-      const double dg_dt = -t * inv_s2 * g;
+      const double de_da = m.norm * (gauss_plus - gauss_minus);
+      const double de_dh = m.norm * (gauss_plus + gauss_minus);
+      const double dg_dt = -t * m.inv_s2 * g;
       // da/dcol = -cos, da/drow = -sin, dt/dcol = sin, dt/drow = -cos, da/dphi = t, dt/dphi = -a
-      Vec6 j;
-      j[0] = k * (dg_dt * sphi * e - g * de_da * cphi);
-      j[1] = k * (-dg_dt * cphi * e - g * de_da * sphi);
-      j[2] = q[4] * g * (de_dh * inv_2h - e * inv_2h2);
-      j[3] = k * (g * de_da * t - dg_dt * a * e);
-      j[4] = g * e * inv_2h;
-      j[5] = 1.0;
-      eq->Add(j, x.value - (q[5] + k * g * e), x.weight);
+      j[0][k] = m.k * (dg_dt * m.sphi * e - g * de_da * m.cphi);
+      j[1][k] = m.k * (-dg_dt * m.cphi * e - g * de_da * m.sphi);
+      j[2][k] = m.flux * g * (de_dh * m.inv_2h - e * m.inv_2h2);
+      j[3][k] = m.k * (g * de_da * t - dg_dt * a * e);
+      j[4][k] = g * e * m.inv_2h;
+      j[5][k] = 1.0;
+      residual[k] = samples.value[i] - (m.offset + m.k * g * e);
+      weight[k] = samples.weight[i];
     }
+    int n = 0;
+    for (int col = 0; col < 6; ++col) {
+      for (int row = col; row < 6; ++row, ++n) {
+        for (int k = 0; k < kFitLanes; ++k) sums[n][k] += weight[k] * j[col][k] * j[row][k];
+      }
+    }
+    for (int col = 0; col < 6; ++col) {
+      for (int k = 0; k < kFitLanes; ++k) sums[21 + col][k] += weight[k] * residual[k] * j[col][k];
+    }
+    for (int k = 0; k < kFitLanes; ++k) sums[27][k] += weight[k] * residual[k] * residual[k];
+  }
+}
+
+class StreakModel {
+ public:
+  StreakModel(double s, const StreakSamples& samples)
+      : s2_(s * s), inv_sqrt2_s_(kSqrtHalf / s), norm_(kInvSqrtTwoPi / s), samples_(samples) {}
+
+  void Evaluate(const Vec6& q, NormalEquations* eq) const {
+    const double h = q[2];
+    const StreakTerms terms{q[0],         q[1],         h,           q[4],       q[5],
+                            std::cos(q[3]), std::sin(q[3]), q[4] / (2.0 * h), 1.0 / s2_, inv_sqrt2_s_,
+                            norm_,        0.5 / h,      0.5 / (h * h)};
+    double sums[28][kFitLanes] = {};
+    AccumulateStreak(samples_, terms, sums);
+    const auto total = [&](int n) {
+      double sum = 0.0;
+      for (int k = 0; k < kFitLanes; ++k) sum += sums[n][k];
+      return sum;
+    };
+    int n = 0;
+    for (int col = 0; col < 6; ++col) {
+      for (int row = col; row < 6; ++row) eq->normal(row, col) = total(n++);
+    }
+    for (int col = 0; col < 6; ++col) eq->gradient[col] = total(21 + col);
+    eq->chi2 = total(27);
     eq->Finish();
   }
 
  private:
   double s2_, inv_sqrt2_s_, norm_;
-  const std::vector<StreakSample>& samples_;
+  const StreakSamples& samples_;
 };
 
 // ---- round spot ------------------------------------------------------------------------------
@@ -298,9 +394,8 @@ bool StreakFit(const cv::Mat& residual, const cv::Mat& labels, int label, double
   // A uniform segment of half-length h has variance h^2 / 3 along it, plus the PSF's.
   const double h0 =
       std::sqrt(3.0 * std::max(start.sigma_major_px * start.sigma_major_px - s * s, 0.25));
-  const std::vector<StreakSample> samples =
-      StreakSamples(residual, labels, label, s, h0, start, noise);
-  if (samples.size() < 20) return false;
+  const StreakSamples samples = CollectStreakSamples(residual, labels, label, s, h0, start, noise);
+  if (samples.used < 20) return false;
 
   StreakModel model(s, samples);
   auto evaluate = [&](const Vec6& q, NormalEquations* eq) { model.Evaluate(q, eq); };

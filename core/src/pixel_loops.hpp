@@ -12,3 +12,11 @@
 #else
 #define ASTRODECK_PIXEL_LOOP
 #endif
+
+// A small function a pixel loop calls per element: inlined, so the loop stays one vectorisable
+// body.
+#if defined(__GNUC__)
+#define ASTRODECK_INLINE inline __attribute__((always_inline))
+#else
+#define ASTRODECK_INLINE inline
+#endif
