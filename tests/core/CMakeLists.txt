@@ -12,6 +12,7 @@ astrodeck_add_gtest(astrodeck_core_tests
           test_dock_calibration.cpp
           test_fusion.cpp
           test_components.cpp
+          test_pixel_loops.cpp
   LIBS astrodeck::core
   LABELS core)
 # The run-based component labeller is internal to core (core/src/components.hpp).
