@@ -279,6 +279,26 @@ ASTRODECK_PIXEL_LOOP ClippedMoments ClippedPass(const cv::Mat& image, int x0, in
   return m;
 }
 
+// The k-th smallest (0-based) of v[0..n), finite values: the value std::nth_element would put
+// at k. For the subsample's few dozen values, counting each one's rank in a vectorised pass
+// is several times faster than nth_element's branchy partitioning (which was a fifth of a
+// whole frame); larger sets go to nth_element.
+ASTRODECK_PIXEL_LOOP float KthSmallest(float* v, int n, int k) {
+  if (n > 64) {
+    std::nth_element(v, v + k, v + n);
+    return v[k];
+  }
+  for (int i = 0; i < n; ++i) {
+    int less = 0, equal = 0;
+    for (int j = 0; j < n; ++j) {
+      less += v[j] < v[i] ? 1 : 0;
+      equal += v[j] == v[i] ? 1 : 0;
+    }
+    if (less <= k && k < less + equal) return v[i];
+  }
+  return v[k];  // not reached for finite values
+}
+
 // Median and MAD-based sigma of a sparse subsample (about 7 x 7 pixels) of a tile: only
 // sets the first clip window, so a rough value is enough.
 template <typename Pixel>
@@ -292,12 +312,10 @@ std::pair<double, double> SubsampleMedianSigma(const cv::Mat& image, int x0, int
     for (int c = x0 + stride_x / 2; c < x1; c += stride_x) samples.push_back(static_cast<float>(row[c]));
   }
   if (samples.empty()) samples.push_back(static_cast<float>(image.ptr<Pixel>(y0)[x0]));
-  const auto mid = samples.begin() + static_cast<std::ptrdiff_t>(samples.size() / 2);
-  std::nth_element(samples.begin(), mid, samples.end());
-  const float median = *mid;
+  const int n = static_cast<int>(samples.size()), k = n / 2;
+  const float median = KthSmallest(samples.data(), n, k);
   for (float& v : samples) v = std::abs(v - median);
-  std::nth_element(samples.begin(), mid, samples.end());
-  return {static_cast<double>(median), kMadToSigma * static_cast<double>(*mid)};
+  return {static_cast<double>(median), kMadToSigma * static_cast<double>(KthSmallest(samples.data(), n, k))};
 }
 
 float MedianOf(const cv::Mat& grid) {
