@@ -2,7 +2,14 @@
 // fused ShipAttitude published (issue 11's target: median <= 15 ms, p99 <= 40 ms with two
 // heads at 10 Hz).
 //
-//   astrodeck_bench_e2e_latency [frames] [scenario]     defaults: 300, config/scenarios/at-sea.yaml
+//   astrodeck_bench_e2e_latency [frames] [scenario] [repeat]
+//       defaults: 300, config/scenarios/at-sea.yaml, 1
+//
+// The frame rate (issue 12, part 5): `astrodeck_bench_e2e_latency 500
+// config/scenarios/at-sea-50hz.yaml 30` plays 10 s of two heads at 50 Hz thirty times (5 min,
+// `simulate --repeat`), and reports each head's frames published and processed (the services'
+// ServiceStatus.frames_processed: a frame not processed was dropped) and the CPU each process
+// used (/proc/PID/stat).
 //
 // Both heads are calibrated from a simulated dock night first (`astrodeck calibrate`), then
 // `astrodeck simulate --publish` plays the scenario at real time into two astrodeck-sensor
@@ -21,11 +28,16 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <limits>
 #include <map>
 #include <string>
 #include <thread>
 #include <utility>
 #include <vector>
+
+#include <unistd.h>
 
 #include "astrodeck/dds/convert.hpp"
 #include "astrodeck/dds/participant.hpp"
@@ -67,6 +79,7 @@ void Print(const char* what, const std::vector<double>& ms) {
 int main(int argc, char** argv) {
   const std::string frames = argc > 1 ? argv[1] : "300";
   const std::string scenario = argc > 2 ? argv[2] : "config/scenarios/at-sea.yaml";
+  const std::string repeat = argc > 3 ? argv[3] : "1";
   // The sensors' site, weather and Earth orientation of the scenario's night.
   const std::string environment =
       scenario.find("at-sea") != std::string::npos ? "config/site-at-sea.yaml" : "config/site.yaml";
@@ -99,6 +112,7 @@ int main(int argc, char** argv) {
   dds::Reader<msg::RawImage> images(participant, dds::topics::kRawImage);
   dds::Reader<msg::StarObservations> observations(participant, dds::topics::kStarObservations);
   dds::Reader<msg::ShipAttitude> ships(participant, dds::topics::kShipAttitude);
+  dds::Reader<msg::ServiceStatus> statuses_in(participant, dds::topics::kServiceStatus);
 
   const std::string d = std::to_string(domain);
   ChildProcess fusion({ASTRODECK_FUSION_EXE, "--config", "config/fusion.yaml", "--domain", d, "--dds-profile",
@@ -118,8 +132,23 @@ int main(int argc, char** argv) {
   }
   std::this_thread::sleep_for(std::chrono::seconds(2));  // calibrations delivered, databases loaded
   std::fprintf(stderr, "publishing %s frames per head of %s at real time ...\n", frames.c_str(), scenario.c_str());
+  const auto cpu_s = [](pid_t pid) {
+    std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+    std::string text;
+    std::getline(stat, text);
+    const std::size_t close = text.rfind(')');
+    if (close == std::string::npos) return -1.0;
+    std::istringstream fields(text.substr(close + 2));
+    std::string field;
+    double ticks = 0.0;
+    for (int i = 3; i <= 15 && fields >> field; ++i) {
+      if (i == 14 || i == 15) ticks += std::stod(field);  // utime, stime
+    }
+    return ticks / static_cast<double>(::sysconf(_SC_CLK_TCK));
+  };
   ChildProcess simulate({ASTRODECK_EXE, "simulate", scenario, "--publish", "--frames", frames, "--domain", d,
-                         "--dds-profile", dds::kParticipantProfileLocal, "--rate", "1", "--wait-for-readers", "3", "--prerender"});
+                         "--dds-profile", dds::kParticipantProfileLocal, "--rate", "1", "--wait-for-readers", "3", "--prerender",
+                         "--repeat", repeat});
 
   // Source times by (sensor, exposure utc).
   std::map<std::pair<std::uint32_t, std::int64_t>, std::int64_t> image_ns, observation_ns;
@@ -130,9 +159,17 @@ int main(int argc, char** argv) {
   std::vector<Fused> fused;
   std::map<msg::SolutionStatus, int> statuses;
   std::vector<double> transport_ms;  // raw image written -> taken here (at most 5 ms of polling)
+  // CPU seconds of fusion and each sensor when the first image arrives (after the render).
+  std::vector<double> cpu_at_start;
+  Clock::time_point run_start{};
   while (simulate.Running()) {
     (void)images.WaitForData(std::chrono::milliseconds(5));
     for (const auto& s : images.TakeAllStamped()) {
+      if (cpu_at_start.empty()) {
+        run_start = Clock::now();
+        cpu_at_start.push_back(cpu_s(fusion.pid()));
+        for (const auto& sensor : sensors) cpu_at_start.push_back(cpu_s(sensor->pid()));
+      }
       image_ns[{s.sample.sensor_id(), s.sample.utc_unix_ns()}] = s.source_unix_ns;
       transport_ms.push_back(static_cast<double>(dds::NowUtcUnixNs() - s.source_unix_ns) * 1e-6);
     }
@@ -158,6 +195,26 @@ int main(int argc, char** argv) {
   // The whole run, and split: epochs fused from both heads, and single-head epochs (fusion
   // publishes those only once it has waited out the missing head, so their latency includes
   // that wait; in paper-dock A2 stops 40 frames before A1).
+  // Frames each head published and its service processed (its last status, which comes
+  // within a second of the last frame), and the CPU each process used.
+  // Each head publishes all its frames once per pass (the scenario has at least `frames`).
+  std::map<std::uint32_t, std::uint64_t> published, seen;
+  for (const auto& [key, ns] : image_ns) ++seen[key.first];
+  for (const auto& [sensor, count] : seen) published[sensor] = std::stoull(frames) * std::stoull(repeat);
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  std::map<std::uint32_t, msg::ServiceStatus> last_status;
+  for (const auto& s : statuses_in.TakeAll()) {
+    if (s.kind() == msg::SERVICE_KIND_SENSOR) last_status[s.sensor_id()] = s;
+  }
+  const double run_s = std::chrono::duration<double>(Clock::now() - run_start).count();
+  std::vector<std::pair<std::string, double>> cpu;
+  if (!cpu_at_start.empty()) {
+    cpu.emplace_back("astrodeck-fusion", cpu_s(fusion.pid()) - cpu_at_start[0]);
+    for (std::size_t i = 0; i < sensors.size(); ++i) {
+      cpu.emplace_back("astrodeck-sensor A" + std::to_string(i + 1), cpu_s(sensors[i]->pid()) - cpu_at_start[i + 1]);
+    }
+  }
+
   std::vector<double> end_to_end_ms, both_heads_ms, single_ms, sensor_ms[2];
   int unmatched = 0;
   for (const auto& [epoch, ship_ns, single] : fused) {
@@ -189,6 +246,39 @@ int main(int argc, char** argv) {
   Print("raw image -> StarObservations, A2 (sensor)", sensor_ms[1]);
   std::printf("  fused ShipAttitude samples: fused %d, single %d, invalid %d; %d epochs without a probe image\n",
               statuses[msg::SOLUTION_OK], statuses[msg::SOLUTION_DEGRADED], statuses[msg::SOLUTION_NO_SOLUTION], unmatched);
+  for (const auto& [sensor, count] : published) {
+    const auto status = last_status.find(sensor);
+    const std::uint64_t processed = status == last_status.end() ? 0 : status->second.frames_processed();
+    std::printf("  A%u: %llu frames published, %llu processed by its service (%lld dropped), %llu seen by this probe\n",
+                sensor, static_cast<unsigned long long>(count), static_cast<unsigned long long>(processed),
+                static_cast<long long>(count) - static_cast<long long>(processed),
+                static_cast<unsigned long long>(seen[sensor]));
+  }
+  // Where the probe's missing frames were: gaps in each head's stamps (frames are 1 / rate
+  // apart), as seconds from the head's first frame.
+  for (const auto& [sensor, count] : seen) {
+    std::vector<std::int64_t> utc;
+    for (const auto& [key, ns] : image_ns) {
+      if (key.first == sensor) utc.push_back(key.second);
+    }
+    std::sort(utc.begin(), utc.end());
+    std::int64_t period = std::numeric_limits<std::int64_t>::max();
+    for (std::size_t i = 1; i < utc.size(); ++i) period = std::min(period, utc[i] - utc[i - 1]);
+    std::string gaps;
+    int shown = 0;
+    for (std::size_t i = 1; i < utc.size() && shown < 12; ++i) {
+      if (utc[i] - utc[i - 1] > period + period / 2) {
+        gaps += " " + std::to_string(static_cast<double>(utc[i - 1] - utc.front()) * 1e-9).substr(0, 6) + " s (" +
+                std::to_string((utc[i] - utc[i - 1]) / period - 1) + ")";
+        ++shown;
+      }
+    }
+    if (!gaps.empty()) std::printf("  A%u frames the probe missed, after:%s\n", sensor, gaps.c_str());
+  }
+  for (const auto& [name, seconds] : cpu) {
+    std::printf("  CPU %-22s %7.1f s over %.0f s (%.0f %% of one core)\n", name.c_str(), seconds, run_s,
+                100.0 * seconds / run_s);
+  }
   fusion.Stop(std::chrono::seconds(3));
   for (auto& s : sensors) s->Stop(std::chrono::seconds(3));
   fs::remove_all(dir);

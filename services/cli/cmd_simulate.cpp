@@ -34,6 +34,8 @@ const std::vector<OptionSpec> kOptions = {
     {"wait-for-readers", "N", "with --publish: wait up to 30 s for N raw-image readers first"},
     {"prerender", "", "with --publish: render every frame before publishing (at most 4 GiB), so the\n"
                       "simulator costs no CPU while the system under test runs (latency benchmarks)"},
+    {"repeat", "N", "with --prerender: play the frames N times (1..1000), each pass stamped after the\n"
+                    "last (the sky in the images does not move on: a load test, not an accuracy one)"},
     {"frames", "N", "limit every sensor to its first N frames"},
     {"catalog", "FILE", "catalog file, default $ASTRODECK_CATALOG or the bundled one"},
 };
@@ -135,7 +137,7 @@ int WriteFolders(const ScenarioConfig& scenario, const StarCatalog& catalog, con
 }
 
 int Publish(const ScenarioConfig& scenario, const StarCatalog& catalog, double rate, std::uint32_t domain,
-            const std::string& profile, int wait_for_readers, bool prerender) {
+            const std::string& profile, int wait_for_readers, bool prerender, int repeat) {
   dds::ParticipantOptions options;
   options.domain_id = domain;
   options.profile = profile;
@@ -212,41 +214,57 @@ int Publish(const ScenarioConfig& scenario, const StarCatalog& catalog, double r
 
   const auto wall_start = std::chrono::steady_clock::now();
   const double t_first = events.front().t_s;
+  // One pass spans the frames plus one frame period; pass p is stamped p spans later.
+  const double span_s = events.back().t_s - t_first + 1.0 / scenario.frame_rate_hz;
   double last_state_s = -1e9;
   long late = 0;
-  ProgressBar progress("publish", static_cast<long>(events.size()));
-  for (std::size_t e = 0; e < events.size(); ++e) {
-    const Event& event = events[e];
-    Prepared just_in_time;
-    if (!prerender) just_in_time = prepare(event);
-    Prepared& frame = prerender ? prepared[e] : just_in_time;
+  ProgressBar progress("publish", static_cast<long>(events.size()) * repeat);
+  for (int pass = 0; pass < repeat; ++pass) {
+    const double shift_s = pass * span_s;
+    const auto shift_ns = static_cast<std::int64_t>(std::llround(shift_s * 1e9));
+    const bool last_pass = pass + 1 == repeat;
+    next_gyro = 0;
+    for (std::size_t e = 0; e < events.size(); ++e) {
+      const Event& event = events[e];
+      Prepared just_in_time;
+      if (!prerender) just_in_time = prepare(event);
+      Prepared& frame = prerender ? prepared[e] : just_in_time;
+      const double t_s = event.t_s + shift_s;
+      const std::int64_t utc_ns = frame.utc_unix_ns + shift_ns;
 
-    const auto due = wall_start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                      std::chrono::duration<double>((event.t_s - t_first) / rate));
-    if (std::chrono::steady_clock::now() > due + std::chrono::milliseconds(50)) ++late;
-    std::this_thread::sleep_until(due);
+      const auto due = wall_start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                        std::chrono::duration<double>((t_s - t_first) / rate));
+      if (std::chrono::steady_clock::now() > due + std::chrono::milliseconds(50)) ++late;
+      std::this_thread::sleep_until(due);
 
-    if (event.t_s - last_state_s >= 1.0) {  // slow-changing state once per simulated second
-      last_state_s = event.t_s;
-      (void)weather.Write(dds::WeatherMsg(1, frame.utc_unix_ns, scenario.weather));
-      if (scenario.dock) {
-        (void)reference.Write(
-            dds::ReferenceAttitudeMsg(1, frame.utc_unix_ns, ShipAttitudeAnglesFromDeg(scenario.attitude)));
+      if (t_s - last_state_s >= 1.0) {  // slow-changing state once per simulated second
+        last_state_s = t_s;
+        (void)weather.Write(dds::WeatherMsg(1, utc_ns, scenario.weather));
+        if (scenario.dock) {
+          (void)reference.Write(dds::ReferenceAttitudeMsg(1, utc_ns, ShipAttitudeAnglesFromDeg(scenario.attitude)));
+        }
       }
+      if (!scenario.dock || t_s - last_state_s == 0.0) {
+        const double course = scenario.track.course_deg * kDegToRad;
+        const Vec3 velocity_neu_mps(scenario.track.speed_mps * std::cos(course),
+                                    scenario.track.speed_mps * std::sin(course), 0.0);
+        (void)positions.Write(dds::ShipPositionMsg(1, utc_ns, frame.position, velocity_neu_mps));
+      }
+      for (; next_gyro < gyro.size() && gyro[next_gyro].t_s <= event.t_s; ++next_gyro) {
+        const GyroSample& g = gyro[next_gyro];
+        (void)rates.Write(dds::AngularRateMsg(
+            1, {g.utc_unix_ns + shift_ns, g.omega_deck, g.sigma_rad_per_s * g.sigma_rad_per_s * Mat3::Identity()}));
+      }
+      const std::int64_t stamp_ns = frame.image.utc_unix_ns();
+      const std::uint64_t seq = frame.image.frame_seq();
+      frame.image.utc_unix_ns(stamp_ns + shift_ns);
+      frame.image.frame_seq(seq + static_cast<std::uint64_t>(pass) * events.size());
+      if (!images.Write(frame.image)) std::fprintf(stderr, "astrodeck simulate: warning: frame %d not sent\n", event.index);
+      frame.image.utc_unix_ns(stamp_ns);
+      frame.image.frame_seq(seq);
+      if (prerender && last_pass) frame.image.data(std::vector<std::uint8_t>{});  // sent for the last time: free it
+      progress.Update(static_cast<long>(pass) * static_cast<long>(events.size()) + static_cast<long>(e + 1));
     }
-    if (!scenario.dock || event.t_s - last_state_s == 0.0) {
-      const double course = scenario.track.course_deg * kDegToRad;
-      const Vec3 velocity_neu_mps(scenario.track.speed_mps * std::cos(course),
-                                  scenario.track.speed_mps * std::sin(course), 0.0);
-      (void)positions.Write(dds::ShipPositionMsg(1, frame.utc_unix_ns, frame.position, velocity_neu_mps));
-    }
-    for (; next_gyro < gyro.size() && gyro[next_gyro].t_s <= event.t_s; ++next_gyro) {
-      const GyroSample& g = gyro[next_gyro];
-      (void)rates.Write(dds::AngularRateMsg(1, {g.utc_unix_ns, g.omega_deck, g.sigma_rad_per_s * g.sigma_rad_per_s * Mat3::Identity()}));
-    }
-    if (!images.Write(frame.image)) std::fprintf(stderr, "astrodeck simulate: warning: frame %d not sent\n", event.index);
-    if (prerender) frame.image.data(std::vector<std::uint8_t>{});  // sent: free it
-    progress.Update(static_cast<long>(e + 1));
   }
   progress.Finish();
   for (const bool acknowledged : {images.WaitForAcknowledgments(std::chrono::seconds(5)),
@@ -255,8 +273,8 @@ int Publish(const ScenarioConfig& scenario, const StarCatalog& catalog, double r
                                   reference.WaitForAcknowledgments(std::chrono::seconds(2))}) {
     if (!acknowledged) std::fprintf(stderr, "astrodeck simulate: warning: not every reader acknowledged the last samples\n");
   }
-  std::printf("published %zu frames from %zu sensors at %gx real time (%ld late by > 50 ms)\n", events.size(),
-              simulators.size(), rate, late);
+  std::printf("published %zu frames from %zu sensors at %gx real time (%ld late by > 50 ms)\n",
+              events.size() * static_cast<std::size_t>(repeat), simulators.size(), rate, late);
   return 0;
 }
 
@@ -277,6 +295,10 @@ int RunSimulate(const std::vector<std::string>& argv) {
   const double rate = args.Number("rate", 0.01, 100.0).value_or(1.0);
   const auto domain = static_cast<std::uint32_t>(args.Integer("domain", 0, 232).value_or(0));
   const auto frames_limit = args.Integer("frames", 1, 1000000);
+  const int repeat = static_cast<int>(args.Integer("repeat", 1, 1000).value_or(1));
+  if (repeat > 1 && !(publish && args.Flag("prerender"))) {
+    throw UsageError("simulate: --repeat needs --publish --prerender (the rendered frames are played again)");
+  }
 
   io::Loaded<ScenarioConfig> scenario = io::LoadScenarioConfig(args.positionals()[0]);
   if (!scenario.ok()) {
@@ -297,7 +319,8 @@ int RunSimulate(const std::vector<std::string>& argv) {
   if (publish) {
     return Publish(scenario.value, catalog.value, rate, domain,
                    args.Value("dds-profile").value_or(dds::kParticipantProfile),
-                   static_cast<int>(args.Integer("wait-for-readers", 0, 100).value_or(0)), args.Flag("prerender"));
+                   static_cast<int>(args.Integer("wait-for-readers", 0, 100).value_or(0)), args.Flag("prerender"),
+                   repeat);
   }
   return WriteFolders(scenario.value, catalog.value, *out_dir);
 }

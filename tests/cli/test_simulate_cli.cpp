@@ -74,4 +74,17 @@ TEST(SimulateCli, OutAndPublishAreExclusive) {
   EXPECT_EQ(RunAstrodeck("simulate config/scenarios/paper-dock.yaml --out /tmp/x --publish").exit_code, 2);
 }
 
+// --repeat plays prerendered frames again: anything else is refused before any work, by name.
+TEST(SimulateCli, RepeatNeedsPublishAndPrerenderAndARange) {
+  const auto folder = RunAstrodeck("simulate config/scenarios/paper-dock.yaml --out /tmp/never --repeat 2");
+  EXPECT_EQ(folder.exit_code, 2);
+  EXPECT_THAT(folder.err, HasSubstr("--repeat needs --publish --prerender"));
+  const auto live = RunAstrodeck("simulate config/scenarios/paper-dock.yaml --publish --repeat 2");
+  EXPECT_EQ(live.exit_code, 2);
+  EXPECT_THAT(live.err, HasSubstr("--repeat needs --publish --prerender"));
+  const auto range = RunAstrodeck("simulate config/scenarios/paper-dock.yaml --publish --prerender --repeat 0");
+  EXPECT_EQ(range.exit_code, 2);
+  EXPECT_THAT(range.err, HasSubstr("repeat"));
+}
+
 }  // namespace
