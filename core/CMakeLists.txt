@@ -23,6 +23,7 @@ add_library(astrodeck_core
   src/dock_calibration.cpp
   src/angular_motion.cpp
   src/fusion.cpp
+  src/cramer_rao.cpp
   src/head_alignment.cpp
   src/fusion_engine.cpp
   src/service_config.cpp

@@ -78,12 +78,6 @@ NormalizedResidual Normalize(const AttitudeStar& star, const Mat3& R_sensor_from
   return out;
 }
 
-Mat3 Skew(const Vec3& v) {
-  Mat3 S;
-  S << 0.0, -v.z(), v.y(), v.z(), 0.0, -v.x(), -v.y(), v.x(), 0.0;
-  return S;
-}
-
 // Attitude profile matrix B = sum_i a_i w_i v_i^T with the weights normalised to sum 1.
 // R_sensor_from_ref maximises the gain tr(R B^T) = sum_i a_i w_i . (R v_i).
 Mat3 ProfileMatrix(const std::vector<AttitudeStar>& stars, const Indices& used) {

@@ -135,6 +135,12 @@ double RotationAngleBetween(const Quat& q_a, const Quat& q_b) {
 
 double AngleBetween(const Vec3& a, const Vec3& b) { return std::atan2(a.cross(b).norm(), a.dot(b)); }
 
+Mat3 Skew(const Vec3& v) {
+  Mat3 S;
+  S << 0.0, -v.z(), v.y(), v.z(), 0.0, -v.x(), -v.y(), v.x(), 0.0;
+  return S;
+}
+
 Mat3 ExpRotation(const Vec3& phi) {
   const double angle = phi.norm();
   if (angle < 1e-15) return Mat3::Identity();

@@ -226,6 +226,7 @@ SimulatedFrame SensorSimulator::Frame(int index) const {
       electrons *= std::max(0.0, 1.0 + scenario_.scintillation_sigma * std::normal_distribution<double>(0.0, 1.0)(rng));
     }
     const double rendered = electrons * render.transparency;
+    const std::size_t first_track = render.stars.size();
     const PixelCoord& first = path[0].pixel;
     const PixelCoord& last = path[kBlurSegments].pixel;
     if (std::hypot(last.col_px - first.col_px, last.row_px - first.row_px) < 0.5) {
@@ -237,7 +238,7 @@ SimulatedFrame SensorSimulator::Frame(int index) const {
     }
     if (mid.status == ProjectionStatus::kOk) {
       frame.stars.push_back({star.hip, star.v_mag, mid.pixel, electrons, place.true_elevation_rad,
-                             place.refraction_rad});
+                             place.refraction_rad, first_track, render.stars.size() - first_track});
     }
   }
 

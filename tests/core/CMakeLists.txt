@@ -13,6 +13,7 @@ astrodeck_add_gtest(astrodeck_core_tests
           test_fusion.cpp
           test_components.cpp
           test_pixel_loops.cpp
+          test_cramer_rao.cpp
   LIBS astrodeck::core
   LABELS core)
 # The run-based component labeller is internal to core (core/src/components.hpp).

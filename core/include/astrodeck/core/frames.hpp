@@ -149,6 +149,9 @@ double RotationAngleBetween(const Mat3& R_a, const Mat3& R_b);
 double AngleBetween(const Vec3& a, const Vec3& b);
 double RotationAngleBetween(const Quat& q_a, const Quat& q_b);
 
+// The cross-product matrix: Skew(v) u = v x u.
+Mat3 Skew(const Vec3& v);
+
 // The rotation vector maps (axis * angle, radians): ExpRotation(phi) rotates by |phi| about
 // phi / |phi| (Eigen's AngleAxis, so R_true = R_est * ExpRotation(d) is the small-error
 // convention of attitude.hpp); LogRotation is its inverse for angles in [0, pi].

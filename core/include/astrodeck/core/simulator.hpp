@@ -5,6 +5,7 @@
 // truth. Deterministic: frame k of sensor s depends only on (seed, s, k).
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <random>
 #include <vector>
@@ -27,6 +28,10 @@ struct TruthStar {
   double electrons = 0.0;        // expected signal (before transparency)
   double true_elevation_rad = 0.0;
   double refraction_rad = 0.0;   // truth model
+  // Its image in RenderInput::stars: tracks [first_track, first_track + track_count) (a trail
+  // is rendered in pieces); what the Cramer-Rao bound (cramer_rao.hpp) integrates.
+  std::size_t first_track = 0;
+  std::size_t track_count = 0;
 };
 
 struct SimulatedFrame {
