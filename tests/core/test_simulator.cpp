@@ -135,6 +135,28 @@ TEST(Simulator, MotionBlurTrackIsCentredOnTheMidExposurePosition) {
   EXPECT_GT(longest, 3.0);  // the ship's rotation smears stars in 50 ms
 }
 
+TEST(Simulator, EachTruthStarNamesItsOwnRenderedTracks) {
+  const ScenarioConfig scenario = AtSea();
+  const StarCatalog catalog = SyntheticCatalog(scenario, scenario.sensors[0]);
+  const SensorSimulator simulator(scenario, 0, catalog);
+  const SimulatedFrame frame = simulator.Frame(7);
+  ASSERT_FALSE(frame.stars.empty());
+  for (const TruthStar& star : frame.stars) {
+    ASSERT_GE(star.track_count, 1u);
+    ASSERT_LE(star.first_track + star.track_count, frame.render.stars.size());
+    // Its tracks carry its light and are centred on its mid-exposure image.
+    double electrons = 0.0, col = 0.0, row = 0.0;
+    for (std::size_t t = star.first_track; t < star.first_track + star.track_count; ++t) {
+      const StarTrack& track = frame.render.stars[t];
+      electrons += track.electrons;
+      col += 0.5 * (track.start.col_px + track.end.col_px) / static_cast<double>(star.track_count);
+      row += 0.5 * (track.start.row_px + track.end.row_px) / static_cast<double>(star.track_count);
+    }
+    EXPECT_NEAR(electrons, star.electrons * frame.render.transparency, 1e-9 * star.electrons);
+    EXPECT_LT(std::hypot(col - star.pixel.col_px, row - star.pixel.row_px), 0.03);
+  }
+}
+
 TEST(Simulator, SameSeedSameFrameDifferentSeedDifferentSeeing) {
   ScenarioConfig scenario = AtSea();
   const StarCatalog catalog = SyntheticCatalog(scenario, scenario.sensors[0]);
