@@ -53,3 +53,13 @@ target_link_libraries(astrodeck_bench_mcap PRIVATE astrodeck::core astrodeck::mc
 add_executable(astrodeck_demo_table demo_table.cpp)
 target_link_libraries(astrodeck_demo_table PRIVATE astrodeck::core astrodeck::io astrodeck::dds astrodeck::mcap astrodeck::warnings)
 target_compile_definitions(astrodeck_demo_table PRIVATE ASTRODECK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The fused attitude against the Cramer-Rao bound over random ships, nights and seas.
+add_executable(astrodeck_bench_fusion_mc bench_fusion_mc.cpp)
+target_link_libraries(astrodeck_bench_fusion_mc PRIVATE astrodeck::core astrodeck::io astrodeck::report astrodeck::warnings)
+target_compile_definitions(astrodeck_bench_fusion_mc PRIVATE ASTRODECK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Speed and scaling: per stage, stars per frame, image size, heads.
+add_executable(astrodeck_bench_scaling bench_scaling.cpp)
+target_link_libraries(astrodeck_bench_scaling PRIVATE astrodeck::core astrodeck::io astrodeck::warnings)
+target_compile_definitions(astrodeck_bench_scaling PRIVATE ASTRODECK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -23,18 +23,11 @@
 #include "astrodeck/core/ship_motion.hpp"
 #include "astrodeck/core/fusion_engine.hpp"
 #include "astrodeck/io/catalog_file.hpp"
-#include "scenario_run.hpp"
+#include "fusion_run.hpp"
 
 namespace {
 
 using namespace astrodeck;
-
-Vec3 Angles(const Mat3& R_dp_from_deck) {
-  const ShipAttitudeAngles a = ShipAttitudeFromMatrix(R_dp_from_deck);
-  return Vec3(a.heading_rad, a.pitch_rad, a.roll_rad);
-}
-
-Vec3 Difference(const Vec3& a, const Vec3& b) { return Vec3(WrapPi(a.x() - b.x()), a.y() - b.y(), WrapPi(a.z() - b.z())); }
 
 struct Accumulator {
   Vec3 error2 = Vec3::Zero();
@@ -55,46 +48,6 @@ struct Accumulator {
   Vec3 ZRms() const { return (z2 / std::max(n, 1)).cwiseSqrt(); }
 };
 
-// Median engine time per epoch for 2 heads with 60 stars each (synthetic, exact geometry).
-double FusionMicroseconds() {
-  FusionConfig config;
-  FusionEngine engine(config);
-  std::mt19937 rng(1);
-  std::uniform_real_distribution<double> offset(-4.0 * kDegToRad, 4.0 * kDegToRad);
-  const InstallationAngles installations[2] = {{185.1 * kDegToRad, 39.4 * kDegToRad, 0.0},
-                                               {274.9 * kDegToRad, 35.1 * kDegToRad, 0.0}};
-  for (int h = 0; h < 2; ++h) {
-    InstallationCalibration c;
-    c.sensor = static_cast<SensorId>(h + 1);
-    c.R_deck_from_sensor = DeckFromSensor(installations[h]);
-    c.angles = installations[h];
-    c.covariance_sensor = 1e-12 * Mat3::Identity();
-    engine.SetCalibration(c);
-  }
-  std::vector<double> us;
-  for (int k = 0; k < 400; ++k) {
-    const double t = 0.1 * k;
-    std::vector<HeadFrame> frames;
-    for (int h = 0; h < 2; ++h) {
-      const double th = t - 0.05 * h;
-      const Mat3 R_ship = DpFromDeck({0.5 + 0.001 * th, 0.01 * std::sin(th), 0.08 * std::cos(0.57 * th)});
-      HeadFrame frame{static_cast<SensorId>(h + 1), static_cast<std::int64_t>(std::llround(th * 1e9)), 0.05, {}};
-      const Mat3 R_dp_from_sensor = R_ship * DeckFromSensor(installations[h]);
-      for (int i = 0; i < 60; ++i) {
-        const Vec3 w = Vec3(1.0, offset(rng), offset(rng)).normalized();
-        frame.stars.push_back({static_cast<std::uint32_t>(i), w, R_dp_from_sensor * w, 5e-6});
-      }
-      frames.push_back(std::move(frame));
-    }
-    const auto start = std::chrono::steady_clock::now();
-    const FusionEpoch epoch = engine.Fuse(frames);
-    us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count());
-    if (!epoch.ship.valid()) std::fprintf(stderr, "synthetic epoch %d: %s\n", k, epoch.ship.reason.c_str());
-  }
-  std::sort(us.begin() + 20, us.end());  // the first epochs fill the motion history
-  return us[20 + (us.size() - 20) / 2];
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -114,7 +67,6 @@ int main(int argc, char** argv) {
   }
 
   const ScenarioConfig sea = bench::LoadScenarioOrDie(sea_path);
-  const ShipMotion sea_motion(sea.attitude, sea.track);
   // The heads' clock spec, as the ship's engineers would configure it: the simulated jitter.
   for (std::size_t s = 0; s < sea.sensors.size() && s < config.heads.size(); ++s) {
     config.heads[s].timestamp_sigma_s = sea.sensors[s].timestamp_jitter_s;
@@ -122,58 +74,23 @@ int main(int argc, char** argv) {
 
   // 1. Dock calibrations.
   const ScenarioConfig dock = bench::LoadScenarioOrDie(std::string(ASTRODECK_SOURCE_DIR) + "/config/scenarios/paper-dock.yaml");
-  const ShipAttitudeAngles reference = ShipAttitudeAnglesFromDeg(dock.attitude);
   FusionEngine engine(config);
   std::map<SensorId, InstallationCalibration> calibrations;
-  for (std::size_t s = 0; s < dock.sensors.size(); ++s) {
-    std::vector<CalibrationFrame> input;
-    bench::RunSensorFrames(dock, s, catalog.value, 0, [&](const SimulatedFrame& truth, const FrameSolution& solution) {
-      input.push_back(CalibrationFrameFrom(solution, "frame " + std::to_string(truth.index), truth.stamp_utc));
-    });
-    const CalibrationResult result = CalibrateInstallation(input, DpFromDeck(reference));
-    if (!result.ok()) {
-      std::fprintf(stderr, "calibration of sensor %zu failed: %s\n", s, result.reason.c_str());
-      return 1;
-    }
-    const SensorId id = dock.sensors[s].sensor.id;
-    calibrations[id] = MakeCalibration(id, result, reference, dock.sensors[s].sensor.refraction_model);
-    engine.SetCalibration(calibrations[id]);
+  std::map<SensorId, CalibrationResult> results;
+  std::string error;
+  if (!bench::CalibrateDockHeads(dock, catalog.value, 0, &engine, &calibrations, &results, &error)) {
+    std::fprintf(stderr, "%s\n", error.c_str());
+    return 1;
+  }
+  for (const auto& [id, result] : results) {
     std::printf("calibrated %s from %d dock frames: sigma %.3f / %.3f / %.3f\"\n", SensorIdName(id), result.frames_used,
                 result.sigma_arcsec.azimuth, result.sigma_arcsec.elevation, result.sigma_arcsec.roll);
   }
 
-  // 2. The sea run, both heads through their pipelines.
-  std::vector<std::vector<HeadFrame>> head_frames(sea.sensors.size());
-  std::vector<std::vector<Mat3>> truth(sea.sensors.size());
-  std::vector<SensorId> ids;
-  for (std::size_t s = 0; s < sea.sensors.size(); ++s) {
-    const SensorId id = sea.sensors[s].sensor.id;
-    ids.push_back(id);
-    bench::RunSensorFrames(sea, s, catalog.value, frames, [&](const SimulatedFrame& t, const FrameSolution& solution) {
-      // The truth at the time the frame is labelled with (the camera's stamp): what a consumer
-      // of an attitude stamped so should get (the true mid-exposure without jitter).
-      truth[s].push_back(sea_motion.DpFromDeckAt(t.t_s + static_cast<double>(t.stamp_unix_ns - t.utc_unix_ns) * 1e-9));
-      if (solution.ok()) {
-        head_frames[s].push_back(HeadFrameFrom(id, t.stamp_unix_ns, sea.exposure_s, solution));
-      } else {
-        head_frames[s].push_back({id, t.stamp_unix_ns, sea.exposure_s, {}});
-      }
-    });
-  }
-
-  // The scenario's gyro, when it has one (fed as it would arrive live, as `fuse --rates`).
-  std::vector<AngularRateSample> rates;
-  if (!no_gyro) {
-    double duration_s = 0.0;
-    for (const SimulatedSensorConfig& sensor : sea.sensors) {
-      duration_s = std::max(duration_s, sensor.time_offset_s + sensor.frames / sea.frame_rate_hz);
-    }
-    for (const GyroSample& g : SimulateGyro(sea, duration_s + 0.5)) {
-      rates.push_back({g.utc_unix_ns, g.omega_deck, g.sigma_rad_per_s * g.sigma_rad_per_s * Mat3::Identity()});
-    }
-  }
-  std::printf("time alignment: %s\n", rates.empty() ? "the motion history (no gyro, or no_gyro)" : "the scenario's gyro");
-  std::size_t next_rate = 0;
+  // 2. The sea run, both heads through their pipelines, with the scenario's gyro when it has
+  // one (fed as it would arrive live, as `fuse --rates`).
+  const bench::SeaRun run = bench::RunSeaHeads(sea, catalog.value, frames, !no_gyro);
+  std::printf("time alignment: %s\n", run.rates.empty() ? "the motion history (no gyro, or no_gyro)" : "the scenario's gyro");
 
   // 3. Fusion at A1's epochs; single heads at their own frames.
   Accumulator fused;
@@ -183,19 +100,10 @@ int main(int argc, char** argv) {
   int left_out[3] = {0, 0, 0};  // heads left out: inconsistent, too few stars (clouds), other
   std::vector<double> engine_us;
   FusionEpoch last;
-  for (std::size_t e = 0; e < head_frames[0].size(); ++e) {
-    const std::int64_t epoch = head_frames[0][e].utc_unix_ns;
-    std::vector<HeadFrame> input{head_frames[0][e]};
-    for (std::size_t s = 1; s < head_frames.size(); ++s) {
-      const long k = NearestFrameIndex(head_frames[s], epoch);
-      if (k >= 0) input.push_back(head_frames[s][static_cast<std::size_t>(k)]);
-    }
-    while (next_rate < rates.size() && rates[next_rate].utc_unix_ns <= epoch + 1'000'000'000) {
-      engine.AddAngularRate(rates[next_rate++]);
-    }
-    const auto start = std::chrono::steady_clock::now();
-    last = engine.Fuse(input);
-    engine_us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count());
+  bench::FuseAtFirstHeadEpochs(engine, run, [&](std::size_t e, const std::vector<HeadFrame>&, const FusionEpoch& epoch,
+                                                double us) {
+    last = epoch;
+    engine_us.push_back(us);
     ++by_status[static_cast<int>(last.ship.status)];
     for (const HeadContribution& c : last.ship.heads) {
       if (c.used) continue;
@@ -208,18 +116,21 @@ int main(int argc, char** argv) {
       std::printf("epoch %zu %s:%s\n", e, FusionStatusName(last.ship.status), why.c_str());
     }
     if (last.ship.status == FusionStatus::kFused) {
-      fused.Add(Difference(Angles(last.ship.R_dp_from_deck), Angles(truth[0][e])), last.ship.sigma_rad);
+      fused.Add(bench::EulerDifference(bench::EulerTriple(last.ship.R_dp_from_deck), bench::EulerTriple(run.truth_R_dp_from_deck[0][e])),
+                last.ship.sigma_rad);
     }
-  }
+  });
   // The single heads at their own frames: the head's stars alone with its calibration, the
   // covariance of eq. 16 (fusion.hpp SolveHead).
+  const std::vector<std::vector<HeadFrame>>& head_frames = run.frames;
+  const std::vector<SensorId>& ids = run.heads;
   for (std::size_t s = 0; s < head_frames.size(); ++s) {
     const InstallationCalibration& calibration = calibrations.at(ids[s]);
     for (std::size_t e = 0; e < head_frames[s].size(); ++e) {
       if (head_frames[s][e].stars.size() < 3) continue;
       const std::optional<HeadSolution> own = SolveHead({&head_frames[s][e], &calibration, {}});
       if (!own) continue;
-      heads[s].Add(Difference(Angles(own->R_dp_from_deck), Angles(truth[s][e])),
+      heads[s].Add(bench::EulerDifference(bench::EulerTriple(own->R_dp_from_deck), bench::EulerTriple(run.truth_R_dp_from_deck[s][e])),
                    EulerAngleSigmas(own->R_dp_from_deck, own->covariance_deck));
     }
   }
@@ -255,6 +166,6 @@ int main(int argc, char** argv) {
   }
   std::sort(engine_us.begin(), engine_us.end());
   std::printf("engine per epoch on this run: median %.1f us\n", engine_us.empty() ? 0.0 : engine_us[engine_us.size() / 2]);
-  std::printf("engine per epoch, 2 heads x 60 stars (synthetic): median %.1f us (target <= 50)\n", FusionMicroseconds());
+  std::printf("engine per epoch, 2 heads x 60 stars (synthetic): median %.1f us (target <= 50)\n", bench::SyntheticFusionMicroseconds(2, 60));
   return 0;
 }
