@@ -9,7 +9,7 @@
 // config/scenarios/at-sea-50hz.yaml 30` plays 10 s of two heads at 50 Hz thirty times (5 min,
 // `simulate --repeat`), and reports each head's frames published and processed (the services'
 // ServiceStatus.frames_processed: a frame not processed was dropped) and the CPU each process
-// used (/proc/PID/stat).
+// used (/proc/PID/stat) and its peak resident memory (VmHWM, /proc/PID/status).
 //
 // Both heads are calibrated from a simulated dock night first (`astrodeck calibrate`), then
 // `astrodeck simulate --publish` plays the scenario at real time into two astrodeck-sensor
@@ -207,11 +207,22 @@ int main(int argc, char** argv) {
     if (s.kind() == msg::SERVICE_KIND_SENSOR) last_status[s.sensor_id()] = s;
   }
   const double run_s = std::chrono::duration<double>(Clock::now() - run_start).count();
+  // Peak resident memory of a process so far (VmHWM, /proc/PID/status), MiB.
+  const auto peak_rss_mib = [](pid_t pid) {
+    std::ifstream status("/proc/" + std::to_string(pid) + "/status");
+    for (std::string line; std::getline(status, line);) {
+      if (line.rfind("VmHWM:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;  // kB
+    }
+    return -1.0;
+  };
   std::vector<std::pair<std::string, double>> cpu;
+  std::vector<double> peak_mib;
   if (!cpu_at_start.empty()) {
     cpu.emplace_back("astrodeck-fusion", cpu_s(fusion.pid()) - cpu_at_start[0]);
+    peak_mib.push_back(peak_rss_mib(fusion.pid()));
     for (std::size_t i = 0; i < sensors.size(); ++i) {
       cpu.emplace_back("astrodeck-sensor A" + std::to_string(i + 1), cpu_s(sensors[i]->pid()) - cpu_at_start[i + 1]);
+      peak_mib.push_back(peak_rss_mib(sensors[i]->pid()));
     }
   }
 
@@ -275,9 +286,9 @@ int main(int argc, char** argv) {
     }
     if (!gaps.empty()) std::printf("  A%u frames the probe missed, after:%s\n", sensor, gaps.c_str());
   }
-  for (const auto& [name, seconds] : cpu) {
-    std::printf("  CPU %-22s %7.1f s over %.0f s (%.0f %% of one core)\n", name.c_str(), seconds, run_s,
-                100.0 * seconds / run_s);
+  for (std::size_t i = 0; i < cpu.size(); ++i) {
+    std::printf("  CPU %-22s %7.1f s over %.0f s (%.0f %% of one core), peak RSS %.0f MiB\n", cpu[i].first.c_str(),
+                cpu[i].second, run_s, 100.0 * cpu[i].second / run_s, peak_mib[i]);
   }
   fusion.Stop(std::chrono::seconds(3));
   for (auto& s : sensors) s->Stop(std::chrono::seconds(3));

@@ -170,6 +170,7 @@ FrameBound BoundOfFrame(const ScenarioConfig& scenario, std::size_t s, const Sim
 // pipeline loses information.
 struct CentroidEfficiency {
   double z2[4][2] = {};
+  std::vector<double> abs_z[4][2];  // for the robust sigma (1.4826 median |z|), which the RMS's tail hides
   double reported2[4] = {};  // (reported sigma / bound sigma)^2, across
   int n[4] = {};
   void Add(const SimulatedFrame& frame, const FrameBound& bound, const FrameSolution& solution, double plate_rad_per_px,
@@ -195,6 +196,7 @@ struct CentroidEfficiency {
         for (int a = 0; a < 2; ++a) {
           const double along_axis = axes.eigenvectors().col(a).dot(d);
           z2[m][a] += along_axis * along_axis / axes.eigenvalues()[a];
+          abs_z[m][a].push_back(std::abs(along_axis) / std::sqrt(axes.eigenvalues()[a]));
         }
         const double across = std::sqrt(axes.eigenvalues()[0] + seeing_px * seeing_px);
         const double reported = star.sigma_rad / plate_rad_per_px;
@@ -483,14 +485,16 @@ int main(int argc, char** argv) {
   const char* methods[4] = {"weighted", "gaussian fit", "streak fit", "moments"};
   for (const auto& [name, c] : {std::pair<const char*, const CentroidEfficiency*>{"dock", &dock_centroids}, {"sea", &sea_centroids}}) {
     at += std::snprintf(text + at, sizeof text - static_cast<std::size_t>(at),
-                        "centroids in %s, error / pixel Cramer-Rao sigma, RMS across / along (reported sigma across / bound with seeing):", name);
+                        "centroids in %s, error / pixel Cramer-Rao sigma across / along: RMS, robust (1.4826 median |z|); "
+                        "reported sigma across / bound with seeing:\n", name);
     for (int m = 0; m < 4; ++m) {
       if (c->n[m] == 0) continue;
-      at += std::snprintf(text + at, sizeof text - static_cast<std::size_t>(at), "  %s %.2f / %.2f (%.2f) x%d;", methods[m],
+      at += std::snprintf(text + at, sizeof text - static_cast<std::size_t>(at),
+                          "    %-13s %6d stars: RMS %.2f / %.2f, robust %.2f / %.2f; reported %.2f\n", methods[m], c->n[m],
                           std::sqrt(c->z2[m][0] / c->n[m]), std::sqrt(c->z2[m][1] / c->n[m]),
-                          std::sqrt(c->reported2[m] / c->n[m]), c->n[m]);
+                          1.4826 * Quantile(c->abs_z[m][0], 0.5), 1.4826 * Quantile(c->abs_z[m][1], 0.5),
+                          std::sqrt(c->reported2[m] / c->n[m]));
     }
-    at += std::snprintf(text + at, sizeof text - static_cast<std::size_t>(at), "\n");
   }
   std::fputs(text, stdout);
 
