@@ -18,6 +18,7 @@ add_executable(astrodeck
   cmd_record.cpp
   cmd_replay.cpp
   cmd_report.cpp
+  recording_results.cpp
   folder_run.cpp
 )
 # The git revision at configure time, for the report's inputs ("unknown" outside a git checkout).

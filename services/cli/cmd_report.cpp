@@ -15,6 +15,7 @@
 #include "astrodeck/report/report.hpp"
 #include "commands.hpp"
 #include "folder_run.hpp"
+#include "recording_results.hpp"
 
 namespace astrodeck::cli {
 namespace {
@@ -32,6 +33,8 @@ std::vector<OptionSpec> Options() {
   options.push_back({"solve", "HEAD=CSV", "a head's astrodeck solve output (with --calibration: its ship attitude)", true});
   options.push_back({"fused", "CSV", "the astrodeck fuse output"});
   options.push_back({"alignment", "CSV", "the astrodeck fuse --alignment output"});
+  options.push_back({"recording", "FILE.mcap",
+                     "an astrodeck record file: its fused, single-head, alignment and calibration topics (instead of the CSVs)"});
   options.push_back({"snapshot", "HEAD=DIR", "a frame folder: its first solved frame, with the identified stars", true});
   options.push_back({"sensor", "HEAD=FILE", "the sensor file of a --snapshot head (required with it)", true});
   options.push_back({"accept-sigma", "A,E,ROLL", "acceptance: installation 1-sigma per angle, arcsec, default 1,1,10"});
@@ -105,7 +108,7 @@ int RunReport(const std::vector<std::string>& argv) {
     std::printf(
         "usage: astrodeck report --calibration cal-a1.yaml [--calibration cal-a2.yaml ...]\n"
         "                        [--calibration-frames A1=frames.csv ...] [--solve A1=solve.csv ...]\n"
-        "                        [--fused fused.csv] [--alignment alignment.csv]\n"
+        "                        [--fused fused.csv] [--alignment alignment.csv] [--recording run.mcap]\n"
         "                        [--snapshot A1=DIR --sensor A1=FILE ...] --out report.html\n\n"
         "Writes one self-contained HTML file (inline CSS and SVG, no script, nothing fetched when it\n"
         "is opened): the verdict against the acceptance limits, the installation angles with their std\n"
@@ -132,13 +135,24 @@ int RunReport(const std::vector<std::string>& argv) {
   for (const auto* m : {&frames, &solves, &sensors}) {
     for (const auto& [head, path] : *m) inputs.push_back(path);
   }
-  for (const char* option : {"fused", "alignment"}) {
+  for (const char* option : {"fused", "alignment", "recording"}) {
     if (const auto path = args.Value(option)) inputs.push_back(*path);
   }
   std::string error;
   if (!io::CheckOutputPath(out, inputs, &error)) throw Failure("--out " + error);
-  if (args.Values("calibration").empty() && solves.empty() && !args.Value("fused")) {
-    throw UsageError("report: nothing to report: give --calibration, --solve or --fused");
+  if (args.Values("calibration").empty() && solves.empty() && !args.Value("fused") && !args.Value("recording")) {
+    throw UsageError("report: nothing to report: give --calibration, --solve, --fused or --recording");
+  }
+  // A recording stands in for the CSVs, so it cannot be given with them.
+  std::optional<RecordingResults> recording;
+  if (const auto path = args.Value("recording")) {
+    for (const char* option : {"fused", "alignment"}) {
+      if (args.Value(option)) throw UsageError(std::string("report: --recording and --") + option + ": give one or the other");
+    }
+    if (!solves.empty()) throw UsageError("report: --recording and --solve: give one or the other");
+    io::Loaded<RecordingResults> read = ReadRecordingResults(*path);
+    if (!read.ok()) throw Failure("--recording " + read.ErrorText());
+    recording = std::move(read.value);
   }
 
   for (const std::string& path : args.Values("calibration")) {
@@ -180,6 +194,21 @@ int RunReport(const std::vector<std::string>& argv) {
     if (!table.ok()) throw Failure(table.ErrorText());
     in.alignment = std::move(table.value);
     in.alignment_file = *path;
+  }
+  if (recording) {
+    const std::string path = *args.Value("recording");
+    for (auto& [head, rows] : recording->solves) in.solves.push_back({head, path + " (" + SensorIdName(head) + ")", rows});
+    in.fused = recording->fused;
+    in.fused_file = path;
+    in.alignment = recording->alignment;
+    in.alignment_file = path;
+    // The recorded calibrations of heads without a --calibration file.
+    for (const auto& [head, calibration] : recording->calibrations) {
+      bool given = false;
+      for (const report::HeadCalibration& c : in.calibrations) given = given || c.calibration.sensor == head;
+      if (!given) in.calibrations.push_back({path + " (recorded InstallationCalibration)", calibration, {}});
+    }
+    in.inputs.insert(in.inputs.end(), recording->inputs.begin(), recording->inputs.end());
   }
   for (const auto& [head, dir] : snapshots) {
     const auto sensor = sensors.find(head);

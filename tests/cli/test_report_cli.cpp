@@ -155,4 +155,59 @@ TEST(ReportCli, BadInputsAreNamedAndNothingIsWritten) {
   EXPECT_FALSE(fs::exists(out));
 }
 
+// The count on the line of `topic` in `astrodeck replay --info` (its last column).
+long TopicCount(const std::string& info, const std::string& topic) {
+  const std::size_t at = info.find(topic + " ");
+  if (at == std::string::npos) return -1;
+  const std::size_t end = info.find('\n', at);
+  const std::string line = info.substr(at, end - at);
+  return std::stol(line.substr(line.find_last_of(' ') + 1));
+}
+
+// The number in `html` after `prefix` (e.g. "A1 (... (A1)): " then "100 frames").
+long NumberAfter(const std::string& html, const std::string& prefix) {
+  const std::size_t at = html.find(prefix);
+  if (at == std::string::npos) return -1;
+  return std::stol(html.substr(at + prefix.size()));
+}
+
+TEST(ReportCli, ARecordingStandsInForTheCsvs) {
+  // The recorded live at-sea run (tests/data/recordings): fused, single-head, alignment and
+  // calibration topics become the same sections as the CSVs would.
+  const Made& m = Report();
+  const std::string recording = "tests/data/recordings/at-sea.mcap";
+  const std::string out = m.dir + "/recording.html";
+  const RunResult run = RunAstrodeck("report --recording " + recording + " --out " + out);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const std::string html = Slurp(out);
+  for (const char* heading : {"Summary", "Ship attitude over time", "Star counts and residuals over time",
+                              "Head-alignment monitor", "Inputs"}) {
+    EXPECT_THAT(html, HasSubstr(heading)) << heading;
+  }
+  EXPECT_THAT(html, HasSubstr("recorded InstallationCalibration"));
+  // Every recorded frame and attitude is accounted for, against the file's own counts.
+  const RunResult info = RunAstrodeck("replay --info " + recording);
+  ASSERT_EQ(info.exit_code, 0) << info.err;
+  const long frames_a1 = NumberAfter(html, "A1 (" + recording + " (A1)): ");
+  const long frames_a2 = NumberAfter(html, "A2 (" + recording + " (A2)): ");
+  EXPECT_EQ(frames_a1 + frames_a2, TopicCount(info.out, "astrodeck/sensor_attitude"));
+  // Ship attitudes: the fused epochs plus one per solved frame of each head.
+  const long unsolved_a1 = NumberAfter(html, "A1 (" + recording + " (A1)): " + std::to_string(frames_a1) + " frames, ");
+  const long unsolved_a2 = NumberAfter(html, "A2 (" + recording + " (A2)): " + std::to_string(frames_a2) + " frames, ");
+  const std::size_t table = html.find("Fused ship attitude (" + recording + ")");
+  ASSERT_NE(table, std::string::npos);
+  const long epochs = NumberAfter(html.substr(table), "<td>");
+  EXPECT_GT(epochs, 50);
+  EXPECT_EQ(epochs + (frames_a1 - unsolved_a1) + (frames_a2 - unsolved_a2), TopicCount(info.out, "astrodeck/ship_attitude"));
+
+  // Given with the CSVs it stands in for: refused; a file that is not a recording: named.
+  RunResult bad = RunAstrodeck("report --recording " + recording + " --fused " + m.dir + "/fused.csv --out " + out + ".2");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_THAT(bad.err, HasSubstr("--recording and --fused"));
+  bad = RunAstrodeck("report --recording " + m.dir + "/fused.csv --out " + out + ".2");
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_THAT(bad.err, HasSubstr("fused.csv"));
+  EXPECT_FALSE(fs::exists(out + ".2"));
+}
+
 }  // namespace

@@ -241,6 +241,22 @@ msg::AttitudeStatus AttitudeStatusFromFrame(FrameStatus status) {
   return msg::ATTITUDE_UNKNOWN;
 }
 
+const char* AttitudeStatusName(msg::AttitudeStatus status) {
+  switch (status) {
+    case msg::ATTITUDE_OK: return FrameStatusName(FrameStatus::kOk);
+    case msg::ATTITUDE_BAD_IMAGE: return FrameStatusName(FrameStatus::kBadImage);
+    case msg::ATTITUDE_BAD_CONDITIONS: return FrameStatusName(FrameStatus::kBadConditions);
+    case msg::ATTITUDE_TOO_FEW_STARS: return FrameStatusName(FrameStatus::kTooFewStars);
+    case msg::ATTITUDE_NO_MATCH: return FrameStatusName(FrameStatus::kNoMatch);
+    case msg::ATTITUDE_DEGENERATE_GEOMETRY: return FrameStatusName(FrameStatus::kDegenerateGeometry);
+    case msg::ATTITUDE_NO_CONVERGENCE: return FrameStatusName(FrameStatus::kNoConvergence);
+    case msg::ATTITUDE_HIGH_RESIDUAL: return FrameStatusName(FrameStatus::kHighResidual);
+    case msg::ATTITUDE_DEGRADED: return "degraded";
+    case msg::ATTITUDE_UNKNOWN: break;
+  }
+  return "unknown";
+}
+
 msg::AttitudeMode AttitudeModeFromIdentification(IdentificationMode mode) {
   return mode == IdentificationMode::kTracking ? msg::MODE_TRACKING : msg::MODE_LOST_IN_SPACE;
 }
@@ -394,6 +410,14 @@ HeadFrame HeadFrameFromMsg(const msg::StarObservations& m) {
     frame.stars.push_back(star);
   }
   return frame;
+}
+
+FusionStatus FusionStatusFromSolution(msg::SolutionStatus status) {
+  switch (status) {
+    case msg::SOLUTION_OK: return FusionStatus::kFused;
+    case msg::SOLUTION_DEGRADED: return FusionStatus::kSingle;
+    default: return FusionStatus::kInvalid;
+  }
 }
 
 msg::SolutionStatus SolutionStatusFromFusion(FusionStatus status) {

@@ -74,6 +74,9 @@ cv::Mat ImageFromMsg(const msg::RawImage& m, std::string* error);
 // --- pipeline results ------------------------------------------------------------------
 msg::AttitudeStatus AttitudeStatusFromFrame(FrameStatus status);
 msg::AttitudeMode AttitudeModeFromIdentification(IdentificationMode mode);
+// The solve CSV's name of a recorded status (FrameStatusName's; NO_MATCH also stands for
+// ambiguous), "degraded" or "unknown".
+const char* AttitudeStatusName(msg::AttitudeStatus status);
 // Status, mode, counts and, when ok, q_dp_from_sensor, covariance, residual and sigmas (else
 // the identity quaternion and zeros). Sets sensor_id, frame_seq and utc from the arguments.
 msg::SensorAttitude SensorAttitudeMsg(SensorId sensor, std::uint64_t frame_seq, std::int64_t utc_unix_ns,
@@ -91,6 +94,9 @@ msg::ShipAttitude ShipAttitudeMsg(std::uint32_t source_id, std::int64_t utc_unix
 HeadFrame HeadFrameFromMsg(const msg::StarObservations& m);
 // fused -> SOLUTION_OK, single -> SOLUTION_DEGRADED, invalid -> SOLUTION_NO_SOLUTION.
 msg::SolutionStatus SolutionStatusFromFusion(FusionStatus status);
+// Its inverse for a recorded fused attitude: SOLUTION_OK fused, SOLUTION_DEGRADED single, else
+// invalid.
+FusionStatus FusionStatusFromSolution(msg::SolutionStatus status);
 // SOURCE_ID_FUSED, at the epoch; an invalid one has the identity attitude and zeros.
 msg::ShipAttitude FusedShipAttitudeMsg(const FusedAttitude& fused);
 msg::RadarMountAttitude RadarMountAttitudeMsg(const MountAttitude& mount, std::int64_t utc_unix_ns,
