@@ -295,6 +295,7 @@ int main(int argc, char** argv) {
   std::vector<Vec3> run_ratio_used;
   std::vector<double> plot_x[3], plot_z[3], run_x, run_line[3];
   int failed_runs = 0, epochs_total = 0, epochs_fused = 0;
+  std::string failures;  // "run K: why", one per line
   // The calibrations against their own bound (sensor axes: roll, cross Y, cross Z), per head.
   std::map<SensorId, std::pair<Vec3, Vec3>> calibration_stats;  // sum error^2, sum bound^2
   std::map<SensorId, int> calibration_count;
@@ -328,6 +329,7 @@ int main(int argc, char** argv) {
         });
     if (!calibrated) {
       std::fprintf(stderr, "\nrun %d: %s\n", run, error.c_str());
+      failures += "  run " + std::to_string(run) + ": " + error + "\n";
       ++failed_runs;
       continue;
     }
@@ -496,6 +498,9 @@ int main(int argc, char** argv) {
                           std::sqrt(c->reported2[m] / c->n[m]));
     }
   }
+  if (!failures.empty()) {
+    at += std::snprintf(text + at, sizeof text - static_cast<std::size_t>(at), "runs without a sea run:\n%s", failures.c_str());
+  }
   std::fputs(text, stdout);
 
   if (!options.svg.empty()) {
@@ -503,14 +508,16 @@ int main(int argc, char** argv) {
     const char* names[3] = {"heading", "pitch", "roll"};
     for (int a = 0; a < 3; ++a) {
       report::SvgPanel panel;
-      panel.title = std::string(names[a]) + ": fused error / Cramer-Rao sigma per epoch (band +-1.2, the goal)";
-      // At most 4000 points per panel: every k-th epoch.
+      panel.title = std::string(names[a]) + ": fused error / Cramer-Rao sigma per epoch (band +-1; red: beyond 6, drawn at 6)";
+      // At most 4000 points per panel: every k-th epoch; the tail clipped at +-6 so the core shows.
+      constexpr double kClip = 6.0;
       const std::size_t step = std::max<std::size_t>(1, plot_x[a].size() / 4000);
       for (std::size_t i = 0; i < plot_x[a].size(); i += step) {
         panel.x.push_back(plot_x[a][i]);
-        panel.y.push_back(plot_z[a][i]);
+        panel.y.push_back(std::clamp(plot_z[a][i], -kClip, kClip));
+        panel.highlight.push_back(std::abs(plot_z[a][i]) > kClip);
       }
-      panel.band = 1.2;
+      panel.band = 1.0;
       panel.name = "epochs";
       panel.series.push_back({"each run's RMS ratio", "#e67e22", run_x, run_line[a]});
       panels.push_back(panel);
@@ -546,6 +553,8 @@ int main(int argc, char** argv) {
                  median.z(), p90.z(), worst.z(), used.x(), used.y(), used.z(), ratio_used.x(), ratio_used.y(),
                  ratio_used.z(), weighted.x(), weighted.y(), weighted.z(), sigma.x(), honest.x(), sigma.y(), honest.y(),
                  sigma.z(), honest.z());
+    std::fprintf(out, "The bench's whole summary (`astrodeck_bench_fusion_mc --runs %d --noise %s`):\n\n```text\n%s```\n\n",
+                 options.runs, options.noise.c_str(), text);
     std::fclose(out);
   }
   return 0;

@@ -5,7 +5,12 @@
 # docs/results.md: the paper's Tables 1-3 and single-head errors beside ours, the fused result
 # against the paper's under-10" claim, and the commit that measured them.
 #
-#   bash tools/results.sh [BUILD_DIR=build]        (about 3 minutes after the build)
+#   bash tools/results.sh [BUILD_DIR=build]        (about 12 minutes after the build)
+#
+# Then the fused attitude against the Cramer-Rao bound (astrodeck_bench_fusion_mc, MC_RUNS
+# random ships per noise level, default 50, about 4 minutes each, plots in docs/figures/),
+# and speed and scaling (astrodeck_bench_scaling; peak memory per service from
+# astrodeck_bench_e2e_latency).
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${1:-build}"
@@ -89,6 +94,87 @@ cat >>"$tmp" <<'EOF'
   calibration sigmas are arcseconds, and the tool warns that the targets need minutes of
   frames. The errors there are honest, not small.
 EOF
+
+runs="${MC_RUNS:-50}"
+echo "== the fused attitude against the Cramer-Rao bound, $runs runs per noise level" >&2
+mkdir -p "$out" "$here/docs/figures"
+cat >>"$tmp" <<EOF
+
+## Fused accuracy against the Cramer-Rao bound
+
+\`astrodeck_bench_fusion_mc --runs $runs\` at each noise level: each run is one ship, both heads
+installed within 0.5 deg of their design azimuth and elevation (0.3 deg in roll), calibrated on
+a dock night at a random site (latitude -60 to 60 deg), time (2010-2024) and heading (100 frames
+per head), then a sea run at another random site, time and heading, 0-10 m/s, rolling 1-8 deg
+(8-14 s) plus a 0-2 deg swell, pitching 0.5-3 deg, yawing 0.1-0.8 deg (100 frames per head,
+A2 50 ms after A1, the gyro as in at-sea.yaml). Every frame is rendered and goes through the
+real pipelines, calibrations and fusion engine; the errors are against the simulator's truth.
+
+The bound (core/cramer_rao.hpp) is computed from what the simulator rendered, for each fused
+epoch: every star's pixel information from its noise-free image (shot, read and ADC noise, the
+PSF integrated over the pixels and along its trail, the flux unknown), the seeing per star,
+each head's motion in its mount (paper noise), the calibration's own bound from the dock night's
+frames (with the mount motion's correlation in time), the gyro's noise over A2's 50 ms offset.
+It is the bound of an estimator that uses one epoch's images; it leaves out the overlap of
+neighbouring stars and takes the trail's shape as known, so it is if anything optimistic. The
+per-star check compares each identified centroid with its own pixel bound.
+
+EOF
+"$build/bench/astrodeck_bench_fusion_mc" --runs "$runs" --noise bundled --svg "$here/docs/figures/fusion-mc-bundled.svg" \
+  --csv "$out/fusion-mc-bundled.csv" --markdown "$tmp" >&2
+echo "![Bundled noise: fused error over the bound's sigma per epoch](figures/fusion-mc-bundled.svg)" >>"$tmp"
+echo >>"$tmp"
+"$build/bench/astrodeck_bench_fusion_mc" --runs "$runs" --noise paper --svg "$here/docs/figures/fusion-mc-paper.svg" \
+  --csv "$out/fusion-mc-paper.csv" --markdown "$tmp" >&2
+echo "![Paper noise: fused error over the bound's sigma per epoch](figures/fusion-mc-paper.svg)" >>"$tmp"
+cat >>"$tmp" <<'EOF'
+
+What the runs say (docs/fusion.md, "Against the Cramer-Rao bound", has more):
+
+- **The calibrations reach their bound.** Calibration error over its bound is near 1 on every
+  axis at both noise levels (at the paper's noise the mount motion's correlation makes a 10 s
+  night worth a few frames, and the bound says the same).
+- **The centroids reach theirs in the core of the distribution.** The robust sigma (1.4826
+  median |z|) of the centroid error over its pixel bound is 1.0-1.1 for compact stars and for
+  trails, across and along; the RMS is larger because of a tail of stars a few sigma out
+  (blends and neighbours, which the bound leaves out, and faint trails). The reported
+  per-star sigmas match the bound with the seeing (the "reported" column).
+- **The fused attitude is above the goal of 1.2 at the bundled noise** (see the table): the
+  same tail of stars, weighted as if they were as good as their SNR says, and the stars the
+  pipeline does not use (the bound over the stars used is lower than over all). The reported
+  fused sigmas are honest against the actual errors all the same (error / sigma near 1,
+  about 1 % beyond 3 sigma).
+- **At the paper's noise the bound is met in heading and pitch, not in roll.** Roll there is
+  set by each head's motion in its mount (54-63" about the boresight): the joint solve weights
+  the heads by their stars only, so a head's mount motion passes into the fused roll, as the
+  "star-weighted joint solve, expected" row shows; weighting each head by its stars and its own
+  common error (the bound's F_k) would close most of that gap. Per epoch the reported sigma is
+  right on average but too small in some epochs (the tail beyond 3 sigma): the engine's
+  covariance knows the calibrations' sigmas but not the heads' motion in their mounts at sea.
+- A dock night that cannot be calibrated leaves its ship without a sea run; the summary names
+  such runs and why (a head whose every frame failed lost-in-space is a finding in itself).
+EOF
+
+echo "== speed and scaling" >&2
+{
+  echo
+  echo "## Speed and scaling"
+  echo
+  echo "\`astrodeck_bench_scaling\` (one core, medians over 40 frames per row) and, for the memory, the real"
+  echo "processes of \`astrodeck_bench_e2e_latency 100\` (two heads at sea at 10 Hz over DDS)."
+  echo
+} >>"$tmp"
+"$build/bench/astrodeck_bench_scaling" --markdown "$tmp" >/dev/null
+e2e="$("$build/bench/astrodeck_bench_e2e_latency" 100 2>/dev/null || true)"
+{
+  echo "### Peak memory per service (VmHWM), two heads at sea over DDS"
+  echo
+  echo "| service | peak RSS | CPU |"
+  echo "|---|---|---|"
+  echo "$e2e" | sed -n 's/^ *CPU \(astrodeck-[a-z]*\( A[0-9]\)\{0,1\}\) *\([0-9.]* s over [0-9]* s (.*)\), peak RSS \([0-9]*\) MiB/| \1 | \4 MiB | \3 |/p'
+  echo
+} >>"$tmp"
 mv "$tmp" "$doc"
+
 trap - EXIT
 echo "wrote $doc" >&2
