@@ -20,6 +20,7 @@
 #include <cstdlib>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <opencv2/core/utility.hpp>
@@ -91,6 +92,15 @@ StarCatalog SyntheticSky(const Vec3& centre, double radius_rad, int per_field, d
     stars.push_back(star);
   }
   return StarCatalog(std::move(stars));
+}
+
+// The same frames lost-in-space and tracking; says on stderr how many solved.
+std::pair<StageTimes, StageTimes> RunBoth(const ScenarioConfig& scenario, const io::SensorSetup& setup,
+                                          const StarCatalog& catalog, int frames, const std::string& label) {
+  std::pair<StageTimes, StageTimes> both{Run(scenario, setup, catalog, frames, false), Run(scenario, setup, catalog, frames, true)};
+  std::fprintf(stderr, "  %s: %d of %d frames solved lost-in-space, %d of %d tracking\n", label.c_str(), both.first.ok,
+               both.first.frames, both.second.ok, both.second.frames - 1);
+  return both;
 }
 
 struct Table {
@@ -211,12 +221,9 @@ int main(int argc, char** argv) {
     const StarCatalog sky = SyntheticSky(centre, 15.0 * kDegToRad, per_field, field_sr, 17 + per_field);
     ScenarioConfig synthetic = dock;
     synthetic.magnitude_limit = 6.5;
-    const StageTimes l = Run(synthetic, a1, sky, frames, false);
-    const StageTimes t = Run(synthetic, a1, sky, frames, true);
+    const auto [l, t] = RunBoth(synthetic, a1, sky, frames, std::to_string(per_field) + " stars");
     md.Line("| %d | %.0f | %.2f ms | %.3f ms | %.3f ms | %.2f ms | %.2f ms |", per_field, Median(l.stars), Median(l.extract_ms),
             Median(l.identify_ms), Median(l.attitude_ms), Median(l.frame_ms), Median(t.frame_ms));
-    std::fprintf(stderr, "  %d: %d of %d frames solved lost-in-space, %d of %d tracking\n", per_field, l.ok, l.frames, t.ok,
-                 t.frames - 1);
   }
   md.Blank();
 
@@ -239,12 +246,9 @@ int main(int argc, char** argv) {
     scenario.sensors[0].sensor.camera = c;
     scenario.imaging.psf_sigma_px *= scale;  // the same optics: the spot twice as many pixels wide
     setup.pipeline.extraction.psf_sigma_px *= scale;
-    const StageTimes l = Run(scenario, setup, catalog.value, frames, false);
-    const StageTimes t = Run(scenario, setup, catalog.value, frames, true);
+    const auto [l, t] = RunBoth(scenario, setup, catalog.value, frames, std::to_string(size) + " px");
     md.Line("| %d x %d | %.2f ms | %.2f ms | %.2f ms | %.2f ms |", size, size, Median(l.extract_ms),
             Median(l.extract_ms) / (size * size / 1e6), Median(l.frame_ms), Median(t.frame_ms));
-    std::fprintf(stderr, "  %d: %d of %d frames solved lost-in-space, %d of %d tracking\n", size, l.ok, l.frames, t.ok,
-                 t.frames - 1);
   }
   md.Blank();
 

@@ -127,12 +127,18 @@ Mat3 HeadInformation(int stars, double radius_deg, std::mt19937& rng) {
   return I;
 }
 
-TEST(FusedBound, WithoutCommonErrorsItIsTheJointStarBound) {
-  std::mt19937 rng(3);
+// A1 astern and A2 to port, 50 stars each, no common errors yet.
+std::vector<HeadBoundInput> TwoHeads(unsigned seed) {
+  std::mt19937 rng(seed);
   std::vector<HeadBoundInput> heads(2);
   heads[0].R_deck_from_sensor = DeckFromSensor({185.0 * kDegToRad, 39.0 * kDegToRad, 0.0});
   heads[1].R_deck_from_sensor = DeckFromSensor({275.0 * kDegToRad, 35.0 * kDegToRad, 0.0});
   for (HeadBoundInput& head : heads) head.information_sensor = HeadInformation(50, 4.0, rng);
+  return heads;
+}
+
+TEST(FusedBound, WithoutCommonErrorsItIsTheJointStarBound) {
+  const std::vector<HeadBoundInput> heads = TwoHeads(3);
   const Mat3 joint = (heads[0].R_deck_from_sensor * heads[0].information_sensor * heads[0].R_deck_from_sensor.transpose() +
                       heads[1].R_deck_from_sensor * heads[1].information_sensor * heads[1].R_deck_from_sensor.transpose())
                          .inverse();
@@ -143,11 +149,7 @@ TEST(FusedBound, WithoutCommonErrorsItIsTheJointStarBound) {
 }
 
 TEST(FusedBound, CommonErrorsAreWeighedOutByTheBoundNotByTheStarWeights) {
-  std::mt19937 rng(4);
-  std::vector<HeadBoundInput> heads(2);
-  heads[0].R_deck_from_sensor = DeckFromSensor({185.0 * kDegToRad, 39.0 * kDegToRad, 0.0});
-  heads[1].R_deck_from_sensor = DeckFromSensor({275.0 * kDegToRad, 35.0 * kDegToRad, 0.0});
-  for (HeadBoundInput& head : heads) head.information_sensor = HeadInformation(50, 4.0, rng);
+  std::vector<HeadBoundInput> heads = TwoHeads(4);
   // Head 0 moves in its mount: 60" about its boresight, 7" across; head 1 has a 0.1 s clock
   // error at 1 deg/s about the deck's bow axis.
   heads[0].common_covariance_sensor = Vec3(60.0, 7.0, 7.0).cwiseProduct(Vec3(60.0, 7.0, 7.0)).asDiagonal();

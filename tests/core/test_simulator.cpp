@@ -98,11 +98,17 @@ TEST(Simulator, TruthPixelsFollowTheFrameToFrameRotationOfTheMotionModel) {
   EXPECT_LT(*std::max_element(residuals_px.begin(), residuals_px.end()), 0.5);
 }
 
+// Frame 7 of the first sensor at sea (the ship rolling: trailed stars), with what made it.
+struct AtSeaFrame {
+  ScenarioConfig scenario = AtSea();
+  StarCatalog catalog = SyntheticCatalog(scenario, scenario.sensors[0]);
+  SensorSimulator simulator{scenario, 0, catalog};
+  SimulatedFrame frame = simulator.Frame(7);
+};
+
 TEST(Simulator, MotionBlurTrackIsCentredOnTheMidExposurePosition) {
-  const ScenarioConfig scenario = AtSea();
-  const StarCatalog catalog = SyntheticCatalog(scenario, scenario.sensors[0]);
-  const SensorSimulator simulator(scenario, 0, catalog);
-  const SimulatedFrame frame = simulator.Frame(7);
+  const AtSeaFrame at_sea;
+  const SimulatedFrame& frame = at_sea.frame;
   ASSERT_FALSE(frame.stars.empty());
   // A blurred star is a chain of equal-time segments (end of one = start of the next). The
   // chain's centroid (the time-averaged position) must sit at the truth pixel, which is the
@@ -136,10 +142,8 @@ TEST(Simulator, MotionBlurTrackIsCentredOnTheMidExposurePosition) {
 }
 
 TEST(Simulator, EachTruthStarNamesItsOwnRenderedTracks) {
-  const ScenarioConfig scenario = AtSea();
-  const StarCatalog catalog = SyntheticCatalog(scenario, scenario.sensors[0]);
-  const SensorSimulator simulator(scenario, 0, catalog);
-  const SimulatedFrame frame = simulator.Frame(7);
+  const AtSeaFrame at_sea;
+  const SimulatedFrame& frame = at_sea.frame;
   ASSERT_FALSE(frame.stars.empty());
   for (const TruthStar& star : frame.stars) {
     ASSERT_GE(star.track_count, 1u);
