@@ -508,11 +508,13 @@ int main(int argc, char** argv) {
     const char* names[3] = {"heading", "pitch", "roll"};
     for (int a = 0; a < 3; ++a) {
       report::SvgPanel panel;
-      panel.title = std::string(names[a]) + ": fused error / Cramer-Rao sigma per epoch (band +-1; red: beyond 6, drawn at 6)";
-      // At most 4000 points per panel: every k-th epoch; the tail clipped at +-6 so the core shows.
+      panel.title = std::string(names[a]) + ": fused error / Cramer-Rao sigma, epochs (every k-th, all beyond 3; red: beyond 6, at 6)";
+      // About 1000 points per panel (the file stays small): every k-th epoch and every one
+      // beyond 3; the tail clipped at +-6 so the core shows.
       constexpr double kClip = 6.0;
-      const std::size_t step = std::max<std::size_t>(1, plot_x[a].size() / 4000);
-      for (std::size_t i = 0; i < plot_x[a].size(); i += step) {
+      const std::size_t step = std::max<std::size_t>(1, plot_x[a].size() / 1000);
+      for (std::size_t i = 0; i < plot_x[a].size(); ++i) {
+        if (i % step != 0 && std::abs(plot_z[a][i]) <= 3.0) continue;
         panel.x.push_back(plot_x[a][i]);
         panel.y.push_back(std::clamp(plot_z[a][i], -kClip, kClip));
         panel.highlight.push_back(std::abs(plot_z[a][i]) > kClip);

@@ -35,9 +35,10 @@ point() {  # file: "(col, row)" of principal_point
   echo "# The paper's results beside ours"
   echo
   echo "Written by \`bash tools/results.sh\` on $(date -u +%Y-%m-%d) from commit $revision: every number of"
-  echo "ours below was measured by that run, live over DDS (the simulated cameras, two"
-  echo "\`astrodeck-sensor\` and \`astrodeck-fusion\`, each its own process, recorded by"
-  echo "\`astrodeck record\`; recordings in \`out/results/*/\`), against the simulator's truth."
+  echo "ours below was measured by that run, against the simulator's truth. The paper's tables"
+  echo "live over DDS (the simulated cameras, two \`astrodeck-sensor\` and \`astrodeck-fusion\`, each"
+  echo "its own process, recorded by \`astrodeck record\`; recordings in \`out/results/*/\`); the"
+  echo "Cramer-Rao Monte Carlo and the speed tables by the bench programs named in their sections."
   echo "The paper: Guo et al., Optics and Precision Engineering 24(3):609, 2016."
   echo
   echo "## Table 1: the sensors"
@@ -135,10 +136,12 @@ What the runs say (docs/fusion.md, "Against the Cramer-Rao bound", has more):
   axis at both noise levels (at the paper's noise the mount motion's correlation makes a 10 s
   night worth a few frames, and the bound says the same).
 - **The centroids reach theirs in the core of the distribution.** The robust sigma (1.4826
-  median |z|) of the centroid error over its pixel bound is 1.0-1.1 for compact stars and for
-  trails, across and along; the RMS is larger because of a tail of stars a few sigma out
-  (blends and neighbours, which the bound leaves out, and faint trails). The reported
-  per-star sigmas match the bound with the seeing (the "reported" column).
+  median |z|) of the centroid error over its pixel bound is 1.0-1.1 for compact stars (the
+  weighted centroid) and for trails (the streak fit), across and along; the RMS is larger
+  because of a tail of stars a few sigma out (blends and neighbours, which the bound leaves
+  out, and faint trails). The few hundred saturated (moments) and elongated dock stars are
+  well above their bounds. The reported per-star sigmas match the bound with the seeing (the
+  "reported" column).
 - **The fused attitude is above the goal of 1.2 at the bundled noise** (see the table): the
   same tail of stars, weighted as if they were as good as their SNR says, and the stars the
   pipeline does not use (the bound over the stars used is lower than over all). The reported
@@ -175,6 +178,7 @@ e2e="$("$build/bench/astrodeck_bench_e2e_latency" 100 2>/dev/null || true)"
   echo
 } >>"$tmp"
 mv "$tmp" "$doc"
+chmod 644 "$doc"
 
 trap - EXIT
 echo "wrote $doc" >&2
