@@ -295,6 +295,9 @@ int main(int argc, char** argv) {
   std::vector<Vec3> run_ratio_used;
   std::vector<double> plot_x[3], plot_z[3], run_x, run_line[3];
   int failed_runs = 0, epochs_total = 0, epochs_fused = 0;
+  // Epochs not scored (the bound assumes both heads): a head left out as inconsistent with the
+  // other (where the large errors would be), or with too few stars (clouds), or invalid.
+  int left_out_inconsistent = 0, left_out_few_stars = 0, epochs_invalid = 0;
   std::string failures;  // "run K: why", one per line
   // The calibrations against their own bound (sensor axes: roll, cross Y, cross Z), per head.
   std::map<SensorId, std::pair<Vec3, Vec3>> calibration_stats;  // sum error^2, sum bound^2
@@ -323,6 +326,8 @@ int main(int argc, char** argv) {
           const double plate = PinholeCamera(dock.sensors[s].sensor.camera).PlateScaleArcsecPerPx();
           dock_centroids.Add(frame, bound, solution, plate * kArcsecToRad, dock.seeing_sigma_arcsec / plate);
           const Mat3 information = bound.All();
+          // A frame whose stars do not fix all three axes (clouded: under two stars) is left out;
+          // the little it says across would lower the bound slightly.
           if (!Invertible(information)) return;
           dock_times[s].push_back(frame.t_s);
           dock_informations[s].push_back(information);
@@ -362,6 +367,12 @@ int main(int argc, char** argv) {
     bench::FuseAtFirstHeadEpochs(engine, sea_run, [&](std::size_t e, const std::vector<HeadFrame>& input,
                                                       const FusionEpoch& epoch, double) {
       ++epochs_total;
+      if (epoch.ship.status == FusionStatus::kInvalid) ++epochs_invalid;
+      for (const HeadContribution& c : epoch.ship.heads) {
+        if (c.used) continue;
+        if (c.reason.find("inconsistent") != std::string::npos) ++left_out_inconsistent;
+        else if (c.reason.find("stars <") != std::string::npos) ++left_out_few_stars;
+      }
       if (epoch.ship.status != FusionStatus::kFused) return;
       ++epochs_fused;
       const Mat3& R_true = sea_run.truth_R_dp_from_deck[0][e];
@@ -444,10 +455,12 @@ int main(int argc, char** argv) {
   char text[8192];
   int at = std::snprintf(text, sizeof text,
                          "%d runs (%d failed), %s noise, truth refraction %s: %d dock frames and %d sea frames per head "
-                         "each; %d of %d epochs fused\n"
+                         "each; %d of %d epochs fused and scored (not scored: a head left out as inconsistent %d, "
+                         "with too few stars %d; invalid %d)\n"
                          "                                     heading    pitch     roll   (arcsec)\n",
                          options.runs, failed_runs, options.noise.c_str(), RefractionModelName(sea_base.truth_refraction_model),
-                         options.dock_frames, options.frames, epochs_fused, epochs_total);
+                         options.dock_frames, options.frames, epochs_fused, epochs_total, left_out_inconsistent,
+                         left_out_few_stars, epochs_invalid);
   auto row = [&](const char* name, const Vec3& v) {
     at += std::snprintf(text + at, sizeof text - static_cast<std::size_t>(at), "  %-33s", name);
     for (int a = 0; a < 3; ++a) at += std::snprintf(text + at, sizeof text - static_cast<std::size_t>(at), "%9.3f", v[a]);
@@ -458,7 +471,7 @@ int main(int argc, char** argv) {
   row("  ratio (goal <= 1.2)", err.cwiseQuotient(bound));
   row("RMS bound over the stars used", used);
   row("  ratio", err.cwiseQuotient(used));
-  row("RMS star-weighted solve, expected", weighted);
+  row("star-weighted solve (bound's weights)", weighted);
   row("RMS reported sigma", sigma);
   row("  error / reported sigma", err.cwiseQuotient(sigma));
   row("  RMS of error / sigma per epoch", z);
@@ -548,7 +561,7 @@ int main(int argc, char** argv) {
                  "| per-run ratio: median / 90 %% / largest | %.2f / %.2f / %.2f | %.2f / %.2f / %.2f | %.2f / %.2f / %.2f |\n"
                  "| bound over the stars the pipeline used | %.3f\" | %.3f\" | %.3f\" |\n"
                  "| ratio to that bound | %.2f | %.2f | %.2f |\n"
-                 "| star-weighted joint solve, expected | %.3f\" | %.3f\" | %.3f\" |\n"
+                 "| star-weighted joint solve (the bound's star weights, heads' common errors as they come) | %.3f\" | %.3f\" | %.3f\" |\n"
                  "| RMS reported sigma; error / sigma | %.3f\"; %.2f | %.3f\"; %.2f | %.3f\"; %.2f |\n\n",
                  options.noise.c_str(), options.runs - failed_runs, all.n, err.x(), err.y(), err.z(), bound.x(), bound.y(),
                  bound.z(), ratio.x(), ratio.y(), ratio.z(), median.x(), p90.x(), worst.x(), median.y(), p90.y(), worst.y(),

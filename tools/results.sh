@@ -150,7 +150,7 @@ What the runs say (docs/fusion.md, "Against the Cramer-Rao bound", has more):
 - **At the paper's noise the bound is met in heading and pitch, not in roll.** Roll there is
   set by each head's motion in its mount (54-63" about the boresight): the joint solve weights
   the heads by their stars only, so a head's mount motion passes into the fused roll, as the
-  "star-weighted joint solve, expected" row shows; weighting each head by its stars and its own
+  "star-weighted joint solve" row shows; weighting each head by its stars and its own
   common error (the bound's F_k) would close most of that gap. Per epoch the reported sigma is
   right on average but too small in some epochs (the tail beyond 3 sigma): the engine's
   covariance knows the calibrations' sigmas but not the heads' motion in their mounts at sea.

@@ -70,6 +70,54 @@ TEST(StarPositionBound, TrailKeepsItsWidthButLosesAlongItsLength) {
   EXPECT_NEAR(split(1, 1), I(1, 1), 0.01 * I(1, 1));
 }
 
+// The expected electrons of `tracks` shifted by (dx, dy), times `scale`, in pixel (c, r): the
+// renderer's sub-steps, written out again here without the derivatives.
+double Expected(const std::vector<StarTrack>& tracks, double dx, double dy, double scale, double sigma, int c, int r) {
+  double mu = 0.0;
+  const double k = 1.0 / (sigma * std::sqrt(2.0));
+  for (const StarTrack& t : tracks) {
+    const double lx = t.end.col_px - t.start.col_px, ly = t.end.row_px - t.start.row_px;
+    const long steps = std::max(1L, static_cast<long>(std::ceil(std::hypot(lx, ly) / kMaxBlurStepPx)));
+    for (long i = 0; i < steps; ++i) {
+      const double f = (i + 0.5) / static_cast<double>(steps);
+      const double x = t.start.col_px + f * lx + dx, y = t.start.row_px + f * ly + dy;
+      const double fx = 0.5 * (std::erf((c + 0.5 - x) * k) - std::erf((c - 0.5 - x) * k));
+      const double fy = 0.5 * (std::erf((r + 0.5 - y) * k) - std::erf((r - 0.5 - y) * k));
+      mu += scale * t.electrons / static_cast<double>(steps) * fx * fy;
+    }
+  }
+  return mu;
+}
+
+TEST(StarPositionBound, MatchesABruteForceFisherWithTheFluxUnknown) {
+  // An uneven trail (three quarters of the light in its first half) on a sky with read noise,
+  // starting off the image's left edge: part of its light is cut off, so the position and the
+  // flux are correlated and the Schur complement matters.
+  ImagingConfig imaging = ShotNoiseOnly(0.9);
+  imaging.sky_background_e_per_px_per_s = 2000.0;
+  imaging.read_noise_e = 10.0;
+  imaging.gain_e_per_adu = 2.0;
+  const std::vector<StarTrack> tracks = {{{-2.0, 50.2}, {2.8, 52.6}, 3000.0}, {{2.8, 52.6}, {7.6, 55.0}, 1000.0}};
+  const Mat2 I = StarPositionInformation(tracks.data(), tracks.size(), 1.0, imaging, 0.1, 128, 128);
+  // Finite differences of the expected image; variance b + mu + read^2 + gain^2 / 12.
+  const double background = 200.0, fixed = 100.0 + 4.0 / 12.0, h = 1e-4;
+  Mat3 fisher = Mat3::Zero();
+  for (int r = 35; r < 70; ++r) {
+    for (int c = 0; c < 25; ++c) {
+      const double mu = Expected(tracks, 0, 0, 1, 0.9, c, r);
+      const Vec3 g((Expected(tracks, h, 0, 1, 0.9, c, r) - Expected(tracks, -h, 0, 1, 0.9, c, r)) / (2 * h),
+                   (Expected(tracks, 0, h, 1, 0.9, c, r) - Expected(tracks, 0, -h, 1, 0.9, c, r)) / (2 * h),
+                   (Expected(tracks, 0, 0, 1 + h, 0.9, c, r) - Expected(tracks, 0, 0, 1 - h, 0.9, c, r)) / (2 * h * 4000.0));
+      fisher += g * g.transpose() / (background + mu + fixed);
+    }
+  }
+  const Mat2 known_flux = fisher.topLeftCorner<2, 2>();
+  const Mat2 expected = known_flux - fisher.topRightCorner<2, 1>() * fisher.bottomLeftCorner<1, 2>() / fisher(2, 2);
+  EXPECT_TRUE(I.isApprox(expected, 1e-5)) << I << "\nexpected\n" << expected;
+  // Knowing the flux would tell more across the edge: the unknown flux costs information.
+  EXPECT_LT(I(0, 0), 0.99 * known_flux(0, 0));
+}
+
 TEST(StarPositionBound, SaturatedOrCloudedStarsCarryNothing) {
   ImagingConfig imaging = ShotNoiseOnly(0.8);
   // A core above full well gives nothing, but its wings still do.
@@ -107,11 +155,20 @@ TEST(StarAttitudeBound, BoresightStarConstrainsTheTwoCrossAxesOnly) {
   const Mat3 with_seeing = StarAttitudeInformation(camera, centre, a * Mat2::Identity(), seeing);
   const double expected = 1.0 / (1.0 / (a * focal_px * focal_px) + seeing * seeing);
   EXPECT_NEAR(with_seeing(1, 1), expected, 1e-5 * expected);
-  // Off axis, the null direction is the star's own line of sight.
+  // Off axis, against the image motion of a small attitude error worked out from the camera
+  // model: R_true = R_est exp([d]x) moves the star's direction to exp(-[d]x) w.
   const PixelCoord corner{900.0, 120.0};
   const Vec3 w = camera.PixelToSensor(corner);
-  const Mat3 off = StarAttitudeInformation(camera, corner, a * Mat2::Identity(), seeing);
-  EXPECT_LT((off * w).norm(), 1e-6 * off.norm());
+  const Mat3 off = StarAttitudeInformation(camera, corner, a * Mat2::Identity(), 0.0);
+  Eigen::Matrix<double, 2, 3> B;
+  for (int k = 0; k < 3; ++k) {
+    const Vec3 d = 1e-7 * Vec3::Unit(k);
+    const Projection plus = camera.SensorToPixel(ExpRotation(-d) * w), minus = camera.SensorToPixel(ExpRotation(d) * w);
+    B(0, k) = (plus.pixel.col_px - minus.pixel.col_px) / 2e-7;
+    B(1, k) = (plus.pixel.row_px - minus.pixel.row_px) / 2e-7;
+  }
+  const Mat3 expected_off = a * B.transpose() * B;
+  EXPECT_TRUE(off.isApprox(expected_off, 1e-5)) << off << "\nexpected\n" << expected_off;
   EXPECT_EQ(StarAttitudeInformation(camera, corner, Mat2::Zero(), seeing).norm(), 0.0);
 }
 
@@ -151,7 +208,7 @@ TEST(FusedBound, WithoutCommonErrorsItIsTheJointStarBound) {
 TEST(FusedBound, CommonErrorsAreWeighedOutByTheBoundNotByTheStarWeights) {
   std::vector<HeadBoundInput> heads = TwoHeads(4);
   // Head 0 moves in its mount: 60" about its boresight, 7" across; head 1 has a 0.1 s clock
-  // error at 1 deg/s about the deck's bow axis.
+  // error at 0.1 deg/s about the deck's bow axis.
   heads[0].common_covariance_sensor = Vec3(60.0, 7.0, 7.0).cwiseProduct(Vec3(60.0, 7.0, 7.0)).asDiagonal();
   heads[0].common_covariance_sensor *= kArcsecToRad * kArcsecToRad;
   const Vec3 alignment = Vec3(0.1 * kDegToRad * 0.1, 0.0, 0.0);
@@ -171,6 +228,10 @@ TEST(FusedBound, CommonErrorsAreWeighedOutByTheBoundNotByTheStarWeights) {
   const Mat3& R = heads[0].R_deck_from_sensor;
   const Mat3 single = R * (heads[0].information_sensor.inverse() + heads[0].common_covariance_sensor) * R.transpose();
   EXPECT_TRUE(FusedAttitudeBound({heads[0]}, Mat3::Zero()).isApprox(single, 1e-7));
+  // And the time alignment's error (deck axes) adds to it as it is.
+  const Mat3& R1 = heads[1].R_deck_from_sensor;
+  const Mat3 single1 = R1 * heads[1].information_sensor.inverse() * R1.transpose() + heads[1].common_covariance_deck;
+  EXPECT_TRUE(FusedAttitudeBound({heads[1]}, Mat3::Zero()).isApprox(single1, 1e-7));
 }
 
 TEST(CalibrationBound, IndependentFramesAverageAndCorrelatedOnesDoNot) {
