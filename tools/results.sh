@@ -154,6 +154,10 @@ What the runs say (docs/fusion.md, "Against the Cramer-Rao bound", has more):
   common error (the bound's F_k) would close most of that gap. Per epoch the reported sigma is
   right on average but too small in some epochs (the tail beyond 3 sigma): the engine's
   covariance knows the calibrations' sigmas but not the heads' motion in their mounts at sea.
+- Only epochs fused from both heads are scored (the bound assumes both). At the paper's noise
+  about 5 % of the epochs had a head left out as inconsistent with the other (the summary's
+  first line counts them): those are where the errors are largest, so the ratios there are if
+  anything low. At the bundled noise it happened twice in 4900 epochs.
 - A dock night that cannot be calibrated leaves its ship without a sea run; the summary names
   such runs and why (a head whose every frame failed lost-in-space is a finding in itself).
 EOF
