@@ -67,10 +67,7 @@ int main(int argc, char** argv) {
   }
 
   const ScenarioConfig sea = bench::LoadScenarioOrDie(sea_path);
-  // The heads' clock spec, as the ship's engineers would configure it: the simulated jitter.
-  for (std::size_t s = 0; s < sea.sensors.size() && s < config.heads.size(); ++s) {
-    config.heads[s].timestamp_sigma_s = sea.sensors[s].timestamp_jitter_s;
-  }
+  bench::ConfigureHeadsAsCharacterised(sea, true, &config);
 
   // 1. Dock calibrations.
   const ScenarioConfig dock = bench::LoadScenarioOrDie(std::string(ASTRODECK_SOURCE_DIR) + "/config/scenarios/paper-dock.yaml");

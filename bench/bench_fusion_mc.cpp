@@ -15,6 +15,8 @@
 // Usage: astrodeck_bench_fusion_mc [--runs N=50] [--noise bundled|paper] [--frames N=100]
 //          [--dock-frames N=100] [--seed S=1] [--truth-refraction paper|erfa]
 //          [--csv FILE] [--svg FILE] [--markdown FILE (appended)] [--run K]
+//          [--mount-motion known|unknown]   (the fusion config is told each head's mount motion,
+//          as characterised in dock, or not)
 #include <Eigen/Eigenvalues>
 
 #include <algorithm>
@@ -44,6 +46,7 @@ struct Options {
   std::string truth_refraction;  // empty: the scenario's
   std::string csv, svg, markdown;
   int only_run = -1;  // --run K: that run alone (the draws of the others are still made)
+  bool mount_unknown = false;  // --mount-motion unknown: fusion not told the heads' mount motion
 };
 
 [[noreturn]] void Usage(int code) {
@@ -51,6 +54,7 @@ struct Options {
                "usage: astrodeck_bench_fusion_mc [--runs N=50 (1-10000)] [--noise bundled|paper] [--frames N=100 (10-10000)]\n"
                "         [--dock-frames N=100 (10-10000)] [--seed S=1] [--truth-refraction paper|erfa]\n"
                "         [--csv FILE] [--svg FILE] [--markdown FILE (appended)] [--run K (that run alone)]\n"
+               "         [--mount-motion known|unknown (fusion told each head's motion in its mount, default known)]\n"
                "  bundled: paper-dock.yaml and at-sea.yaml's noise; paper: paper-dock-real.yaml and at-sea-real.yaml's\n"
                "  (3\" seeing, 10 %% scintillation, the heads moving in their mounts)\n");
   std::exit(code);
@@ -82,6 +86,13 @@ Options Parse(int argc, char** argv) {
     else if (a == "--seed") o.seed = static_cast<std::uint64_t>(IntArg("--seed", v, 0, 1 << 30));
     else if (a == "--noise") o.noise = v;
     else if (a == "--run") o.only_run = IntArg("--run", v, 0, 9999);
+    else if (a == "--mount-motion") {
+      if (std::string(v) != "known" && std::string(v) != "unknown") {
+        std::fprintf(stderr, "--mount-motion: '%s' is not known or unknown\n", v);
+        std::exit(2);
+      }
+      o.mount_unknown = std::string(v) == "unknown";
+    }
     else if (a == "--truth-refraction") o.truth_refraction = v;
     else if (a == "--csv") o.csv = v;
     else if (a == "--svg") o.svg = v;
@@ -313,9 +324,7 @@ int main(int argc, char** argv) {
     std::vector<std::vector<double>> dock_times(heads);
     std::vector<std::vector<Mat3>> dock_informations(heads);
     FusionConfig config;
-    for (std::size_t s = 0; s < sea.sensors.size() && s < config.heads.size(); ++s) {
-      config.heads[s].timestamp_sigma_s = sea.sensors[s].timestamp_jitter_s;
-    }
+    bench::ConfigureHeadsAsCharacterised(sea, !options.mount_unknown, &config);
     FusionEngine engine(config);
     std::map<SensorId, InstallationCalibration> calibrations;
     std::string error;
@@ -454,12 +463,13 @@ int main(int argc, char** argv) {
   }
   char text[8192];
   int at = std::snprintf(text, sizeof text,
-                         "%d runs (%d failed), %s noise, truth refraction %s: %d dock frames and %d sea frames per head "
+                         "%d runs (%d failed), %s noise, truth refraction %s, mount motion %s to fusion: %d dock "
+                         "frames and %d sea frames per head "
                          "each; %d of %d epochs fused and scored (not scored: a head left out as inconsistent %d, "
                          "with too few stars %d; invalid %d)\n"
                          "                                     heading    pitch     roll   (arcsec)\n",
                          options.runs, failed_runs, options.noise.c_str(), RefractionModelName(sea_base.truth_refraction_model),
-                         options.dock_frames, options.frames, epochs_fused, epochs_total, left_out_inconsistent,
+                         options.mount_unknown ? "unknown" : "known", options.dock_frames, options.frames, epochs_fused, epochs_total, left_out_inconsistent,
                          left_out_few_stars, epochs_invalid);
   auto row = [&](const char* name, const Vec3& v) {
     at += std::snprintf(text + at, sizeof text - static_cast<std::size_t>(at), "  %-33s", name);
@@ -471,7 +481,7 @@ int main(int argc, char** argv) {
   row("  ratio (goal <= 1.2)", err.cwiseQuotient(bound));
   row("RMS bound over the stars used", used);
   row("  ratio", err.cwiseQuotient(used));
-  row("star-weighted solve (bound's weights)", weighted);
+  row("star-weighted, the bound's weights", weighted);
   row("RMS reported sigma", sigma);
   row("  error / reported sigma", err.cwiseQuotient(sigma));
   row("  RMS of error / sigma per epoch", z);

@@ -22,6 +22,20 @@ namespace astrodeck::bench {
 
 using FrameCallback = std::function<void(std::size_t sensor, const SimulatedFrame&, const FrameSolution&)>;
 
+// The heads' specs as the ship's engineers would configure them from the scenario's truth: the
+// clock's jitter (timestamp_sigma_s) and, when `mount_motion`, each head's motion in its mount
+// (FusionHeadConfig mount_motion; characterised in dock). Heads beyond the config's are left.
+inline void ConfigureHeadsAsCharacterised(const ScenarioConfig& sea, bool mount_motion, FusionConfig* config) {
+  for (std::size_t s = 0; s < sea.sensors.size() && s < config->heads.size(); ++s) {
+    FusionHeadConfig& head = config->heads[s];
+    head.timestamp_sigma_s = sea.sensors[s].timestamp_jitter_s;
+    if (!mount_motion) continue;
+    head.mount_sigma_roll_arcsec = sea.sensors[s].mount_motion.sigma_roll_arcsec;
+    head.mount_sigma_y_arcsec = sea.sensors[s].mount_motion.sigma_y_arcsec;
+    head.mount_sigma_z_arcsec = sea.sensors[s].mount_motion.sigma_z_arcsec;
+  }
+}
+
 // Calibrates every head of `dock` from all its frames against the scenario's attitude (the
 // dock reference) and sets the calibrations in `engine` (when given). Returns them by head;
 // false with the reason in *error when a calibration fails.

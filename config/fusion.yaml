@@ -2,7 +2,10 @@
 # (docs/fusion.md). Used by `astrodeck fuse`.
 #
 # The heads, 1 to 8: the first is the reference head, whose mid-exposure epochs are the fused
-# epochs. `sensor` is the head's sensor file, relative to this file.
+# epochs. `sensor` is the head's sensor file, relative to this file. A head that moves in its
+# mount at sea (a few arcsec across, up to a minute of arc about the boresight on a real ship)
+# is told so, as characterised in dock (docs/fusion.md, "Weighting"), e.g.
+#   - {id: A1, sensor: sensors/a1.yaml, mount_motion: {sigma_roll_arcsec: 63, sigma_y_arcsec: 7.1, sigma_z_arcsec: 5.9}}
 heads:
   - {id: A1, sensor: sensors/a1.yaml}
   - {id: A2, sensor: sensors/a2.yaml}

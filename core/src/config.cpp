@@ -152,6 +152,9 @@ ConfigIssues FusionHeadConfig::Validate() const {
   ConfigIssues issues;
   if (sensor_file.empty()) issues.push_back({"sensor", "\"\"", "the head's sensor file"});
   CheckClosed(issues, "timestamp_sigma_s", timestamp_sigma_s, 0.0, 0.1, " s");
+  CheckClosed(issues, "mount_motion.sigma_roll_arcsec", mount_sigma_roll_arcsec, 0.0, 3600.0, " arcsec");
+  CheckClosed(issues, "mount_motion.sigma_y_arcsec", mount_sigma_y_arcsec, 0.0, 3600.0, " arcsec");
+  CheckClosed(issues, "mount_motion.sigma_z_arcsec", mount_sigma_z_arcsec, 0.0, 3600.0, " arcsec");
   return issues;
 }
 

@@ -34,8 +34,9 @@ PreparedHead Prepare(const FusionHeadInput& input) {
                           star.sigma_along_rad});
     head.information += StarInformation(head.stars.back());
   }
-  head.common = R_deck_from_sensor * input.calibration->covariance_sensor * R_deck_from_sensor.transpose() +
-                input.motion.covariance_deck;
+  head.common =
+      R_deck_from_sensor * (input.calibration->covariance_sensor + input.mount_covariance_sensor) * R_deck_from_sensor.transpose() +
+      input.motion.covariance_deck;
   return head;
 }
 
@@ -245,12 +246,34 @@ FusedAttitude FuseHeads(const std::vector<FusionHeadInput>& inputs, const Fusion
   const double level2 = std::pow(sigma_level_arcsec * kArcsecToRad, 2);
   const Mat3 C_ref = Vec3(level2, std::pow(sigma_heading_arcsec * kArcsecToRad, 2), level2).asDiagonal();
 
+  // WEIGHTING: with a head's mount motion known, the heads' own solutions are combined.
+  Mat3 R_dp_from_deck = joint.R_dp_from_deck;
+  Mat3 covariance = joint.covariance;
+  const bool mount_known = std::any_of(used.begin(), used.end(), [](const PreparedHead* head) {
+    return !head->input->mount_covariance_sensor.isZero(0.0);
+  });
+  const bool all_own = std::all_of(used.begin(), used.end(), [&](const PreparedHead* head) { return own_of(head).ok; });
+  if (used.size() >= 2 && mount_known && all_own) {
+    Mat3 information = Mat3::Zero();
+    Vec3 weighted = Vec3::Zero();
+    for (const PreparedHead* head : used) {
+      const Joint& solution = own_of(head);
+      const Mat3 F = solution.covariance.inverse();
+      information += F;
+      weighted += F * LogRotation(joint.R_dp_from_deck.transpose() * solution.R_dp_from_deck);
+    }
+    const Vec3 d = information.ldlt().solve(weighted);
+    R_dp_from_deck = joint.R_dp_from_deck * ExpRotation(d);
+    covariance = information.inverse();
+    covariance = 0.5 * (covariance + covariance.transpose());
+  }
+
   out.status = used.size() >= 2 ? FusionStatus::kFused : FusionStatus::kSingle;
-  out.R_dp_from_deck = joint.R_dp_from_deck;
-  out.q_dp_from_deck = Quat(joint.R_dp_from_deck);
+  out.R_dp_from_deck = R_dp_from_deck;
+  out.q_dp_from_deck = Quat(R_dp_from_deck);
   if (out.q_dp_from_deck.w() < 0.0) out.q_dp_from_deck.coeffs() *= -1.0;
-  out.angles = ShipAttitudeFromMatrix(joint.R_dp_from_deck);
-  out.covariance_deck = joint.covariance + C_ref;
+  out.angles = ShipAttitudeFromMatrix(R_dp_from_deck);
+  out.covariance_deck = covariance + C_ref;
   out.sigma_rad = EulerAngleSigmas(out.R_dp_from_deck, out.covariance_deck);
   out.heads_used = static_cast<int>(used.size());
   out.stars_used = joint.stars;

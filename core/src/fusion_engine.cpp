@@ -100,7 +100,10 @@ FusionEpoch FusionEngine::Fuse(const std::vector<HeadFrame>& frames) {
   // Time alignment: heads off the epoch need the motion.
   std::vector<FusionHeadInput> inputs;
   for (const HeadFrame* frame : screened) {
-    FusionHeadInput input{frame, &calibrations_.at(frame->head), {}};
+    const FusionHeadConfig& head_config = HeadConfig(frame->head);
+    const Vec3 mount_sigma = Vec3(head_config.mount_sigma_roll_arcsec, head_config.mount_sigma_y_arcsec,
+                                  head_config.mount_sigma_z_arcsec) * kArcsecToRad;
+    FusionHeadInput input{frame, &calibrations_.at(frame->head), {}, mount_sigma.cwiseProduct(mount_sigma).asDiagonal()};
     if (frame->utc_unix_ns != epoch && !fit) {
       for (HeadContribution& c : contributions) {
         if (c.head == frame->head) c.reason = "off the epoch and " + why_no_motion;
@@ -114,7 +117,7 @@ FusionEpoch FusionEngine::Fuse(const std::vector<HeadFrame>& frames) {
           input.motion.R_deckto_from_deckfrom * ExpRotation(fit->ExposureMeanOffset(frame->utc_unix_ns, frame->exposure_s));
       // The head's time stamp is uncertain: its stars are at the attitude of a time sigma_t
       // off, omega sigma_t away, common to all of them (also for the head at the epoch).
-      const double sigma_t = HeadConfig(frame->head).timestamp_sigma_s;
+      const double sigma_t = head_config.timestamp_sigma_s;
       if (sigma_t > 0.0) {
         const Vec3 omega_deck = fit->OmegaDeck();
         input.motion.covariance_deck += (sigma_t * sigma_t) * omega_deck * omega_deck.transpose();

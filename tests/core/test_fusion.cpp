@@ -211,6 +211,60 @@ TEST(FuseHeads, TwoDisagreeingHeadsKeepTheReferenceHeadAndSaySo) {
   EXPECT_NE(fused.reason.find("two heads: the first is kept"), std::string::npos) << fused.reason;
 }
 
+// Heads moving in their mounts (60" about A1's boresight, 50" about A2's, a few arcsec across)
+// with the motion configured: the heads are combined by their own solutions' covariances
+// (fusion.hpp WEIGHTING), the minimum-variance combination (here a little better than the star
+// weights: the stars already say little about each boresight), and above all the covariance
+// holds the motion; left unconfigured, the sigmas miss it by a factor of ten.
+TEST(FuseHeads, AKnownMountMotionIsWeighedOutAndEntersTheCovariance) {
+  const InstallationCalibration a1 = Calibration(SensorId::kA1, kA1), a2 = Calibration(SensorId::kA2, kA2);
+  const Vec3 sigma1 = Vec3(60.0, 7.0, 6.0) * kArcsecToRad, sigma2 = Vec3(50.0, 5.0, 3.0) * kArcsecToRad;
+  FusionConfig config = TwoHeads();
+  config.consistency_chi2 = 1e12;  // unconfigured, the motion would leave A2 out as inconsistent
+  std::mt19937 rng(12);
+  std::normal_distribution<double> n(0.0, 1.0);
+  Vec3 error2[2] = {Vec3::Zero(), Vec3::Zero()};
+  double z2[2] = {0.0, 0.0};
+  const int trials = 400;
+  for (int k = 0; k < trials; ++k) {
+    const Mat3 R_ship = Ship(0.9 * k, 2.0 * std::sin(0.1 * k), 5.0 * std::cos(0.07 * k));
+    const Vec3 m1 = sigma1.cwiseProduct(Vec3(n(rng), n(rng), n(rng)));
+    const Vec3 m2 = sigma2.cwiseProduct(Vec3(n(rng), n(rng), n(rng)));
+    const HeadFrame f1 = Observe(SensorId::kA1, 0, R_ship * DeckFromSensor(kA1) * ExpRotation(m1), 30, rng);
+    const HeadFrame f2 = Observe(SensorId::kA2, 0, R_ship * DeckFromSensor(kA2) * ExpRotation(m2), 30, rng);
+    for (int known = 0; known < 2; ++known) {
+      FusionHeadInput i1{&f1, &a1, {}}, i2{&f2, &a2, {}};
+      if (known == 1) {
+        i1.mount_covariance_sensor = sigma1.cwiseProduct(sigma1).asDiagonal();
+        i2.mount_covariance_sensor = sigma2.cwiseProduct(sigma2).asDiagonal();
+      }
+      const FusedAttitude fused = FuseHeads({i1, i2}, config);
+      ASSERT_EQ(fused.status, FusionStatus::kFused) << fused.reason;
+      if (known == 1 && k == 0) {
+        // The combination of the heads' own solutions (SolveHead: I_k^-1 + G_k each).
+        const std::optional<HeadSolution> s1 = SolveHead(i1), s2 = SolveHead(i2);
+        ASSERT_TRUE(s1 && s2);
+        const Mat3 F1 = s1->covariance_deck.inverse(), F2 = s2->covariance_deck.inverse();
+        EXPECT_TRUE(fused.covariance_deck.isApprox(Mat3((F1 + F2).inverse()), 1e-9));
+        const Vec3 d1 = LogRotation(fused.R_dp_from_deck.transpose() * s1->R_dp_from_deck);
+        const Vec3 d2 = LogRotation(fused.R_dp_from_deck.transpose() * s2->R_dp_from_deck);
+        EXPECT_LT((F1 * d1 + F2 * d2).norm() / (F1 + F2).norm(), 1e-3 * kArcsecToRad);  // the weighted mean is zero about it
+      }
+      const Vec3 e = DeckError(fused.R_dp_from_deck, R_ship);
+      error2[known] += e.cwiseProduct(e);
+      z2[known] += e.dot(fused.covariance_deck.ldlt().solve(e)) / 3.0;
+    }
+  }
+  const Vec3 unknown = (error2[0] / trials).cwiseSqrt() * kRadToArcsec, known = (error2[1] / trials).cwiseSqrt() * kRadToArcsec;
+  std::cout << "[ info     ] RMS deck error, mount motion unconfigured " << unknown.transpose() << "\", configured "
+            << known.transpose() << "\"; RMS z " << std::sqrt(z2[0] / trials) << ", " << std::sqrt(z2[1] / trials) << "\n";
+  EXPECT_LT(known.norm(), unknown.norm());
+  for (int a = 0; a < 3; ++a) EXPECT_LT(known[a], 1.05 * unknown[a]) << "axis " << a;
+  EXPECT_GT(std::sqrt(z2[1] / trials), 0.8);
+  EXPECT_LT(std::sqrt(z2[1] / trials), 1.25);
+  EXPECT_GT(std::sqrt(z2[0] / trials), 2.0);  // unconfigured, its sigma misses the motion
+}
+
 TEST(MountAttitude, FollowsTheShipThroughTheMountInstallation) {
   std::mt19937 rng(7);
   const Mat3 R_ship = Ship(46.0, 0.5, -1.0);

@@ -229,6 +229,24 @@ TEST(FusionConfigFile, UnknownMotionKeyIsRefused) {
   EXPECT_NE(FindError(loaded.errors, "motion.degree"), nullptr) << loaded.ErrorText();
 }
 
+TEST(FusionConfigFile, AHeadsMountMotionIsReadAndChecked) {
+  auto loaded = ParseFusionConfig(
+      "heads:\n  - {id: A1, sensor: a1.yaml, mount_motion: {sigma_roll_arcsec: 63, sigma_y_arcsec: 7.1, sigma_z_arcsec: 5.9}}\n"
+      "  - {id: A2, sensor: a2.yaml}\n",
+      "fusion.yaml");
+  ASSERT_TRUE(loaded.ok()) << loaded.ErrorText();
+  EXPECT_DOUBLE_EQ(loaded.value.heads[0].mount_sigma_roll_arcsec, 63.0);
+  EXPECT_DOUBLE_EQ(loaded.value.heads[0].mount_sigma_y_arcsec, 7.1);
+  EXPECT_DOUBLE_EQ(loaded.value.heads[0].mount_sigma_z_arcsec, 5.9);
+  EXPECT_DOUBLE_EQ(loaded.value.heads[1].mount_sigma_roll_arcsec, 0.0);
+  loaded = ParseFusionConfig("heads:\n  - {id: A1, sensor: a1.yaml, mount_motion: {sigma_roll_arcsec: -1}}\n", "fusion.yaml");
+  const ConfigError* error = FindError(loaded.errors, "heads[0].mount_motion.sigma_roll_arcsec");
+  ASSERT_NE(error, nullptr) << loaded.ErrorText();
+  EXPECT_NE(error->allowed.find("3600"), std::string::npos) << error->allowed;
+  loaded = ParseFusionConfig("heads:\n  - {id: A1, sensor: a1.yaml, mount_motion: {roll: 1}}\n", "fusion.yaml");
+  EXPECT_NE(FindError(loaded.errors, "heads[0].mount_motion.roll"), nullptr) << loaded.ErrorText();
+}
+
 TEST(FusionConfigFile, MountInstallationErrorPointsAtTheMount) {
   const auto loaded = ParseFusionConfig(
       "radar_mounts:\n  - id: 1\n    name: r\n    installation: {azimuth_deg: 400, elevation_deg: 0}\n",

@@ -217,6 +217,11 @@ void ReadFusion(MapReader root, FusionConfig* out, const std::string& fusion_pat
         head.sensor_file = DirectoryOf(fusion_path) + head.sensor_file;  // relative to the fusion file
       }
       entry.Read("timestamp_sigma_s", &head.timestamp_sigma_s, false);
+      MapReader mount = entry.Map("mount_motion", false);
+      mount.Read("sigma_roll_arcsec", &head.mount_sigma_roll_arcsec, false);
+      mount.Read("sigma_y_arcsec", &head.mount_sigma_y_arcsec, false);
+      mount.Read("sigma_z_arcsec", &head.mount_sigma_z_arcsec, false);
+      mount.Finish();
       entry.Finish();
       out->heads.push_back(head);
     }

@@ -141,6 +141,14 @@ struct FusionHeadConfig {
   // s, [0, 0.1]. A stamp off by dt puts the head's stars at another attitude, omega dt away:
   // fusion adds omega omega^T sigma^2 (deck axes) to the head's common error.
   double timestamp_sigma_s = 0.0;
+  // The head's motion in its mount at sea, 1 sigma per sensor axis (roll about the boresight,
+  // cross Y, cross Z), arcsec, [0, 3600]: a rotation common to all its stars that neither its
+  // stars nor its calibration show (scenario.hpp MountMotionConfig is the simulator's). The dock
+  // calibration's per-frame std, less its star noise, measures it. Non-zero for any used head:
+  // fusion weights the heads by their own solutions' covariances (fusion.hpp WEIGHTING).
+  double mount_sigma_roll_arcsec = 0.0;
+  double mount_sigma_y_arcsec = 0.0;
+  double mount_sigma_z_arcsec = 0.0;
   ConfigIssues Validate() const;
 };
 

@@ -13,13 +13,24 @@
 // COVARIANCE (deck axes, rad^2). With I_k = sum_i sigma_i^-2 (I - b_i b_i^T) the star
 // information of head k and P_s = (sum_k I_k)^-1:
 //   P = P_s + P_s (sum_k I_k G_k I_k) P_s + C_ref
-//   G_k = R_k C_k R_k^T + D_k    head k's errors common to all its stars: its calibration
-//                                (C_k, sensor axes) and its time alignment (D_k, deck axes)
+//   G_k = R_k (C_k + M_k) R_k^T + D_k    head k's errors common to all its stars: its
+//                                calibration (C_k, sensor axes), its motion in its mount (M_k,
+//                                sensor axes, configured) and its time alignment (D_k, deck axes)
 //   C_ref = diag(s_level^2, s_heading^2, s_level^2)   the dock reference (theodolite, level),
 //                                common to every calibration, so it passes in whole (the
 //                                largest of the used heads' calibrations)
 // With one head this is that head's single-head covariance, R_k (P_att + C_k) R_k^T + D_k +
 // C_ref: large about its boresight.
+//
+// WEIGHTING. The joint solve weights every star by its own sigma, so a head's common error
+// passes into the fused attitude by how much its stars weigh (the P_s I_k G_k I_k P_s term).
+// When a used head has a configured mount motion (M_k != 0), two or more heads are instead
+// combined by their own solutions R_k (P_k = I_k^-1 + G_k): about the joint solution R_j,
+//   d_k = log(R_j^T R_k),   d = (sum_k P_k^-1)^-1 sum_k P_k^-1 d_k,   R = R_j exp([d]x),
+//   P = (sum_k P_k^-1)^-1 + C_ref,
+// the minimum-variance combination when the heads' common errors are independent (the
+// Cramer-Rao bound's F_k = P_k^-1, cramer_rao.hpp). With M_k = 0 everywhere the joint solve
+// stands: the calibrations' C_k are then small against the stars, and both agree to first order.
 //
 // CONSISTENCY. Each used head's own solution (its stars alone, the same b_i) is compared with
 // the solution of the other used heads: r = log(R_others^T R_k), chi2 = r^T (P_k + P_others)^-1 r
@@ -73,6 +84,9 @@ struct FusionHeadInput {
   const HeadFrame* frame = nullptr;            // must outlive the call
   const InstallationCalibration* calibration = nullptr;
   DeckMotion motion;  // from the frame's time to the epoch
+  // The head's motion in its mount (rad^2, sensor axes; FusionHeadConfig mount_motion): part
+  // of its common error M_k. Zero: none known.
+  Mat3 mount_covariance_sensor = Mat3::Zero();
 };
 
 enum class FusionStatus {
