@@ -4,7 +4,10 @@
 # recorded by `astrodeck record` (all topics but the raw images). Used by tools/demo.sh and
 # tools/results.sh.
 #
-#   tools/live_run.sh BUILD_DIR OUT_DIR DOCK_SCENARIO SEA_SCENARIO SEA_ENVIRONMENT SEA_FRAMES
+#   tools/live_run.sh BUILD_DIR OUT_DIR DOCK_SCENARIO SEA_SCENARIO SEA_ENVIRONMENT SEA_FRAMES [FUSION_CONFIG]
+#
+# FUSION_CONFIG: the fusion service's file, default config/fusion.yaml (config/fusion-real.yaml
+# tells fusion the heads' motion in their mounts, for the paper-noise scenarios).
 #
 # 1. dock calibration: both sensor services calibrate from 100 solved frames of the dock night
 #    (OUT_DIR/calibration-a1.yaml, -a2.yaml; OUT_DIR/dock-calibration.mcap);
@@ -21,6 +24,7 @@ dock_scenario="$3"
 sea_scenario="$4"
 sea_environment="$5"
 sea_frames="$6"
+fusion_config="${7:-config/fusion.yaml}"
 astrodeck="$build/services/cli/astrodeck"
 # Shared memory on domain 42. Every phase runs under `astrodeck record` (all topics but the
 # raw images, which would be 40 MB/s); the recordings replay with `astrodeck replay`.
@@ -39,7 +43,7 @@ start_services() {  # phase, sensor mode, environment file (site, weather and Ea
       2>"$live/$1-sensor-a$s.log" &
     pids+=("$!")
   done
-  "$fusion" --config config/fusion.yaml "${dds[@]}" 2>"$live/$1-fusion.log" &
+  "$fusion" --config "$fusion_config" "${dds[@]}" 2>"$live/$1-fusion.log" &
   pids+=("$!")
   "$astrodeck" record --out "$live/$1.mcap" --no-images "${dds[@]}" >"$live/$1-record.log" 2>&1 &
   recorder=$!

@@ -5,10 +5,11 @@
 # docs/results.md: the paper's Tables 1-3 and single-head errors beside ours, the fused result
 # against the paper's under-10" claim, and the commit that measured them.
 #
-#   bash tools/results.sh [BUILD_DIR=build]        (about 12 minutes after the build)
+#   bash tools/results.sh [BUILD_DIR=build]        (about 20 minutes after the build)
 #
 # Then the fused attitude against the Cramer-Rao bound (astrodeck_bench_fusion_mc, MC_RUNS
-# random ships per noise level, default 50, about 4 minutes each, plots in docs/figures/),
+# random ships per noise level, default 50, about 4 minutes each, plots in docs/figures/; the
+# paper's noise also with the heads' mount motion not told to fusion),
 # and speed and scaling (astrodeck_bench_scaling; peak memory per service from
 # astrodeck_bench_e2e_latency).
 set -euo pipefail
@@ -61,7 +62,7 @@ echo "== the paper's night and the at-sea run, at the bundled noise" >&2
 
 echo "== the same at the paper's noise level" >&2
 "$here/tools/live_run.sh" "$build" "$out/paper-noise" config/scenarios/paper-dock-real.yaml \
-  config/scenarios/at-sea-real.yaml config/site-at-sea.yaml 200 >&2
+  config/scenarios/at-sea-real.yaml config/site-at-sea.yaml 200 config/fusion-real.yaml >&2
 "$table" config/scenarios/paper-dock-real.yaml config/scenarios/at-sea-real.yaml "$out/paper-noise/dock-check.mcap" \
   "$out/paper-noise/at-sea.mcap" "$out/paper-noise/calibration-a1.yaml" "$out/paper-noise/calibration-a2.yaml" \
   --markdown "$tmp" \
@@ -88,8 +89,10 @@ cat >>"$tmp" <<'EOF'
   the paper's: a head alone is weak about its own boresight (A1, astern, in heading and roll;
   A2, to port, in heading and pitch).
 - **Fused.** The paper only cites the under-10" claim; ours fuses all stars of both heads in
-  one solve with both calibrations' covariances: under 1" on every axis at the bundled noise,
-  and 4-7" at the paper's, where each head's weak axis was 50-80".
+  one solve with both calibrations' covariances: under 1" on every axis at the bundled noise.
+  At the paper's noise the fusion service is told each head's motion in its mount
+  (config/fusion-real.yaml, as a dock calibration characterises it) and combines the heads by
+  their own covariances (docs/fusion.md, "Weighting"), where each head's weak axis was 50-80".
 - **At the paper's noise level** the dock sessions (100 solved frames, 10 s) are worth a
   few independent frames each (the heads move in their mounts with a 2 s correlation time): the
   calibration sigmas are arcseconds, and the tool warns that the targets need minutes of
@@ -128,6 +131,10 @@ echo >>"$tmp"
 "$build/bench/astrodeck_bench_fusion_mc" --runs "$runs" --noise paper --svg "$here/docs/figures/fusion-mc-paper.svg" \
   --csv "$out/fusion-mc-paper.csv" --markdown "$tmp" >&2
 echo "![Paper noise: fused error over the bound's sigma per epoch](figures/fusion-mc-paper.svg)" >>"$tmp"
+echo >>"$tmp"
+echo "The same ships at the paper's noise with the fusion not told the heads' mount motion (the joint solve's star weights, as before 2026-12-22):" >>"$tmp"
+echo >>"$tmp"
+"$build/bench/astrodeck_bench_fusion_mc" --runs "$runs" --noise paper --mount-motion unknown --markdown "$tmp" >&2
 cat >>"$tmp" <<'EOF'
 
 What the runs say (docs/fusion.md, "Against the Cramer-Rao bound", has more):
@@ -147,17 +154,18 @@ What the runs say (docs/fusion.md, "Against the Cramer-Rao bound", has more):
   pipeline does not use (the bound over the stars used is lower than over all). The reported
   fused sigmas are honest against the actual errors all the same (error / sigma near 1,
   about 1 % beyond 3 sigma).
-- **At the paper's noise the bound is met in heading and pitch, not in roll.** Roll there is
-  set by each head's motion in its mount (54-63" about the boresight): the joint solve weights
-  the heads by their stars only, so a head's mount motion passes into the fused roll, as the
-  "star-weighted joint solve" row shows; weighting each head by its stars and its own
-  common error (the bound's F_k) would close most of that gap. Per epoch the reported sigma is
-  right on average but too small in some epochs (the tail beyond 3 sigma): the engine's
-  covariance knows the calibrations' sigmas but not the heads' motion in their mounts at sea.
-- Only epochs fused from both heads are scored (the bound assumes both). At the paper's noise
-  about 5 % of the epochs had a head left out as inconsistent with the other (the summary's
-  first line counts them): those are where the errors are largest, so the ratios there are if
-  anything low. At the bundled noise it happened twice in 4900 epochs.
+- **At the paper's noise the bound is met on every axis once fusion knows each head's motion
+  in its mount** (`heads[].mount_motion`, the default of the bench: the scenario's, as a dock
+  calibration would characterise it): the heads are then combined by their own covariances
+  (the bound's F_k). Without it (the last table) roll is well above the bound, since a head's
+  mount motion (54-63" about its boresight) passes into the fused roll through the star
+  weights, the sigmas miss it (several % of the errors beyond 3 sigma) and the consistency test
+  takes it for a fault and leaves heads out. With it the reported sigmas are on the safe side
+  (error / sigma about 0.8).
+- Only epochs fused from both heads are scored (the bound assumes both); the summary's first
+  line counts the epochs with a head left out as inconsistent (where the errors would be
+  largest): a few at the bundled noise, none at the paper's with the mount motion known, about
+  5 % without it, so that row's ratios are if anything low.
 - A dock night that cannot be calibrated leaves its ship without a sea run; the summary names
   such runs and why (a head whose every frame failed lost-in-space is a finding in itself).
 EOF
