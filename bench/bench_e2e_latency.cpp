@@ -147,7 +147,7 @@ int main(int argc, char** argv) {
     return ticks / static_cast<double>(::sysconf(_SC_CLK_TCK));
   };
   ChildProcess simulate({ASTRODECK_EXE, "simulate", scenario, "--publish", "--frames", frames, "--domain", d,
-                         "--dds-profile", dds::kParticipantProfileLocal, "--rate", "1", "--wait-for-readers", "3", "--prerender",
+                         "--dds-profile", dds::kParticipantProfileLocal, "--rate", "1", "--wait-for-readers", "4", "--prerender",
                          "--repeat", repeat});
 
   // Source times by (sensor, exposure utc).

@@ -78,7 +78,7 @@ pids+=("$!")
 record dock-images "$inputs,$outputs,raw_image"
 sleep 3
 "$astrodeck" simulate config/scenarios/paper-dock.yaml --publish --frames 2 --rate 0.25 "${dds[@]}" \
-  --wait-for-readers 3 >/dev/null
+  --wait-for-readers 4 >/dev/null
 sleep 2
 finish_record dock-images
 record dock "$inputs,$outputs"

@@ -31,7 +31,8 @@ const std::vector<OptionSpec> kOptions = {
     {"rate", "X", "with --publish: play X times real time (0.01..100), default 1"},
     {"domain", "N", "with --publish: DDS domain id (0..232), default 0"},
     {"dds-profile", "NAME", "participant profile, default astrodeck_participant"},
-    {"wait-for-readers", "N", "with --publish: wait up to 30 s for N raw-image readers first"},
+    {"wait-for-readers", "N", "with --publish: wait up to 30 s for N raw-image readers first (matches summed over\n"
+                                         "the heads: a reader of every head, such as a recorder, counts once per head)"},
     {"prerender", "", "with --publish: render every frame before publishing (at most 4 GiB), so the\n"
                       "simulator costs no CPU while the system under test runs (latency benchmarks)"},
     {"repeat", "N", "with --prerender: play the frames N times (1..1000), each pass stamped after the\n"
@@ -143,7 +144,13 @@ int Publish(const ScenarioConfig& scenario, const StarCatalog& catalog, double r
   options.profile = profile;
   options.name = "astrodeck-simulate";
   const dds::Participant participant(options);
-  dds::Writer<msg::RawImage> images(participant, dds::topics::kRawImage);
+  // One raw-image writer per head, each in its head's partition (SensorPartition): a sensor
+  // service subscribed to its own head's partition is never sent another head's frames.
+  std::vector<std::unique_ptr<dds::Writer<msg::RawImage>>> images;
+  for (const SimulatedSensorConfig& sensor : scenario.sensors) {
+    images.push_back(std::make_unique<dds::Writer<msg::RawImage>>(
+        participant, dds::topics::kRawImage, dds::SensorPartition(SensorIdName(sensor.sensor.id))));
+  }
   dds::Writer<msg::ShipPosition> positions(participant, dds::topics::kShipPosition);
   dds::Writer<msg::Weather> weather(participant, dds::topics::kWeather);
   dds::Writer<msg::ReferenceAttitude> reference(participant, dds::topics::kReferenceAttitude);
@@ -151,9 +158,21 @@ int Publish(const ScenarioConfig& scenario, const StarCatalog& catalog, double r
 
   std::vector<SensorSimulator> simulators;
   for (std::size_t i = 0; i < scenario.sensors.size(); ++i) simulators.emplace_back(scenario, i, catalog);
-  if (wait_for_readers > 0 && !images.WaitForMatched(std::chrono::seconds(30), wait_for_readers)) {
-    throw Failure("no " + std::to_string(wait_for_readers) + " raw-image reader(s) on domain " +
-                  std::to_string(domain) + " within 30 s");
+  if (wait_for_readers > 0) {
+    // N readers in all: each head's writer counts the readers of its partition.
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+    auto matched = [&] {
+      int count = 0;
+      for (const auto& writer : images) count += writer->MatchedCount();
+      return count;
+    };
+    while (matched() < wait_for_readers && std::chrono::steady_clock::now() < deadline) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    if (matched() < wait_for_readers) {
+      throw Failure("no " + std::to_string(wait_for_readers) + " raw-image reader(s) on domain " +
+                    std::to_string(domain) + " within 30 s (" + std::to_string(matched()) + " matched)");
+    }
   }
 
   // All frames of all sensors in time order.
@@ -259,7 +278,7 @@ int Publish(const ScenarioConfig& scenario, const StarCatalog& catalog, double r
       const std::uint64_t seq = frame.image.frame_seq();
       frame.image.utc_unix_ns(stamp_ns + shift_ns);
       frame.image.frame_seq(seq + static_cast<std::uint64_t>(pass) * events.size());
-      if (!images.Write(frame.image)) std::fprintf(stderr, "astrodeck simulate: warning: frame %d not sent\n", event.index);
+      if (!images[event.sensor]->Write(frame.image)) std::fprintf(stderr, "astrodeck simulate: warning: frame %d not sent\n", event.index);
       frame.image.utc_unix_ns(stamp_ns);
       frame.image.frame_seq(seq);
       if (prerender && last_pass) frame.image.data(std::vector<std::uint8_t>{});  // sent for the last time: free it
@@ -267,7 +286,9 @@ int Publish(const ScenarioConfig& scenario, const StarCatalog& catalog, double r
     }
   }
   progress.Finish();
-  for (const bool acknowledged : {images.WaitForAcknowledgments(std::chrono::seconds(5)),
+  bool images_acknowledged = true;
+  for (const auto& writer : images) images_acknowledged = writer->WaitForAcknowledgments(std::chrono::seconds(5)) && images_acknowledged;
+  for (const bool acknowledged : {images_acknowledged,
                                   positions.WaitForAcknowledgments(std::chrono::seconds(2)),
                                   weather.WaitForAcknowledgments(std::chrono::seconds(2)),
                                   reference.WaitForAcknowledgments(std::chrono::seconds(2))}) {

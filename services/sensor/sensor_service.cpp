@@ -62,7 +62,10 @@ SensorService::SensorService(const ServiceOptions& options)
       service_config_(ServiceConfig(resources_->setup, options)),
       environment_(LoadEnvironment(options.environment_file)),
       participant_(options.participant),
-      images_(participant_, dds::topics::kRawImage.name, dds::kRawImageDeadlineReaderProfile),
+      // Only this head's frames: the camera publishes them in the head's partition, so
+      // another head's frames are not even sent to this host.
+      images_(participant_, dds::topics::kRawImage.name, dds::kRawImageDeadlineReaderProfile,
+              dds::SensorPartition(SensorIdName(resources_->setup.sensor.id))),
       positions_(participant_, dds::topics::kShipPosition),
       weather_reader_(participant_, dds::topics::kWeather),
       references_(participant_, dds::topics::kReferenceAttitude),
@@ -446,8 +449,9 @@ void SensorService::Run(const std::atomic<bool>& stop) {
         HandleCommands();
         for (const msg::RawImage& image : images_.TakeAll()) {
           if (image.sensor_id() != static_cast<std::uint32_t>(sensor_id_)) {
-            // Another head's (all heads share the topic) or no head at all: counted, and an id
-            // that is no head is logged once.
+            // Another head's frame in this head's partition (a misconfigured camera, or a
+            // replay of every head's frames: those are published to all heads) or no head at
+            // all: counted, and an id that is no head is logged once.
             ++frames_ignored_;
             if ((image.sensor_id() < 1 || image.sensor_id() > kMaxSensorHeads) &&
                 unknown_sensors_logged_.insert(image.sensor_id()).second) {

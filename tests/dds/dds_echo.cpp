@@ -39,7 +39,7 @@ class Relay {
   Relay(const dds::Participant& participant, const dds::TopicType& type)
       : reader_(type.MakeReader(participant)),
         writer_(type.make_writer(participant, std::string(dds::test::kEchoPrefix) + type.topic->name,
-                                 type.topic->writer_profile)) {}
+                                 type.topic->writer_profile, type.topic->partition)) {}
 
   // Relays every sample received so far. Returns how many; counts failures.
   int Pump() {

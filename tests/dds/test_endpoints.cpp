@@ -472,6 +472,36 @@ TEST(RawImageTopic, SilentCameraMissesDeadlineOnBothSides) {
   EXPECT_GE(writer.DeadlineMissedCount(), 2U);
 }
 
+// Per-head routing: a camera's frames in its head's partition match only that head's
+// reader and the every-head wildcard (recorders), never another head's reader, so they are
+// never sent to it. A writer in the wildcard (a replay) reaches every head's reader.
+TEST(RawImageTopic, AHeadsFramesMatchOnlyItsOwnPartitionAndTheWildcard) {
+  Participant camera(LocalOptions("camera"));
+  Participant hosts(LocalOptions("hosts"));
+  // A2's reader first: once the writer has matched the two later ones, it has seen A2's too.
+  Reader<msg::RawImage> a2(hosts, TestTopic(), kRawImageReaderProfile, SensorPartition("A2"));
+  Reader<msg::RawImage> a1(hosts, TestTopic(), kRawImageReaderProfile, SensorPartition("A1"));
+  Reader<msg::RawImage> every_head(hosts, TestTopic(), kRawImageReaderProfile, kAllSensorsPartition);
+  Writer<msg::RawImage> a1_camera(camera, TestTopic(), kRawImageWriterProfile, SensorPartition("A1"));
+  ASSERT_TRUE(a1_camera.WaitForMatched(seconds(10), 2));
+  msg::RawImage frame;
+  frame.sensor_id(msg::SENSOR_ID_A1);
+  frame.frame_seq(7);
+  ASSERT_TRUE(a1_camera.Write(frame));
+  ASSERT_TRUE(a1.WaitAndTakeOne(seconds(5)).has_value());
+  ASSERT_TRUE(every_head.WaitAndTakeOne(seconds(5)).has_value());
+  EXPECT_EQ(a1_camera.MatchedCount(), 2);
+  EXPECT_EQ(a2.MatchedCount(), 0);
+  EXPECT_EQ(a2.UnreadCount(), 0U);
+
+  Writer<msg::RawImage> replay(camera, TestTopic(), kRawImageWriterProfile, kAllSensorsPartition);
+  ASSERT_TRUE(replay.WaitForMatched(seconds(10), 3));
+  EXPECT_TRUE(a2.WaitForMatched(seconds(5), 1));
+  // The topic's own spec is the wildcard: tools that take every topic hear every head.
+  EXPECT_STREQ(topics::kRawImage.partition, kAllSensorsPartition);
+  EXPECT_STREQ(topics::kShipAttitude.partition, "");
+}
+
 TEST(RawImageTopic, DeadlineReaderRefusesWriterWithoutDeadline) {
   // A reader requesting a deadline cannot match a writer that offers none: this is why
   // raw_image_writer offers one.
@@ -497,8 +527,8 @@ TEST(TopicRegistry, SerializedSamplesRelayUnchangedAndGarbageIsRefused) {
   const std::string in_topic = TestTopic() + "/in";
   const std::string out_topic = TestTopic() + "/out";
   Writer<msg::ShipAttitude> typed_writer(a, in_topic, kStreamWriterProfile);
-  std::unique_ptr<AnyReader> any_reader = type->make_reader(b, in_topic, kStreamReaderProfile);
-  std::unique_ptr<AnyWriter> any_writer = type->make_writer(b, out_topic, kStreamWriterProfile);
+  std::unique_ptr<AnyReader> any_reader = type->make_reader(b, in_topic, kStreamReaderProfile, "");
+  std::unique_ptr<AnyWriter> any_writer = type->make_writer(b, out_topic, kStreamWriterProfile, "");
   Reader<msg::ShipAttitude> typed_reader(a, out_topic, kStreamReaderProfile);
   ASSERT_TRUE(typed_writer.WaitForMatched(seconds(10)));
   ASSERT_TRUE(any_writer->WaitForMatched(seconds(10)));

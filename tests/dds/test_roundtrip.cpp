@@ -429,7 +429,7 @@ class RoundTrip : public ::testing::Test {
   static std::optional<T> Echo(const TopicSpec& spec, const T& sent) {
     const Participant& p = peer_->participant;
     Writer<T> writer(p, spec);
-    Reader<T> reader(p, std::string(test::kEchoPrefix) + spec.name, spec.reader_profile);
+    Reader<T> reader(p, std::string(test::kEchoPrefix) + spec.name, spec.reader_profile, spec.partition);
     if (!WaitWhileEchoRuns(kMatchTimeout, [&] {
           return writer.MatchedCount() >= 1 && reader.MatchedCount() >= 1;
         })) {

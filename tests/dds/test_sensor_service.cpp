@@ -576,7 +576,9 @@ TEST(SensorService, OversizedRawImagesAreDroppedBeforeAnythingIsAllocated) {
     ASSERT_EQ(type.register_type(hostile.native()), ReturnCode_t::RETCODE_OK);
     fdds::Topic* topic = hostile.native()->create_topic(topics::kRawImage.name, type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
     ASSERT_NE(topic, nullptr);
-    fdds::Publisher* publisher = hostile.native()->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+    fdds::PublisherQos publisher_qos = fdds::PUBLISHER_QOS_DEFAULT;
+    publisher_qos.partition().push_back(SensorPartition("A1").c_str());  // where A1's camera publishes
+    fdds::Publisher* publisher = hostile.native()->create_publisher(publisher_qos);
     fdds::DataWriterQos qos;
     ASSERT_EQ(publisher->get_datawriter_qos_from_profile(kRawImageWriterProfile, qos), ReturnCode_t::RETCODE_OK);
     qos.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_RESERVE_MEMORY_MODE;

@@ -25,7 +25,7 @@ TEST(SimulateLive, PublishesFramesPositionWeatherAndReferenceInDock) {
   constexpr int kFrames = 5;
   test::ChildProcess simulate({ASTRODECK_EXE, "simulate", "config/scenarios/paper-dock.yaml", "--publish",
                                "--domain", std::to_string(domain), "--dds-profile", kParticipantProfileLocal,
-                               "--rate", "2", "--frames", std::to_string(kFrames), "--wait-for-readers", "1"});
+                               "--rate", "2", "--frames", std::to_string(kFrames), "--wait-for-readers", "2"});
 
   std::map<std::uint32_t, std::set<std::uint64_t>> frames_by_sensor;
   std::map<std::uint32_t, std::int64_t> last_stamp;

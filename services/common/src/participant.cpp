@@ -17,11 +17,13 @@
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/publisher/qos/PublisherQos.hpp>
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/subscriber/qos/SubscriberQos.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 
@@ -104,12 +106,6 @@ class ParticipantCore {
       Fail("cannot create participant with profile '" + profile_ + "' on domain " +
            std::to_string(domain_id_));
     }
-    publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
-    subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
-    if (publisher_ == nullptr || subscriber_ == nullptr) {
-      Destroy();
-      Fail("cannot create publisher/subscriber in participant with profile '" + profile_ + "'");
-    }
   }
 
   ~ParticipantCore() { Destroy(); }
@@ -137,15 +133,38 @@ class ParticipantCore {
   }
 
   fdds::DomainParticipant* participant() const { return participant_; }
-  fdds::Publisher* publisher() const { return publisher_; }
-  fdds::Subscriber* subscriber() const { return subscriber_; }
+  // The publisher / subscriber of a DDS partition ("" = the default partition), created on
+  // first use: partitions are a Publisher / Subscriber QoS in DDS, so endpoints of different
+  // partitions need their own.
+  fdds::Publisher* PublisherFor(const std::string& partition) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    fdds::Publisher*& publisher = publishers_[partition];
+    if (publisher == nullptr) {
+      fdds::PublisherQos qos = fdds::PUBLISHER_QOS_DEFAULT;
+      if (!partition.empty()) qos.partition().push_back(partition.c_str());
+      publisher = participant_->create_publisher(qos);
+      if (publisher == nullptr) Fail("cannot create a publisher for partition '" + partition + "'");
+    }
+    return publisher;
+  }
+  fdds::Subscriber* SubscriberFor(const std::string& partition) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    fdds::Subscriber*& subscriber = subscribers_[partition];
+    if (subscriber == nullptr) {
+      fdds::SubscriberQos qos = fdds::SUBSCRIBER_QOS_DEFAULT;
+      if (!partition.empty()) qos.partition().push_back(partition.c_str());
+      subscriber = participant_->create_subscriber(qos);
+      if (subscriber == nullptr) Fail("cannot create a subscriber for partition '" + partition + "'");
+    }
+    return subscriber;
+  }
   std::uint32_t domain_id() const { return domain_id_; }
   const std::string& profile() const { return profile_; }
 
  private:
   void Destroy() {
     if (participant_ == nullptr) return;
-    // Deletes the publisher, subscriber and topics (and any endpoint left behind).
+    // Deletes the publishers, subscribers and topics (and any endpoint left behind).
     participant_->delete_contained_entities();
     fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
     participant_ = nullptr;
@@ -154,10 +173,10 @@ class ParticipantCore {
   std::uint32_t domain_id_;
   std::string profile_;
   fdds::DomainParticipant* participant_ = nullptr;
-  fdds::Publisher* publisher_ = nullptr;
-  fdds::Subscriber* subscriber_ = nullptr;
   std::mutex mutex_;
   std::map<std::string, fdds::Topic*> topics_;
+  std::map<std::string, fdds::Publisher*> publishers_;    // by partition
+  std::map<std::string, fdds::Subscriber*> subscribers_;  // by partition
 };
 
 // Listener state shared by the writer and reader listeners. Callbacks run on Fast DDS
@@ -206,12 +225,13 @@ class WriterCore::Listener : public fdds::DataWriterListener {
 
 WriterCore::WriterCore(std::shared_ptr<ParticipantCore> participant,
                        const std::string& topic_name, fdds::TypeSupport type,
-                       const std::string& profile)
+                       const std::string& profile, const std::string& partition)
     : participant_(std::move(participant)),
       topic_name_(topic_name),
+      partition_(partition),
       listener_(std::make_unique<Listener>()) {
   fdds::Topic* topic = participant_->EnsureTopic(topic_name, std::move(type));
-  fdds::Publisher* publisher = participant_->publisher();
+  fdds::Publisher* publisher = participant_->PublisherFor(partition_);
   fdds::DataWriterQos qos;
   if (!Ok(publisher->get_datawriter_qos_from_profile(profile, qos))) {
     Fail("data_writer profile '" + profile + "' for topic '" + topic_name +
@@ -226,7 +246,7 @@ WriterCore::WriterCore(std::shared_ptr<ParticipantCore> participant,
 }
 
 WriterCore::~WriterCore() {
-  if (writer_ != nullptr) participant_->publisher()->delete_datawriter(writer_);
+  if (writer_ != nullptr) participant_->PublisherFor(partition_)->delete_datawriter(writer_);
 }
 
 bool WriterCore::Write(const void* sample) {
@@ -287,12 +307,13 @@ class ReaderCore::Listener : public fdds::DataReaderListener {
 
 ReaderCore::ReaderCore(std::shared_ptr<ParticipantCore> participant,
                        const std::string& topic_name, fdds::TypeSupport type,
-                       const std::string& profile)
+                       const std::string& profile, const std::string& partition)
     : participant_(std::move(participant)),
       topic_name_(topic_name),
+      partition_(partition),
       listener_(std::make_unique<Listener>()) {
   fdds::Topic* topic = participant_->EnsureTopic(topic_name, std::move(type));
-  fdds::Subscriber* subscriber = participant_->subscriber();
+  fdds::Subscriber* subscriber = participant_->SubscriberFor(partition_);
   fdds::DataReaderQos qos;
   if (!Ok(subscriber->get_datareader_qos_from_profile(profile, qos))) {
     Fail("data_reader profile '" + profile + "' for topic '" + topic_name +
@@ -307,7 +328,7 @@ ReaderCore::ReaderCore(std::shared_ptr<ParticipantCore> participant,
 }
 
 ReaderCore::~ReaderCore() {
-  if (reader_ != nullptr) participant_->subscriber()->delete_datareader(reader_);
+  if (reader_ != nullptr) participant_->SubscriberFor(partition_)->delete_datareader(reader_);
 }
 
 bool ReaderCore::TakeNext(void* sample, SampleMeta* meta) {

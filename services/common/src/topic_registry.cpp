@@ -18,8 +18,9 @@ using eprosima::fastrtps::rtps::SerializedPayload_t;
 template <typename T>
 class TypedReader final : public AnyReader {
  public:
-  TypedReader(const Participant& participant, const std::string& topic_name, const std::string& profile)
-      : reader_(participant, topic_name, profile) {}
+  TypedReader(const Participant& participant, const std::string& topic_name, const std::string& profile,
+              const std::string& partition)
+      : reader_(participant, topic_name, profile, partition) {}
 
   bool TakeSerialized(std::vector<std::uint8_t>* cdr, std::int64_t* source_unix_ns) override {
     std::optional<typename Reader<T>::Stamped> stamped = reader_.TakeOneStamped();
@@ -47,8 +48,9 @@ class TypedReader final : public AnyReader {
 template <typename T>
 class TypedWriter final : public AnyWriter {
  public:
-  TypedWriter(const Participant& participant, const std::string& topic_name, const std::string& profile)
-      : writer_(participant, topic_name, profile) {}
+  TypedWriter(const Participant& participant, const std::string& topic_name, const std::string& profile,
+              const std::string& partition)
+      : writer_(participant, topic_name, profile, partition) {}
 
   bool WriteSerialized(const std::vector<std::uint8_t>& cdr, std::string* error) override {
     T sample;
@@ -77,14 +79,14 @@ class TypedWriter final : public AnyWriter {
 
 template <typename T>
 std::unique_ptr<AnyReader> MakeTypedReader(const Participant& participant, const std::string& topic_name,
-                                           const std::string& profile) {
-  return std::make_unique<TypedReader<T>>(participant, topic_name, profile);
+                                           const std::string& profile, const std::string& partition) {
+  return std::make_unique<TypedReader<T>>(participant, topic_name, profile, partition);
 }
 
 template <typename T>
 std::unique_ptr<AnyWriter> MakeTypedWriter(const Participant& participant, const std::string& topic_name,
-                                           const std::string& profile) {
-  return std::make_unique<TypedWriter<T>>(participant, topic_name, profile);
+                                           const std::string& profile, const std::string& partition) {
+  return std::make_unique<TypedWriter<T>>(participant, topic_name, profile, partition);
 }
 
 template <typename T>
@@ -101,11 +103,11 @@ TopicType Entry(const TopicSpec& topic) {
 }  // namespace
 
 std::unique_ptr<AnyReader> TopicType::MakeReader(const Participant& participant) const {
-  return make_reader(participant, topic->name, topic->reader_profile);
+  return make_reader(participant, topic->name, topic->reader_profile, topic->partition);
 }
 
 std::unique_ptr<AnyWriter> TopicType::MakeWriter(const Participant& participant) const {
-  return make_writer(participant, topic->name, topic->writer_profile);
+  return make_writer(participant, topic->name, topic->writer_profile, topic->partition);
 }
 
 const std::vector<TopicType>& TopicRegistry() {

@@ -21,15 +21,19 @@ namespace astrodeck::dds {
 template <typename T, typename PubSubT = typename TypeSupportFor<T>::type>
 class Reader {
  public:
-  // Throws std::runtime_error naming the topic and profile on failure.
+  // Throws std::runtime_error naming the topic and profile on failure. `partition`: the DDS
+  // partition to subscribe in ("" = the default one; see SensorPartition in topics.hpp).
   Reader(const Participant& participant, const std::string& topic_name,
-         const std::string& profile)
+         const std::string& profile, const std::string& partition = "")
       : core_(std::make_unique<detail::ReaderCore>(
             participant.core(), topic_name, eprosima::fastdds::dds::TypeSupport(new PubSubT()),
-            profile)) {}
-  // Uses the topic's name and reader profile.
+            profile, partition)) {}
+  // Uses the topic's name, reader profile and partition.
   Reader(const Participant& participant, const TopicSpec& topic)
-      : Reader(participant, topic.name, topic.reader_profile) {}
+      : Reader(participant, topic.name, topic.reader_profile, topic.partition) {}
+  // The topic's name and reader profile in another partition (a head's: SensorPartition).
+  Reader(const Participant& participant, const TopicSpec& topic, const std::string& partition)
+      : Reader(participant, topic.name, topic.reader_profile, partition) {}
 
   // Takes every sample received so far, oldest first per instance.
   std::vector<T> TakeAll() {

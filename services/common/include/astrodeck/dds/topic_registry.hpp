@@ -48,16 +48,18 @@ class AnyWriter {
 
 struct TopicType {
   const TopicSpec* topic = nullptr;
-  // Endpoints of this topic's type on any topic name with any profile (for example a
-  // recording replayed under a prefix). Throw std::runtime_error as Reader/Writer do.
+  // Endpoints of this topic's type on any topic name with any profile, in a DDS partition
+  // ("" = the default; for example a recording replayed under a prefix). Throw
+  // std::runtime_error as Reader/Writer do.
   std::unique_ptr<AnyReader> (*make_reader)(const Participant& participant, const std::string& topic_name,
-                                            const std::string& profile) = nullptr;
+                                            const std::string& profile, const std::string& partition) = nullptr;
   std::unique_ptr<AnyWriter> (*make_writer)(const Participant& participant, const std::string& topic_name,
-                                            const std::string& profile) = nullptr;
+                                            const std::string& profile, const std::string& partition) = nullptr;
   // The name the type support registers (must equal topic->type_name).
   std::string (*registered_type_name)() = nullptr;
 
-  // On the topic's own name and profiles.
+  // On the topic's own name, profiles and partition (for per-head topics the wildcard that
+  // matches every head: a recorder hears all of them, a replayer reaches every head's reader).
   std::unique_ptr<AnyReader> MakeReader(const Participant& participant) const;
   std::unique_ptr<AnyWriter> MakeWriter(const Participant& participant) const;
 };

@@ -3,6 +3,8 @@
 // that names topics and profiles; services refer to the constants.
 #pragma once
 
+#include <string>
+
 namespace astrodeck::dds {
 
 // A topic and the XML profiles of its two sides.
@@ -11,7 +13,20 @@ struct TopicSpec {
   const char* writer_profile;
   const char* reader_profile;
   const char* type_name;  // the registered DDS type name (IDL scoped name)
+  // The DDS partition of endpoints made from this spec alone ("" = the default partition).
+  // Per-head topics (raw images) carry each head in its own partition, SensorPartition(id);
+  // their spec's partition is the wildcard that matches every head (recorders, monitors).
+  const char* partition = "";
 };
+
+// Per-head routing. A camera publishes its frames in the partition "sensor/<id>" (e.g.
+// "sensor/A1") and that head's sensor service subscribes only to it, so across computers a
+// sensor host never receives another head's 2 MiB frames (DDS matches partitions at
+// discovery: nothing unmatched is sent). "sensor/*" matches every head.
+inline constexpr const char* kSensorPartitionPrefix = "sensor/";
+inline constexpr const char* kAllSensorsPartition = "sensor/*";
+// "sensor/" + head name ("A1".."A8"); the caller passes SensorIdName(id).
+inline std::string SensorPartition(const std::string& head_name) { return kSensorPartitionPrefix + head_name; }
 
 // Participant profiles.
 inline constexpr const char* kParticipantProfile = "astrodeck_participant";  // SHM + UDPv4
@@ -39,9 +54,10 @@ inline constexpr const char* kCommandReaderProfile = "command_reader";
 namespace topics {
 
 // msg::RawImage
+// Per head: written in SensorPartition(head), read by its sensor service there.
 inline constexpr TopicSpec kRawImage{"astrodeck/raw_image", kRawImageWriterProfile,
                                      kRawImageReaderProfile,
-    "astrodeck::msg::RawImage"};
+    "astrodeck::msg::RawImage", kAllSensorsPartition};
 // msg::StarObservations
 inline constexpr TopicSpec kStarObservations{"astrodeck/star_observations",
                                              kObservationWriterProfile, kStreamReaderProfile,

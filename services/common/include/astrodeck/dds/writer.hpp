@@ -19,15 +19,19 @@ namespace astrodeck::dds {
 template <typename T, typename PubSubT = typename TypeSupportFor<T>::type>
 class Writer {
  public:
-  // Throws std::runtime_error naming the topic and profile on failure.
+  // Throws std::runtime_error naming the topic and profile on failure. `partition`: the DDS
+  // partition to publish in ("" = the default one; see SensorPartition in topics.hpp).
   Writer(const Participant& participant, const std::string& topic_name,
-         const std::string& profile)
+         const std::string& profile, const std::string& partition = "")
       : core_(std::make_unique<detail::WriterCore>(
             participant.core(), topic_name, eprosima::fastdds::dds::TypeSupport(new PubSubT()),
-            profile)) {}
-  // Uses the topic's name and writer profile.
+            profile, partition)) {}
+  // Uses the topic's name, writer profile and partition.
   Writer(const Participant& participant, const TopicSpec& topic)
-      : Writer(participant, topic.name, topic.writer_profile) {}
+      : Writer(participant, topic.name, topic.writer_profile, topic.partition) {}
+  // The topic's name and writer profile in another partition (a head's: SensorPartition).
+  Writer(const Participant& participant, const TopicSpec& topic, const std::string& partition)
+      : Writer(participant, topic.name, topic.writer_profile, partition) {}
 
   // False if Fast DDS refused the sample (e.g. a reliable history stayed full for the
   // profile's max_blocking_time).

@@ -40,7 +40,8 @@ std::string GuidPrefixHex(const unsigned char* octets12);
 class WriterCore {
  public:
   WriterCore(std::shared_ptr<ParticipantCore> participant, const std::string& topic_name,
-             eprosima::fastdds::dds::TypeSupport type, const std::string& profile);
+             eprosima::fastdds::dds::TypeSupport type, const std::string& profile,
+             const std::string& partition);
   ~WriterCore();
   WriterCore(const WriterCore&) = delete;
   WriterCore& operator=(const WriterCore&) = delete;
@@ -60,6 +61,7 @@ class WriterCore {
   // DataWriter is deleted in ~WriterCore.
   std::shared_ptr<ParticipantCore> participant_;
   std::string topic_name_;
+  std::string partition_;
   std::unique_ptr<Listener> listener_;
   eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
 };
@@ -67,7 +69,8 @@ class WriterCore {
 class ReaderCore {
  public:
   ReaderCore(std::shared_ptr<ParticipantCore> participant, const std::string& topic_name,
-             eprosima::fastdds::dds::TypeSupport type, const std::string& profile);
+             eprosima::fastdds::dds::TypeSupport type, const std::string& profile,
+             const std::string& partition);
   ~ReaderCore();
   ReaderCore(const ReaderCore&) = delete;
   ReaderCore& operator=(const ReaderCore&) = delete;
@@ -89,6 +92,7 @@ class ReaderCore {
   class Listener;
   std::shared_ptr<ParticipantCore> participant_;
   std::string topic_name_;
+  std::string partition_;
   std::unique_ptr<Listener> listener_;  // outlives reader_, see WriterCore
   eprosima::fastdds::dds::DataReader* reader_ = nullptr;
 };
