@@ -53,6 +53,33 @@
       </rtps>
     </participant>
 
+    <!-- Ship network without multicast: as astrodeck_participant, but participants find each
+         other through Fast DDS discovery servers (`fast-discovery-server -i 0 -l IP -p 11811`,
+         Debian's fastdds-tools) instead of multicast. The servers are not named here: each
+         process takes them from ASTRODECK_DISCOVERY_SERVER=IP:PORT[;IP:PORT] (the k-th entry is
+         the server of id k), so one file serves every ship. Data still flows peer to peer.
+         Fast DDS 2.9 cannot combine discovery servers with DDS Security (2.10 can): the secure
+         profiles use simple discovery. -->
+    <participant profile_name="astrodeck_participant_ds">
+      <rtps>
+        <name>astrodeck_ds</name>
+        <userTransports>
+          <transport_id>astrodeck_shm</transport_id>
+          <transport_id>astrodeck_udp</transport_id>
+        </userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <builtin>
+          <discovery_config>
+            <discoveryProtocol>CLIENT</discoveryProtocol>
+            <leaseDuration><sec>10</sec></leaseDuration>
+            <leaseAnnouncement><sec>3</sec></leaseAnnouncement>
+            <!-- How often a client that has not reached its server yet asks again. -->
+            <clientAnnouncementPeriod><sec>0</sec><nanosec>500000000</nanosec></clientAnnouncementPeriod>
+          </discovery_config>
+        </builtin>
+      </rtps>
+    </participant>
+
     <!-- One host only (tests, CI, single-machine demos): shared memory is the only transport,
          so discovery and data never touch a network interface. -->
     <participant profile_name="astrodeck_participant_local">

@@ -185,9 +185,14 @@ void FusionService::TakeObservations() {
 }
 
 void FusionService::FuseAndPublish(const HeadFrame& epoch_frame) {
+  // The epoch's head and every other head whose latest frame is recent: a head older than
+  // max_sensor_age_s is missing, not offered. (The engine takes its epoch from the first
+  // configured head it is given: offered A1's last frame from before its link went down, it
+  // would publish that old attitude again and again as A2's epochs arrive.)
+  const auto max_age_ns = static_cast<std::int64_t>(config_.max_sensor_age_s * 1e9);
   std::vector<HeadFrame> frames{epoch_frame};
   for (const auto& [head, frame] : latest_) {
-    if (head != epoch_frame.head) frames.push_back(frame);
+    if (head != epoch_frame.head && epoch_frame.utc_unix_ns - frame.utc_unix_ns <= max_age_ns) frames.push_back(frame);
   }
   const FusionEpoch epoch = engine_.Fuse(frames);
   const FusedAttitude& ship = epoch.ship;

@@ -2,8 +2,10 @@
 // the QoS that the XML profiles promise (durability, deadline) and the wait/take API.
 // Two participants per test, on a domain id derived from the pid, topics named per test.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -176,6 +178,45 @@ TEST(Participant, UnknownProfileThrowsWithProfileName) {
   ParticipantOptions o = LocalOptions("unknown");
   o.profile = "no_such_participant_profile";
   ExpectRuntimeErrorMentioning([&] { Participant p(o); }, {"no_such_participant_profile"});
+}
+
+// The discovery-server profile names where its servers come from, and a server list given
+// to a simple-discovery profile is refused rather than ignored.
+TEST(Participant, DiscoveryServerSettingsAreCheckedWithTheVariableNamed) {
+  ParticipantOptions ds = LocalOptions("ds");
+  ds.profile = kParticipantProfileDs;
+  ::unsetenv(kDiscoveryServerEnv);
+  ExpectRuntimeErrorMentioning([&] { Participant p(ds); }, {kParticipantProfileDs, kDiscoveryServerEnv, "IP:PORT"});
+  ds.discovery_servers = "ten.0.0.3:port";
+  ExpectRuntimeErrorMentioning([&] { Participant p(ds); }, {"ten.0.0.3:port", "IPv4:PORT"});
+  ParticipantOptions simple = LocalOptions("simple");
+  simple.discovery_servers = "127.0.0.1:11811";
+  ExpectRuntimeErrorMentioning([&] { Participant p(simple); },
+                               {"127.0.0.1:11811", kParticipantProfileLocal, "simple", kParticipantProfileDs});
+}
+
+// Two clients of a real Fast DDS discovery server (Debian's fastdds-tools) on loopback find
+// each other through it (a CLIENT never multicasts) and exchange data.
+TEST(Participant, ClientsOfADiscoveryServerFindEachOtherThroughIt) {
+  const std::string port = std::to_string(21000 + ::getpid() % 9000);
+  test::ChildProcess server({"/usr/bin/fast-discovery-server", "-i", "0", "-l", "127.0.0.1", "-p", port});
+  ParticipantOptions options = LocalOptions("ds-a");
+  options.profile = kParticipantProfileDs;
+  options.discovery_servers = "127.0.0.1:" + port;
+  const Participant a(options);
+  options.name = "ds-b";
+  const Participant b(options);
+  Writer<msg::ShipAttitude> writer(a, TestTopic(), kStreamWriterProfile);
+  Reader<msg::ShipAttitude> reader(b, TestTopic(), kStreamReaderProfile);
+  ASSERT_TRUE(writer.WaitForMatched(seconds(20))) << "no match through the discovery server on port " << port;
+  ASSERT_TRUE(reader.WaitForMatched(seconds(5)));
+  msg::ShipAttitude sample;
+  sample.heading_deg(123.0);
+  ASSERT_TRUE(writer.Write(sample));
+  const auto got = reader.WaitAndTakeOne(seconds(5));
+  ASSERT_TRUE(got.has_value());
+  EXPECT_EQ(got->heading_deg(), 123.0);
+  EXPECT_TRUE(server.Running());
 }
 
 TEST(Writer, UnknownProfileThrowsWithTopicAndProfileName) {

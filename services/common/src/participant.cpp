@@ -26,6 +26,7 @@
 #include <fastdds/dds/subscriber/qos/SubscriberQos.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/rtps/attributes/ServerAttributes.h>
 
 #include "astrodeck/dds/detail/endpoints.hpp"
 
@@ -88,7 +89,37 @@ std::string GuidPrefixHex(const unsigned char* octets12) {
   return text;
 }
 
-// Owns the DomainParticipant, one Publisher, one Subscriber and the topics. Writers and
+// A discovery-server (CLIENT) profile takes its servers from the options or the environment;
+// a simple-discovery profile refuses them.
+void ApplyDiscoveryServers(const ParticipantOptions& options, fdds::DomainParticipantQos* qos) {
+  std::string servers = options.discovery_servers;
+  std::string origin = "ParticipantOptions::discovery_servers";
+  if (servers.empty()) {
+    if (const char* env = std::getenv(kDiscoveryServerEnv); env != nullptr) servers = env;
+    origin = std::string("$") + kDiscoveryServerEnv;
+  }
+  auto& discovery = qos->wire_protocol().builtin.discovery_config;
+  const bool client = discovery.discoveryProtocol == eprosima::fastrtps::rtps::DiscoveryProtocol_t::CLIENT;
+  if (!client) {
+    if (!servers.empty()) {
+      Fail(origin + " is set ('" + servers + "') but participant profile '" + options.profile +
+           "' uses simple (multicast) discovery; use profile '" + kParticipantProfileDs +
+           "' for discovery servers, or unset it");
+    }
+    return;
+  }
+  if (servers.empty()) {
+    Fail("participant profile '" + options.profile + "' discovers through discovery servers: set " +
+         kDiscoveryServerEnv + "=IP:PORT[;IP:PORT] (the k-th is `fast-discovery-server -i k -l IP -p PORT`)");
+  }
+  eprosima::fastdds::rtps::RemoteServerList_t list;
+  if (!eprosima::fastdds::rtps::load_environment_server_info(servers, list) || list.empty()) {
+    Fail(origin + " = '" + servers + "' is not a list of IPv4:PORT separated by ';' (e.g. 10.0.0.3:11811)");
+  }
+  discovery.m_DiscoveryServers = list;
+}
+
+// Owns the DomainParticipant, a Publisher and a Subscriber per partition, and the topics. Writers and
 // readers hold a shared_ptr to it, so it is destroyed after all of them.
 class ParticipantCore {
  public:
@@ -101,6 +132,7 @@ class ParticipantCore {
       Fail("participant profile '" + profile_ + "' not found in the loaded QoS profiles");
     }
     if (!options.name.empty()) qos.name(options.name);
+    ApplyDiscoveryServers(options, &qos);
     participant_ = factory->create_participant(domain_id_, qos);
     if (participant_ == nullptr) {
       Fail("cannot create participant with profile '" + profile_ + "' on domain " +

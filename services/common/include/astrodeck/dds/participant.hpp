@@ -30,11 +30,20 @@ std::string DefaultQosFile();
 // path again is a no-op. Throws std::runtime_error if the file is missing or rejected.
 void LoadQosProfiles(const std::string& xml_path);
 
+// The discovery servers a participant of a discovery-server profile (kParticipantProfileDs)
+// uses: "IP:PORT[;IP:PORT...]", the k-th entry being the server started with
+// `fast-discovery-server -i k` (the format of Fast DDS' ROS_DISCOVERY_SERVER). The environment
+// variable ASTRODECK_DISCOVERY_SERVER gives it to every process of a host (deploy/env).
+inline constexpr const char* kDiscoveryServerEnv = "ASTRODECK_DISCOVERY_SERVER";
+
 struct ParticipantOptions {
   std::uint32_t domain_id = 0;
   std::string profile = kParticipantProfile;  // <participant profile_name=...>
   std::string qos_file;                       // empty: DefaultQosFile()
   std::string name;                           // shown by discovery tools; empty: profile's
+  // For a discovery-server (CLIENT) profile; empty: $ASTRODECK_DISCOVERY_SERVER. A profile of
+  // simple discovery refuses a server list (an operator who set one expects it to be used).
+  std::string discovery_servers;
 };
 
 class Participant {

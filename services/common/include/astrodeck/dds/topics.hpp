@@ -32,6 +32,9 @@ inline std::string SensorPartition(const std::string& head_name) { return kSenso
 inline constexpr const char* kParticipantProfile = "astrodeck_participant";  // SHM + UDPv4
 inline constexpr const char* kParticipantProfileLocal =
     "astrodeck_participant_local";  // SHM only: one host, no network traffic
+// SHM + UDPv4, discovery through Fast DDS discovery servers instead of multicast (ship
+// networks without multicast); the servers come from ParticipantOptions::discovery_servers.
+inline constexpr const char* kParticipantProfileDs = "astrodeck_participant_ds";
 
 // Endpoint profiles.
 inline constexpr const char* kRawImageWriterProfile = "raw_image_writer";
