@@ -27,6 +27,7 @@ add_library(astrodeck_core
   src/head_alignment.cpp
   src/fusion_engine.cpp
   src/service_config.cpp
+  src/earth_orientation.cpp
 )
 add_library(astrodeck::core ALIAS astrodeck_core)
 target_include_directories(astrodeck_core PUBLIC

@@ -10,6 +10,7 @@ add_library(astrodeck_io
   src/frame_prefetch.cpp
   src/identification_cache.cpp
   src/calibration_file.cpp
+  src/earth_orientation_file.cpp
   src/sensor_resources.cpp
   src/rate_file.cpp
   src/result_files.cpp

@@ -84,6 +84,12 @@ SensorService::SensorService(const ServiceOptions& options)
     position_.value = environment_.site;
     weather_.value = environment_.weather;
   }
+  std::string eop_error;
+  if (!earth_orientation_.Open(environment_.earth_orientation_file, environment_.earth_orientation,
+                               environment_.earth_orientation_age, &eop_error)) {
+    throw std::runtime_error(options.environment_file + ": " + eop_error);
+  }
+  Log(sensor_id_, "Earth orientation: " + earth_orientation_.Summary());
   LoadStoredCalibrations();
   if (service_config_.start_mode == SensorServiceMode::kCalibrate) StartCalibration("configured start_mode calibrate");
 }
@@ -203,6 +209,17 @@ std::string SensorService::InputProblems(std::int64_t frame_ns) const {
   return problems;
 }
 
+EarthOrientationConfig SensorService::EarthOrientationAt(std::int64_t frame_ns, std::string* problems) {
+  const EarthOrientationLookup lookup = earth_orientation_.At(frame_ns);
+  if (lookup.quality != earth_orientation_logged_) {
+    earth_orientation_logged_ = lookup.quality;
+    Log(sensor_id_, std::string("Earth orientation now ") + EarthOrientationQualityName(lookup.quality) +
+                        (lookup.reason.empty() ? "" : ": " + lookup.reason));
+  }
+  if (lookup.degrades()) *problems += (problems->empty() ? "" : "; ") + lookup.reason;
+  return lookup.values;
+}
+
 void SensorService::HandleImage(const msg::RawImage& image) {
   const auto started = std::chrono::steady_clock::now();
   ++frames_processed_;
@@ -211,6 +228,7 @@ void SensorService::HandleImage(const msg::RawImage& image) {
   const std::int64_t frame_ns = image.utc_unix_ns();
   const std::uint64_t seq = image.frame_seq();
   degraded_reason_ = InputProblems(frame_ns);
+  const EarthOrientationConfig earth_orientation = EarthOrientationAt(frame_ns, &degraded_reason_);
 
   FrameSolution solution;
   std::string error;
@@ -225,7 +243,7 @@ void SensorService::HandleImage(const msg::RawImage& image) {
   } else {
     const double exposure_s = std::isfinite(image.exposure_s()) && image.exposure_s() > 0.0 ? image.exposure_s() : 0.0;
     const FrameConditions conditions{UtcFromUnixNs(frame_ns), *position_.value, *weather_.value,
-                                     environment_.earth_orientation, exposure_s};
+                                     earth_orientation, exposure_s};
     solution = run_.Process(pixels, conditions);
   }
   if (!solution.ok()) {
@@ -477,6 +495,11 @@ void SensorService::Run(const std::atomic<bool>& stop) {
         }
       }
       if (std::chrono::steady_clock::now() >= next_status_) {
+        // A replaced Earth orientation file is taken at the next status tick.
+        if (const io::EarthOrientationSource::Reload reload = earth_orientation_.ReloadIfChanged(); reload.changed) {
+          Log(sensor_id_, reload.message);
+          if (!reload.ok) SetError(reload.message);
+        }
         PublishStatus(dds::NowUtcUnixNs());
         next_status_ += period;
         if (next_status_ < std::chrono::steady_clock::now()) next_status_ = std::chrono::steady_clock::now() + period;

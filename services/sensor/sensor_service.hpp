@@ -26,6 +26,7 @@
 #include "astrodeck/dds/topics.hpp"
 #include "astrodeck/dds/writer.hpp"
 #include "astrodeck/io/config_loader.hpp"
+#include "astrodeck/io/earth_orientation_file.hpp"
 #include "astrodeck/io/sensor_resources.hpp"
 
 namespace astrodeck::sensor {
@@ -83,6 +84,9 @@ class SensorService {
   void SetError(const std::string& error);
   // Degradation reasons for a frame at `frame_ns` (empty: inputs fresh).
   std::string InputProblems(std::int64_t frame_ns) const;
+  // The Earth orientation at `frame_ns`; logs a change of its quality (aging, stale, out of
+  // the file's days) and adds a degrading one to *problems.
+  EarthOrientationConfig EarthOrientationAt(std::int64_t frame_ns, std::string* problems);
   std::string CalibrationPath() const;
   // The waiting candidate: calibration-a1.yaml -> calibration-a1.candidate.yaml.
   std::string CandidatePath() const;
@@ -93,6 +97,10 @@ class SensorService {
   std::uint32_t service_id_ = 0;
   SensorServiceConfig service_config_;
   io::EnvironmentConfig environment_;
+  // The Earth orientation of each frame: the environment's finals2000A file, interpolated,
+  // or its fixed values.
+  io::EarthOrientationSource earth_orientation_;
+  EarthOrientationQuality earth_orientation_logged_ = EarthOrientationQuality::kConfigured;
 
   dds::Participant participant_;
   dds::Reader<msg::RawImage> images_;

@@ -14,6 +14,7 @@ astrodeck_add_gtest(astrodeck_core_tests
           test_components.cpp
           test_pixel_loops.cpp
           test_cramer_rao.cpp
+          test_earth_orientation.cpp
   LIBS astrodeck::core
   LABELS core)
 # The run-based component labeller is internal to core (core/src/components.hpp).

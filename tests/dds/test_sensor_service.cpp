@@ -613,6 +613,58 @@ TEST(SensorService, OversizedRawImagesAreDroppedBeforeAnythingIsAllocated) {
 // Missing and stale inputs: no position at all (frames cannot be placed on the sky: status
 // says so), then position and weather that age past their limits (used, but DEGRADED with
 // the ages). Data ages are measured against the frames' own times.
+// Earth orientation from an IERS finals2000A file: inside its observed days nothing is said;
+// a prediction older than degrade_after_days, and a frame after the file's last day, degrade
+// the output with the reason (the fixed values are used outside the file).
+TEST(SensorService, AnAgingEarthOrientationFileDegradesWithTheReason) {
+  const std::uint32_t domain = test::TestDomainId();
+  const Participant participant(test::LocalParticipantOptions(domain));
+  Writer<msg::RawImage> images(participant, topics::kRawImage);
+  Reader<msg::ServiceStatus> status(participant, topics::kServiceStatus);
+  const std::string dir = ::testing::TempDir() + "astrodeck_service_eop_" + std::to_string(::getpid());
+  fs::create_directories(dir);
+  const std::string environment = dir + "/site.yaml";
+  std::ofstream(environment) << "site: {latitude_deg: 31.9, longitude_deg: 120.26, height_m: 5}\n"
+                             << "earth_orientation_file: {path: " << fs::absolute("tests/data/eop/finals2000A-2013-03.txt").string()
+                             << ", warn_after_days: 2, degrade_after_days: 5}\n";
+  test::ChildProcess a1({ASTRODECK_SENSOR_EXE, "--config", "config/sensors/a1.yaml", "--environment", environment,
+                         "--calibration-file", dir + "/none.yaml", "--domain", std::to_string(domain), "--dds-profile",
+                         kParticipantProfileLocal, "--cache-dir", ASTRODECK_TEST_CACHE_DIR});
+  ASSERT_TRUE(images.WaitForMatched(std::chrono::seconds(30)));
+  ASSERT_TRUE(status.WaitForMatched(std::chrono::seconds(30)));
+  // MJD of the frame -> POSIX ns.
+  auto frame = [&](std::uint64_t seq, double mjd) {
+    msg::RawImage m;
+    m.sensor_id(msg::SENSOR_ID_A1);
+    m.frame_seq(seq);
+    m.utc_unix_ns(static_cast<std::int64_t>((mjd - 40587.0) * 86400.0) * 1'000'000'000LL);
+    SetImage(cv::Mat(1024, 1024, CV_16UC1, cv::Scalar(300)), &m);
+    EXPECT_TRUE(images.Write(m));
+  };
+  // The first status whose text has `text` (the status text is bounded: a long list of
+  // reasons may cut off the frame's own error at its end).
+  auto status_with = [&](const std::string& text) {
+    const auto deadline = Clock::now() + std::chrono::seconds(15);
+    std::string last;
+    while (Clock::now() < deadline) {
+      for (const auto& m : status.TakeAll()) {
+        last = m.last_error();
+        if (last.find(text) != std::string::npos) return last;
+      }
+      status.WaitForData(std::chrono::milliseconds(200));
+    }
+    ADD_FAILURE() << "no status with '" << text << "'; last: " << last;
+    return std::string();
+  };
+  frame(1, 56366.5);  // observed
+  EXPECT_THAT(status_with("frame 1:"), ::testing::Not(HasSubstr("Earth orientation")));
+  frame(2, 56374.0);  // 6 days past the last observed day (MJD 56368)
+  status_with("Earth orientation stale: predicted 6.0 days past the last observed day (MJD 56368), beyond 5 days");
+  frame(3, 56380.0);  // after the file's last day
+  status_with("Earth orientation: MJD 56380.000 outside the series (MJD 56361 to 56375)");
+  EXPECT_TRUE(a1.Running());
+}
+
 TEST(SensorService, MissingAndStaleInputsAreReportedAsDegraded) {
   const std::uint32_t domain = test::TestDomainId();
   const Participant participant(test::LocalParticipantOptions(domain));

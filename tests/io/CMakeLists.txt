@@ -6,6 +6,7 @@ astrodeck_add_gtest(astrodeck_io_tests
           test_frame_prefetch.cpp
           test_pipeline_files.cpp
           test_rate_file.cpp
+          test_earth_orientation_file.cpp
           test_result_files.cpp
           test_report.cpp
   LIBS astrodeck::io astrodeck::report

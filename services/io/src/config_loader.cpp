@@ -182,19 +182,29 @@ void ReadSensorSetup(MapReader root, SensorSetup* out) {
   root.Finish();
 }
 
-void ReadEnvironment(MapReader root, EnvironmentConfig* out) {
+// Directory part of a path, with a trailing slash ("" for a bare file name).
+std::string DirectoryOf(const std::string& path) {
+  const std::size_t slash = path.find_last_of('/');
+  return slash == std::string::npos ? std::string() : path.substr(0, slash + 1);
+}
+
+void ReadEnvironment(MapReader root, EnvironmentConfig* out, const std::string& environment_path) {
   MapReader site = root.Map("site", true);
   ReadSite(site, &out->site);
   site.Finish();
   ReadWeather(root.Map("weather", false), &out->weather);
   ReadEarthOrientation(root.Map("earth_orientation", false), &out->earth_orientation);
+  MapReader series = root.Map("earth_orientation_file", false);
+  if (series.valid()) {
+    series.Read("path", &out->earth_orientation_file, true);
+    series.Read("warn_after_days", &out->earth_orientation_age.warn_after_days, false);
+    series.Read("degrade_after_days", &out->earth_orientation_age.degrade_after_days, false);
+    series.Finish();
+    if (!out->earth_orientation_file.empty() && out->earth_orientation_file.front() != '/') {
+      out->earth_orientation_file = DirectoryOf(environment_path) + out->earth_orientation_file;
+    }
+  }
   root.Finish();
-}
-
-// Directory part of a path, with a trailing slash ("" for a bare file name).
-std::string DirectoryOf(const std::string& path) {
-  const std::size_t slash = path.find_last_of('/');
-  return slash == std::string::npos ? std::string() : path.substr(0, slash + 1);
 }
 
 void ReadFusion(MapReader root, FusionConfig* out, const std::string& fusion_path) {
@@ -455,6 +465,7 @@ void ValidateEnvironment(YamlContext& context, const EnvironmentConfig& config) 
   context.AddValidationIssues(config.site.Validate(), "site");
   context.AddValidationIssues(config.weather.Validate(), "weather");
   context.AddValidationIssues(config.earth_orientation.Validate(), "earth_orientation");
+  context.AddValidationIssues(config.earth_orientation_age.Validate(), "earth_orientation_file");
 }
 
 void ValidateFusion(YamlContext& context, const FusionConfig& config) {
@@ -510,11 +521,15 @@ Loaded<SensorConfig> ParseSensorConfig(const std::string& yaml_text, const std::
   return SensorPart(ParseSensorSetup(yaml_text, name));
 }
 Loaded<EnvironmentConfig> LoadEnvironmentConfig(const std::string& path) {
-  return Load<EnvironmentConfig>(path, nullptr, ReadEnvironment, ValidateEnvironment);
+  return Load<EnvironmentConfig>(
+      path, nullptr, [&path](MapReader root, EnvironmentConfig* out) { ReadEnvironment(root, out, path); },
+      ValidateEnvironment);
 }
 Loaded<EnvironmentConfig> ParseEnvironmentConfig(const std::string& yaml_text,
                                                  const std::string& name) {
-  return Load<EnvironmentConfig>(name, &yaml_text, ReadEnvironment, ValidateEnvironment);
+  return Load<EnvironmentConfig>(
+      name, &yaml_text, [&name](MapReader root, EnvironmentConfig* out) { ReadEnvironment(root, out, name); },
+      ValidateEnvironment);
 }
 Loaded<FusionConfig> LoadFusionConfig(const std::string& path) {
   return Load<FusionConfig>(path, nullptr, [&path](MapReader root, FusionConfig* out) { ReadFusion(root, out, path); },

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "astrodeck/core/config.hpp"
+#include "astrodeck/core/earth_orientation.hpp"
 #include "astrodeck/core/pipeline.hpp"
 #include "astrodeck/core/service_config.hpp"
 #include "astrodeck/core/scenario.hpp"
@@ -20,6 +21,12 @@ struct EnvironmentConfig {
   SiteConfig site;
   WeatherConfig weather;
   EarthOrientationConfig earth_orientation;
+  // `earth_orientation_file: {path, warn_after_days, degrade_after_days}`: an IERS
+  // finals2000A file (the path as given, or relative to the site file), interpolated at each
+  // frame's time (io/earth_orientation_file.hpp); `earth_orientation` is then the fallback
+  // outside its days. Empty: the fixed values only.
+  std::string earth_orientation_file;
+  EarthOrientationAgeLimits earth_orientation_age;
 };
 
 // A sensor file: the sensor itself and its optional `pipeline:` and `service:` sections
