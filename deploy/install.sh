@@ -7,7 +7,8 @@
 #   /usr/local/share/astrodeck/  the navigation catalog
 #   /usr/local/share/doc/astrodeck/  the docs the units point at
 #   /etc/astrodeck/              sensors/, site.yaml, fusion.yaml, qos/, *.env (kept if present)
-#   /etc/systemd/system/         astrodeck-sensor@.service, astrodeck-fusion.service
+#   /etc/systemd/system/         astrodeck-sensor@.service, astrodeck-fusion.service,
+#                                astrodeck-discovery.service (without multicast only)
 #   /var/lib/astrodeck/          the calibrations (the services' StateDirectory)
 #
 # --build: the build folder (default build); --root: install below this folder instead of /
@@ -53,6 +54,7 @@ for b in "${binaries[@]}"; do install -m 0755 "$b" "$root/usr/local/bin/"; done
 install -m 0644 "$here/data/hipparcos_nav_v75.csv" "$root/usr/local/share/astrodeck/"
 install -m 0644 "$here"/docs/*.md "$root/usr/local/share/doc/astrodeck/"
 install -m 0644 "$here"/deploy/systemd/astrodeck-sensor@.service "$here"/deploy/systemd/astrodeck-fusion.service \
+  "$here"/deploy/systemd/astrodeck-discovery.service \
   "$root/etc/systemd/system/"
 
 # Configuration: kept when present (an operator's edits), the new one beside it as .dist.

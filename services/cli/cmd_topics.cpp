@@ -15,15 +15,18 @@ int RunTopics(const std::vector<std::string>& argv) {
     return 0;
   }
   if (!args.positionals().empty()) throw UsageError("topics: takes no arguments");
-  std::printf("%-36s %-40s %-20s %s\n", "topic", "type", "writer profile", "reader profile");
+  std::printf("%-36s %-40s %-20s %-20s %s\n", "topic", "type", "writer profile", "reader profile", "partition");
   for (const dds::TopicSpec& spec : dds::topics::kAll) {
-    std::printf("%-36s %-40s %-20s %s\n", spec.name, spec.type_name, spec.writer_profile,
-                spec.reader_profile);
+    const std::string partition =
+        *spec.partition == '\0' ? "(default)" : std::string(dds::kSensorPartitionPrefix) + "<head> (" + spec.partition + ": all)";
+    std::printf("%-36s %-40s %-20s %-20s %s\n", spec.name, spec.type_name, spec.writer_profile, spec.reader_profile,
+                partition.c_str());
   }
   std::printf("\nQoS profiles: %s (override with ASTRODECK_QOS_FILE)\n",
               dds::DefaultQosFile().c_str());
-  std::printf("Participant profiles: %s (shared memory + UDPv4), %s (shared memory only)\n",
-              dds::kParticipantProfile, dds::kParticipantProfileLocal);
+  std::printf("Participant profiles: %s (shared memory + UDPv4), %s (the same, discovery servers from %s),\n"
+              "  %s (shared memory only)\n",
+              dds::kParticipantProfile, dds::kParticipantProfileDs, dds::kDiscoveryServerEnv, dds::kParticipantProfileLocal);
   return 0;
 }
 

@@ -17,7 +17,7 @@ for f in usr/local/share/astrodeck/hipparcos_nav_v75.csv usr/local/share/doc/ast
          etc/astrodeck/sensors/a1.yaml etc/astrodeck/sensors/a2.yaml etc/astrodeck/site.yaml etc/astrodeck/fusion.yaml \
          etc/astrodeck/qos/astrodeck_qos.xml etc/astrodeck/astrodeck.env etc/astrodeck/sensor-A1.env \
          etc/astrodeck/sensor-A2.env etc/astrodeck/fusion.env etc/systemd/system/astrodeck-sensor@.service \
-         etc/systemd/system/astrodeck-fusion.service; do
+         etc/systemd/system/astrodeck-fusion.service etc/systemd/system/astrodeck-discovery.service; do
   [ -f "$root/$f" ] || fail "$f not installed"
 done
 [ -d "$root/var/lib/astrodeck" ] || fail "var/lib/astrodeck missing"
@@ -35,8 +35,10 @@ done
 # systemd-analyze verify: the units parse, every directive is known, the binaries exist.
 mkdir -p "$root/usr/lib/systemd"
 cp -r /lib/systemd/system "$root/usr/lib/systemd/"
+# The discovery server's binary comes from Debian's fastdds-tools, not from install.sh.
+install -D -m 0755 /usr/bin/fast-discovery-server "$root/usr/bin/fast-discovery-server"
 (cd "$t" && systemd-analyze verify --root="$root" astrodeck-sensor@A1.service astrodeck-sensor@A2.service \
-  astrodeck-fusion.service) > "$t/verify.out" 2>&1 || { cat "$t/verify.out"; fail "systemd-analyze verify"; }
+  astrodeck-fusion.service astrodeck-discovery.service) > "$t/verify.out" 2>&1 || { cat "$t/verify.out"; fail "systemd-analyze verify"; }
 if [ -s "$t/verify.out" ]; then cat "$t/verify.out"; fail "systemd-analyze verify printed warnings"; fi
 echo "systemd-analyze verify: 3 units clean"
 
