@@ -21,6 +21,8 @@ BUILD_TYPE="${BUILD_TYPE:-RelWithDebInfo}"
 SANITIZE="${ASTRODECK_SANITIZE:-OFF}"
 
 # Every build and run dependency. Each is a Debian 12 package; nothing else is fetched.
+# cyclonedds-dev, cyclonedds-tools: the Cyclone DDS interop test (tests/cyclone); iproute2: the
+# network namespaces of the multi-host and Cyclone tests.
 # chromium: the report test renders astrodeck report's HTML headless (tests/cli/test_report_cli.cpp).
 PACKAGES=(
   build-essential cmake ninja-build pkg-config
@@ -28,6 +30,7 @@ PACKAGES=(
   libeigen3-dev libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
   libyaml-cpp-dev liberfa-dev libzstd-dev zlib1g-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  cyclonedds-dev cyclonedds-tools iproute2
   chromium
 )
 # The independent MCAP check (tools/mcap-check) runs on Node with npm packages pinned in its

@@ -2,7 +2,7 @@
 // subscribes to ShipAttitude and RadarMountAttitude like another team's system would, and
 // prints one line per fused ShipAttitude (stdout, flushed) and a summary when it stops:
 //
-//   ship STATUS HEADS_MASK UTC_NS HEADING_DEG
+//   ship STATUS HEADS_MASK UTC_NS HEADING_DEG PITCH_DEG ROLL_DEG
 //   summary received=N ok=N degraded=N other=N mounts=N backwards=N runs=OK:12,DEGRADED:40,OK:30
 //
 // `backwards` counts valid (OK or DEGRADED) fused attitudes whose epoch is not later than the
@@ -117,8 +117,8 @@ int main(int argc, char** argv) {
           run_length = 0;
         }
         ++run_length;
-        std::printf("ship %s %u %lld %.6f\n", status.c_str(), m.heads_used_mask(),
-                    static_cast<long long>(m.utc_unix_ns()), m.heading_deg());
+        std::printf("ship %s %u %lld %.9f %.9f %.9f\n", status.c_str(), m.heads_used_mask(),
+                    static_cast<long long>(m.utc_unix_ns()), m.heading_deg(), m.pitch_deg(), m.roll_deg());
         std::fflush(stdout);
       }
       mount_samples += static_cast<long>(mounts.TakeAll().size());
