@@ -22,7 +22,8 @@ SANITIZE="${ASTRODECK_SANITIZE:-OFF}"
 
 # Every build and run dependency. Each is a Debian 12 package; nothing else is fetched.
 # cyclonedds-dev, cyclonedds-tools: the Cyclone DDS interop test (tests/cyclone); iproute2: the
-# network namespaces of the multi-host and Cyclone tests.
+# network namespaces of the multi-host and Cyclone tests. libssl-dev, openssl: DDS Security
+# (deploy/security/make_security.sh, the documents checked before Fast DDS reads them).
 # chromium: the report test renders astrodeck report's HTML headless (tests/cli/test_report_cli.cpp).
 PACKAGES=(
   build-essential cmake ninja-build pkg-config
@@ -30,7 +31,7 @@ PACKAGES=(
   libeigen3-dev libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
   libyaml-cpp-dev liberfa-dev libzstd-dev zlib1g-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  cyclonedds-dev cyclonedds-tools iproute2
+  cyclonedds-dev cyclonedds-tools iproute2 libssl-dev openssl
   chromium
 )
 # The independent MCAP check (tools/mcap-check) runs on Node with npm packages pinned in its

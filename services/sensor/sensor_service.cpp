@@ -72,7 +72,6 @@ SensorService::SensorService(const ServiceOptions& options)
       commands_(participant_, dds::topics::kCalibrationCommand),
       observations_(participant_, dds::topics::kStarObservations),
       attitudes_(participant_, dds::topics::kSensorAttitude),
-      ship_attitudes_(participant_, dds::topics::kShipAttitude),
       calibrations_(participant_, dds::topics::kInstallationCalibration),
       candidates_(participant_, dds::topics::kCalibrationCandidate),
       status_(participant_, dds::topics::kServiceStatus),
@@ -83,6 +82,12 @@ SensorService::SensorService(const ServiceOptions& options)
   if (!options.environment_file.empty()) {
     position_.value = environment_.site;
     weather_.value = environment_.weather;
+  }
+  try {
+    ship_attitudes_ = std::make_unique<dds::Writer<msg::ShipAttitude>>(participant_, dds::topics::kShipAttitude);
+  } catch (const std::exception& e) {
+    if (!participant_.secure()) throw;
+    Log(sensor_id_, std::string("not publishing this head's ship attitude (the fused one is fusion's): ") + e.what());
   }
   std::string eop_error;
   if (!earth_orientation_.Open(environment_.earth_orientation_file, environment_.earth_orientation,
@@ -274,7 +279,7 @@ void SensorService::PublishShipAttitude(std::int64_t frame_ns, const FrameSoluti
   if (!calibration_ || !solution.ok()) return;
   const DeckAttitudeEstimate deck = DeckAttitudeFromSensor(*solution.attitude.estimate, *calibration_);
   const msg::SolutionStatus status = degraded_reason_.empty() ? msg::SOLUTION_OK : msg::SOLUTION_DEGRADED;
-  if (!ship_attitudes_.Write(dds::ShipAttitudeMsg(static_cast<std::uint32_t>(sensor_id_), frame_ns, deck.R_dp_from_deck,
+  if (ship_attitudes_ != nullptr && !ship_attitudes_->Write(dds::ShipAttitudeMsg(static_cast<std::uint32_t>(sensor_id_), frame_ns, deck.R_dp_from_deck,
                                                   deck.covariance_deck, status))) {
     SetError("ship attitude not written");
   }

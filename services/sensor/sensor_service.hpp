@@ -110,7 +110,9 @@ class SensorService {
   dds::Reader<msg::CalibrationCommand> commands_;
   dds::Writer<msg::StarObservations> observations_;
   dds::Writer<msg::SensorAttitude> attitudes_;
-  dds::Writer<msg::ShipAttitude> ship_attitudes_;
+  // The head's own ship attitude (diagnostics; consumers take the fused one). Null when DDS
+  // Security grants ShipAttitude to the fusion service only.
+  std::unique_ptr<dds::Writer<msg::ShipAttitude>> ship_attitudes_;
   dds::Writer<msg::InstallationCalibration> calibrations_;
   dds::Writer<msg::InstallationCalibration> candidates_;
   dds::Writer<msg::ServiceStatus> status_;

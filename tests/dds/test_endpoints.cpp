@@ -219,6 +219,22 @@ TEST(Participant, ClientsOfADiscoveryServerFindEachOtherThroughIt) {
   EXPECT_TRUE(server.Running());
 }
 
+// DDS Security settings are checked before Fast DDS sees them: each refusal names what is
+// missing (the PKI itself is exercised with real processes by tests/security).
+TEST(Participant, SecuritySettingsAreCheckedWithTheMissingPieceNamed) {
+  ParticipantOptions options = LocalOptions("secure");
+  options.security_dir = "/nonexistent/pki";
+  ExpectRuntimeErrorMentioning([&] { Participant p(options); }, {"no identity", kSecurityIdentityEnv});
+  options.security_identity = "fusion";
+  ExpectRuntimeErrorMentioning([&] { Participant p(options); }, {"/nonexistent/pki/identity_ca.pem", "make_security.sh"});
+  options.profile = kParticipantProfileDs;
+  options.discovery_servers = "127.0.0.1:11811";
+  ExpectRuntimeErrorMentioning([&] { Participant p(options); }, {"cannot combine with DDS Security", kParticipantProfile});
+  ParticipantOptions identity_only = LocalOptions("identity-only");
+  identity_only.security_identity = "fusion";  // no folder: no security
+  EXPECT_FALSE(Participant(identity_only).secure());
+}
+
 TEST(Writer, UnknownProfileThrowsWithTopicAndProfileName) {
   Participant p(LocalOptions("w"));
   ExpectRuntimeErrorMentioning(

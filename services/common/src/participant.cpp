@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <condition_variable>
 #include <cstdlib>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -29,6 +30,7 @@
 #include <fastdds/rtps/attributes/ServerAttributes.h>
 
 #include "astrodeck/dds/detail/endpoints.hpp"
+#include "astrodeck/dds/security_check.hpp"
 
 namespace astrodeck::dds {
 
@@ -119,6 +121,61 @@ void ApplyDiscoveryServers(const ParticipantOptions& options, fdds::DomainPartic
   discovery.m_DiscoveryServers = list;
 }
 
+// DDS Security: the builtin plugins with the files of `dir` for `identity`. Every file is
+// checked first, so that a missing one is named (Fast DDS would only say that the
+// participant could not be created).
+bool ApplySecurity(const ParticipantOptions& options, fdds::DomainParticipantQos* qos) {
+  auto from_env = [](const std::string& value, const char* name) {
+    if (!value.empty()) return value;
+    const char* env = std::getenv(name);
+    return std::string(env == nullptr ? "" : env);
+  };
+  const std::string dir = from_env(options.security_dir, kSecurityDirEnv);
+  const std::string identity = from_env(options.security_identity, kSecurityIdentityEnv);
+  // The folder turns security on; an identity alone does nothing (the units' env files name
+  // each service's identity whether or not the host's astrodeck.env enables security).
+  if (dir.empty()) return false;
+  if (identity.empty()) {
+    Fail(std::string("DDS Security is on (") + kSecurityDirEnv + "=" + dir + ") but no identity is given: set " +
+         kSecurityIdentityEnv + " (e.g. fusion, sensor-A1; the folders in " + dir + ")");
+  }
+  if (qos->wire_protocol().builtin.discovery_config.discoveryProtocol != eprosima::fastrtps::rtps::DiscoveryProtocol_t::SIMPLE) {
+    Fail("participant profile '" + options.profile +
+         "' uses a discovery server, which Fast DDS 2.9 cannot combine with DDS Security (2.10 can): use a "
+         "simple-discovery profile such as '" + kParticipantProfile + "' with security");
+  }
+  const std::string base = std::filesystem::absolute(dir).string();
+  const std::pair<const char*, std::string> files[] = {
+      {"dds.sec.auth.builtin.PKI-DH.identity_ca", base + "/identity_ca.pem"},
+      {"dds.sec.auth.builtin.PKI-DH.identity_certificate", base + "/" + identity + "/cert.pem"},
+      {"dds.sec.auth.builtin.PKI-DH.private_key", base + "/" + identity + "/key.pem"},
+      {"dds.sec.access.builtin.Access-Permissions.permissions_ca", base + "/permissions_ca.pem"},
+      {"dds.sec.access.builtin.Access-Permissions.governance", base + "/governance.p7s"},
+      {"dds.sec.access.builtin.Access-Permissions.permissions", base + "/permissions.p7s"},
+  };
+  for (const auto& [property, path] : files) {
+    if (!std::ifstream(path).good()) {
+      Fail("DDS Security file not readable: '" + path + "' (identity '" + identity + "' in " + dir +
+           "; make it with deploy/security/make_security.sh)");
+    }
+  }
+  SecurityFiles check;
+  check.identity_ca = files[0].second;
+  check.identity_certificate = files[1].second;
+  check.permissions_ca = files[3].second;
+  check.governance = files[4].second;
+  check.permissions = files[5].second;
+  if (const std::string problem = CheckSecurityFiles(check, static_cast<long long>(std::time(nullptr))); !problem.empty()) {
+    Fail("DDS Security refused for identity '" + identity + "': " + problem);
+  }
+  auto& properties = qos->properties().properties();
+  properties.emplace_back("dds.sec.auth.plugin", "builtin.PKI-DH");
+  properties.emplace_back("dds.sec.access.plugin", "builtin.Access-Permissions");
+  properties.emplace_back("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+  for (const auto& [property, path] : files) properties.emplace_back(property, "file://" + path);
+  return true;
+}
+
 // Owns the DomainParticipant, a Publisher and a Subscriber per partition, and the topics. Writers and
 // readers hold a shared_ptr to it, so it is destroyed after all of them.
 class ParticipantCore {
@@ -133,10 +190,13 @@ class ParticipantCore {
     }
     if (!options.name.empty()) qos.name(options.name);
     ApplyDiscoveryServers(options, &qos);
+    secure_ = ApplySecurity(options, &qos);
     participant_ = factory->create_participant(domain_id_, qos);
     if (participant_ == nullptr) {
-      Fail("cannot create participant with profile '" + profile_ + "' on domain " +
-           std::to_string(domain_id_));
+      Fail("cannot create participant with profile '" + profile_ + "' on domain " + std::to_string(domain_id_) +
+           (secure_ ? " with DDS Security: a certificate, the governance or the permissions were refused (expired, "
+                      "not signed by the CA, or no grant for this identity); Fast DDS's log above names the check"
+                    : ""));
     }
   }
 
@@ -192,6 +252,13 @@ class ParticipantCore {
   }
   std::uint32_t domain_id() const { return domain_id_; }
   const std::string& profile() const { return profile_; }
+  bool secure() const { return secure_; }
+  // Why an endpoint could not be created, for the error message.
+  std::string EndpointHint() const {
+    return secure_ ? " (inconsistent QoS, or DDS Security: this identity's permissions do not grant it; Fast "
+                     "DDS's log above says which)"
+                   : " (inconsistent QoS?)";
+  }
 
  private:
   void Destroy() {
@@ -204,6 +271,7 @@ class ParticipantCore {
 
   std::uint32_t domain_id_;
   std::string profile_;
+  bool secure_ = false;
   fdds::DomainParticipant* participant_ = nullptr;
   std::mutex mutex_;
   std::map<std::string, fdds::Topic*> topics_;
@@ -272,8 +340,8 @@ WriterCore::WriterCore(std::shared_ptr<ParticipantCore> participant,
   writer_ = publisher->create_datawriter_with_profile(topic, profile, listener_.get(),
                                                       fdds::StatusMask::all());
   if (writer_ == nullptr) {
-    Fail("cannot create writer on topic '" + topic_name + "' with profile '" + profile +
-         "' (inconsistent QoS?)");
+    Fail("cannot create writer on topic '" + topic_name + "' with profile '" + profile + "'" +
+         participant_->EndpointHint());
   }
 }
 
@@ -354,8 +422,8 @@ ReaderCore::ReaderCore(std::shared_ptr<ParticipantCore> participant,
   reader_ = subscriber->create_datareader_with_profile(topic, profile, listener_.get(),
                                                        fdds::StatusMask::all());
   if (reader_ == nullptr) {
-    Fail("cannot create reader on topic '" + topic_name + "' with profile '" + profile +
-         "' (inconsistent QoS?)");
+    Fail("cannot create reader on topic '" + topic_name + "' with profile '" + profile + "'" +
+         participant_->EndpointHint());
   }
 }
 
@@ -420,6 +488,7 @@ Participant::Participant(const ParticipantOptions& options)
 std::uint32_t Participant::domain_id() const { return core_->domain_id(); }
 const std::string& Participant::profile() const { return core_->profile(); }
 fdds::DomainParticipant* Participant::native() const { return core_->participant(); }
+bool Participant::secure() const { return core_->secure(); }
 std::string Participant::guid_prefix() const {
   return detail::GuidPrefixHex(core_->participant()->guid().guidPrefix.value);
 }

@@ -36,6 +36,14 @@ void LoadQosProfiles(const std::string& xml_path);
 // variable ASTRODECK_DISCOVERY_SERVER gives it to every process of a host (deploy/env).
 inline constexpr const char* kDiscoveryServerEnv = "ASTRODECK_DISCOVERY_SERVER";
 
+// DDS Security (Fast DDS' builtin PKI-DH, Access-Permissions and AES-GCM-GMAC plugins): the
+// folder that deploy/security/make_security.sh made (or its copy on a host: the two CA
+// certificates, governance.p7s, permissions.p7s and this identity's folder) and the identity
+// the participant authenticates as ("fusion", "sensor-A1", ...). The environment variables
+// give them to every process of a host (deploy/env, docs/security.md).
+inline constexpr const char* kSecurityDirEnv = "ASTRODECK_SECURITY_DIR";
+inline constexpr const char* kSecurityIdentityEnv = "ASTRODECK_SECURITY_IDENTITY";
+
 struct ParticipantOptions {
   std::uint32_t domain_id = 0;
   std::string profile = kParticipantProfile;  // <participant profile_name=...>
@@ -44,6 +52,11 @@ struct ParticipantOptions {
   // For a discovery-server (CLIENT) profile; empty: $ASTRODECK_DISCOVERY_SERVER. A profile of
   // simple discovery refuses a server list (an operator who set one expects it to be used).
   std::string discovery_servers;
+  // DDS Security; empty: $ASTRODECK_SECURITY_DIR / $ASTRODECK_SECURITY_IDENTITY. No folder: no
+  // security (an identity alone is ignored). A folder without an identity is refused, as is
+  // security with a discovery-server profile (Fast DDS 2.9 cannot combine them).
+  std::string security_dir;
+  std::string security_identity;
 };
 
 class Participant {
@@ -58,6 +71,9 @@ class Participant {
   // This participant's GUID prefix, 24 lower-case hex digits: the writer identity that
   // readers see on every sample it publishes (ServiceStatus.participant_guid).
   std::string guid_prefix() const;
+  // True when the participant runs with DDS Security (ParticipantOptions::security_*): then an
+  // endpoint the identity's permissions do not grant cannot be created.
+  bool secure() const;
 
   // For Writer and Reader.
   const std::shared_ptr<detail::ParticipantCore>& core() const { return core_; }
