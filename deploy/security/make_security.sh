@@ -13,7 +13,8 @@
 #   OUT_DIR/governance.xml, governance.p7s          the domain rules, signed by the permissions CA
 #   OUT_DIR/permissions.xml, permissions.p7s        every identity's grant, signed likewise
 #
-# Identities: camera (the cameras / the simulator), sensor-A1, sensor-A2, fusion, operator
+# Identities: camera (the ship's inputs: cameras or the simulator, position, weather, gyro,
+# the Earth orientation server), sensor-A1, sensor-A2, fusion, operator
 # (astrodeck calibration ...), consumer (a radar or antenna system). What each may publish and
 # subscribe: docs/security.md. --days: validity of certificates and grants (default 365);
 # --domains: the DDS domains the grants cover (default 0-230). Keep the CA keys off the ship
@@ -124,11 +125,11 @@ grant() {  # IDENTITY RULE_ARGS...
   printf '      <default>DENY</default>\n    </grant>\n'
 }
 sensor_out=(star_observations sensor_attitude installation_calibration calibration_candidate service_status)
-sensor_in=(raw_image ship_position weather reference_attitude calibration_command)
+sensor_in=(raw_image ship_position weather reference_attitude calibration_command earth_orientation)
 {
   printf '<?xml version="1.0" encoding="UTF-8"?>\n<dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance"\n'
   printf '     xsi:noNamespaceSchemaLocation="http://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca_permissions.xsd">\n  <permissions>\n'
-  grant camera raw_image ship_position weather reference_attitude angular_rate
+  grant camera raw_image ship_position weather reference_attitude angular_rate earth_orientation
   grant sensor-A1 "${sensor_out[@]}" -- "${sensor_in[@]}"
   grant sensor-A2 "${sensor_out[@]}" -- "${sensor_in[@]}"
   grant fusion ship_attitude radar_mount_attitude head_alignment service_status -- \

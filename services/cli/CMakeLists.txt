@@ -11,6 +11,7 @@ add_executable(astrodeck
   cmd_geometry.cpp
   cmd_observe.cpp
   cmd_topics.cpp
+  cmd_earth_orientation.cpp
   cmd_solve.cpp
   cmd_fuse.cpp
   cmd_calibrate.cpp

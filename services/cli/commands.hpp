@@ -35,5 +35,6 @@ int RunCalibration(const std::vector<std::string>& args);
 int RunRecord(const std::vector<std::string>& args);
 int RunReplay(const std::vector<std::string>& args);
 int RunReport(const std::vector<std::string>& args);
+int RunEarthOrientation(const std::vector<std::string>& args);
 
 }  // namespace astrodeck::cli

@@ -33,6 +33,8 @@ const Command kCommands[] = {
     {"replay", "republish an MCAP recording on its DDS topics; --info checks it",
      astrodeck::cli::RunReplay},
     {"report", "the calibration and sea-trial report: one self-contained HTML file", astrodeck::cli::RunReport},
+    {"earth-orientation", "check an IERS finals2000A file, interpolate it, or serve it on DDS to every sensor service",
+     astrodeck::cli::RunEarthOrientation},
 };
 
 void PrintHelp(std::FILE* out) {
@@ -44,7 +46,7 @@ void PrintHelp(std::FILE* out) {
                "\n"
                "commands:\n");
   for (const Command& command : kCommands) {
-    std::fprintf(out, "  %-12s %s\n", command.name, command.summary);
+    std::fprintf(out, "  %-18s %s\n", command.name, command.summary);
   }
   std::fprintf(out,
                "\n"

@@ -69,6 +69,7 @@ SensorService::SensorService(const ServiceOptions& options)
       positions_(participant_, dds::topics::kShipPosition),
       weather_reader_(participant_, dds::topics::kWeather),
       references_(participant_, dds::topics::kReferenceAttitude),
+      earth_orientation_reader_(participant_, dds::topics::kEarthOrientation),
       commands_(participant_, dds::topics::kCalibrationCommand),
       observations_(participant_, dds::topics::kStarObservations),
       attitudes_(participant_, dds::topics::kSensorAttitude),
@@ -172,6 +173,17 @@ void SensorService::PollInputs() {
       continue;
     }
     weather_ = {weather, m.utc_unix_ns(), true};
+  }
+  for (const auto& stamped : earth_orientation_reader_.TakeAllStamped()) {
+    std::string why;
+    EarthOrientationSeries series = dds::EarthOrientationSeriesFromMsg(stamped.sample, &why);
+    if (!why.empty()) {
+      SetError("Earth orientation series from participant " + stamped.writer_participant + " refused: " + why);
+      continue;
+    }
+    if (earth_orientation_.UseServed(std::move(series), "the series served by participant " + stamped.writer_participant)) {
+      Log(sensor_id_, "Earth orientation: " + earth_orientation_.Summary());
+    }
   }
   for (const msg::ReferenceAttitude& m : references_.TakeAll()) {
     DockReference reference(dds::ShipAttitudeAnglesFromMsg(m));

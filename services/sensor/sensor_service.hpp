@@ -107,6 +107,7 @@ class SensorService {
   dds::Reader<msg::ShipPosition> positions_;
   dds::Reader<msg::Weather> weather_reader_;
   dds::Reader<msg::ReferenceAttitude> references_;
+  dds::Reader<msg::EarthOrientationSeries> earth_orientation_reader_;  // used without a file of its own
   dds::Reader<msg::CalibrationCommand> commands_;
   dds::Writer<msg::StarObservations> observations_;
   dds::Writer<msg::SensorAttitude> attitudes_;

@@ -178,6 +178,23 @@ msg::Weather MakeWeather() {
   return m;
 }
 
+// A full series (the wire's bound of 800 days), observed then predicted.
+msg::EarthOrientationSeries MakeEarthOrientationSeries() {
+  msg::EarthOrientationSeries m;
+  m.source_id(2);
+  m.utc_unix_ns(1'700'000'006'000'000'006LL);
+  std::vector<msg::EarthOrientationDay> days(800);
+  for (std::size_t i = 0; i < days.size(); ++i) {
+    days[i].mjd_utc(60000.0 + static_cast<double>(i));
+    days[i].xp_arcsec(0.1 + 1e-4 * static_cast<double>(i));
+    days[i].yp_arcsec(0.3 - 1e-4 * static_cast<double>(i));
+    days[i].dut1_s(-0.05 - 1e-4 * static_cast<double>(i));
+    days[i].predicted(i >= 435);
+  }
+  m.days(days);
+  return m;
+}
+
 msg::ReferenceAttitude MakeReferenceAttitude() {
   msg::ReferenceAttitude m;
   m.reference_id(9);
@@ -343,6 +360,19 @@ void ExpectEq(const msg::Weather& a, const msg::Weather& b) {
   EXPECT_EQ(a.relative_humidity(), b.relative_humidity());
 }
 
+void ExpectEq(const msg::EarthOrientationSeries& a, const msg::EarthOrientationSeries& b) {
+  EXPECT_EQ(a.source_id(), b.source_id());
+  EXPECT_EQ(a.utc_unix_ns(), b.utc_unix_ns());
+  ASSERT_EQ(a.days().size(), b.days().size());
+  for (std::size_t i = 0; i < a.days().size(); ++i) {
+    EXPECT_EQ(a.days()[i].mjd_utc(), b.days()[i].mjd_utc());
+    EXPECT_EQ(a.days()[i].dut1_s(), b.days()[i].dut1_s());
+    EXPECT_EQ(a.days()[i].xp_arcsec(), b.days()[i].xp_arcsec());
+    EXPECT_EQ(a.days()[i].yp_arcsec(), b.days()[i].yp_arcsec());
+    EXPECT_EQ(a.days()[i].predicted(), b.days()[i].predicted());
+  }
+}
+
 void ExpectEq(const msg::ReferenceAttitude& a, const msg::ReferenceAttitude& b) {
   EXPECT_EQ(a.reference_id(), b.reference_id());
   EXPECT_EQ(a.utc_unix_ns(), b.utc_unix_ns());
@@ -491,6 +521,9 @@ TEST_F(RoundTrip, ShipPosition) {
   ASTRODECK_EXPECT_ROUND_TRIP(topics::kShipPosition, MakeShipPosition());
 }
 TEST_F(RoundTrip, Weather) { ASTRODECK_EXPECT_ROUND_TRIP(topics::kWeather, MakeWeather()); }
+TEST_F(RoundTrip, EarthOrientationSeriesOf800Days) {
+  ASTRODECK_EXPECT_ROUND_TRIP(topics::kEarthOrientation, MakeEarthOrientationSeries());
+}
 TEST_F(RoundTrip, ReferenceAttitude) {
   ASTRODECK_EXPECT_ROUND_TRIP(topics::kReferenceAttitude, MakeReferenceAttitude());
 }

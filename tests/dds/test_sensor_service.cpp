@@ -665,6 +665,42 @@ TEST(SensorService, AnAgingEarthOrientationFileDegradesWithTheReason) {
   EXPECT_TRUE(a1.Running());
 }
 
+// One host serves the Earth orientation file (astrodeck earth-orientation --publish): a
+// sensor service without a file of its own uses the served series (a frame after its last day
+// is degraded with the reason naming the series' sender).
+TEST(SensorService, UsesTheEarthOrientationSeriesServedOnDds) {
+  const std::uint32_t domain = test::TestDomainId();
+  const Participant participant(test::LocalParticipantOptions(domain));
+  Writer<msg::RawImage> images(participant, topics::kRawImage);
+  Reader<msg::ServiceStatus> status(participant, topics::kServiceStatus);
+  const std::string dir = ::testing::TempDir() + "astrodeck_service_eop_served_" + std::to_string(::getpid());
+  fs::create_directories(dir);
+  test::ChildProcess server({ASTRODECK_EXE, "earth-orientation", "tests/data/eop/finals2000A-2013-03.txt", "--publish",
+                             "--domain", std::to_string(domain), "--dds-profile", kParticipantProfileLocal});
+  test::ChildProcess a1({ASTRODECK_SENSOR_EXE, "--config", "config/sensors/a1.yaml", "--environment", "config/site.yaml",
+                         "--calibration-file", dir + "/none.yaml", "--domain", std::to_string(domain), "--dds-profile",
+                         kParticipantProfileLocal, "--cache-dir", ASTRODECK_TEST_CACHE_DIR});
+  ASSERT_TRUE(images.WaitForMatched(std::chrono::seconds(30)));
+  // The series is durable: the service has it once it has matched the server's writer. A
+  // frame after the series' last day says where the series came from.
+  std::string last;
+  const auto deadline = Clock::now() + std::chrono::seconds(30);
+  std::uint64_t seq = 0;
+  while (Clock::now() < deadline && last.find("of the series served by participant") == std::string::npos) {
+    msg::RawImage m;
+    m.sensor_id(msg::SENSOR_ID_A1);
+    m.frame_seq(++seq);
+    m.utc_unix_ns(static_cast<std::int64_t>((56380.0 - 40587.0) * 86400.0) * 1'000'000'000LL + static_cast<std::int64_t>(seq));
+    SetImage(cv::Mat(1024, 1024, CV_16UC1, cv::Scalar(300)), &m);
+    EXPECT_TRUE(images.Write(m));
+    status.WaitForData(std::chrono::milliseconds(1000));
+    for (const auto& s : status.TakeAll()) last = s.last_error();
+  }
+  EXPECT_THAT(last, HasSubstr("Earth orientation: MJD 56380.000 outside the series (MJD 56361 to 56375) of the series served by participant"));
+  EXPECT_TRUE(server.Running());
+  EXPECT_TRUE(a1.Running());
+}
+
 TEST(SensorService, MissingAndStaleInputsAreReportedAsDegraded) {
   const std::uint32_t domain = test::TestDomainId();
   const Participant participant(test::LocalParticipantOptions(domain));

@@ -149,6 +149,41 @@ msg::Weather WeatherMsg(std::uint32_t station_id, std::int64_t utc_unix_ns, cons
   return m;
 }
 
+msg::EarthOrientationSeries EarthOrientationSeriesMsg(std::uint32_t source_id, std::int64_t utc_unix_ns,
+                                                      const EarthOrientationSeries& series) {
+  msg::EarthOrientationSeries m;
+  m.source_id(source_id);
+  m.utc_unix_ns(utc_unix_ns);
+  const std::vector<EarthOrientationDay>& days = series.days();
+  const std::size_t first = days.size() > kMaxEarthOrientationDays ? days.size() - kMaxEarthOrientationDays : 0;
+  std::vector<msg::EarthOrientationDay> wire;
+  wire.reserve(days.size() - first);
+  for (std::size_t i = first; i < days.size(); ++i) {
+    msg::EarthOrientationDay day;
+    day.mjd_utc(days[i].mjd_utc);
+    day.xp_arcsec(days[i].values.xp_arcsec);
+    day.yp_arcsec(days[i].values.yp_arcsec);
+    day.dut1_s(days[i].values.dut1_s);
+    day.predicted(days[i].predicted);
+    wire.push_back(day);
+  }
+  m.days(std::move(wire));
+  return m;
+}
+
+EarthOrientationSeries EarthOrientationSeriesFromMsg(const msg::EarthOrientationSeries& m, std::string* why) {
+  std::vector<EarthOrientationDay> days;
+  days.reserve(m.days().size());
+  for (const msg::EarthOrientationDay& day : m.days()) {
+    EarthOrientationDay out;
+    out.mjd_utc = day.mjd_utc();
+    out.values = {day.dut1_s(), day.xp_arcsec(), day.yp_arcsec()};
+    out.predicted = day.predicted();
+    days.push_back(out);
+  }
+  return EarthOrientationSeries::Make(std::move(days), why);
+}
+
 msg::ReferenceAttitude ReferenceAttitudeMsg(std::uint32_t reference_id, std::int64_t utc_unix_ns,
                                             const ShipAttitudeAngles& angles) {
   msg::ReferenceAttitude m;

@@ -127,8 +127,9 @@ const std::vector<TopicType>& TopicRegistry() {
       Entry<msg::HeadAlignment>(topics::kHeadAlignment),
       Entry<msg::AngularRate>(topics::kAngularRate),
       Entry<msg::InstallationCalibration>(topics::kCalibrationCandidate),
+      Entry<msg::EarthOrientationSeries>(topics::kEarthOrientation),
   };
-  static_assert(std::size(topics::kAll) == 14, "a topic was added to kAll: register its type here");
+  static_assert(std::size(topics::kAll) == 15, "a topic was added to kAll: register its type here");
   return registry;
 }
 

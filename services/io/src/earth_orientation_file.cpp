@@ -144,6 +144,7 @@ std::int64_t ModificationTimeNs(const std::string& path) {
 bool EarthOrientationSource::Open(const std::string& path, const EarthOrientationConfig& fallback,
                                   const EarthOrientationAgeLimits& limits, std::string* error) {
   path_ = path;
+  origin_ = path;
   fallback_ = fallback;
   limits_ = limits;
   series_ = {};
@@ -158,17 +159,24 @@ bool EarthOrientationSource::Open(const std::string& path, const EarthOrientatio
   return true;
 }
 
+bool EarthOrientationSource::UseServed(EarthOrientationSeries series, const std::string& origin) {
+  if (has_file() || series.empty()) return false;
+  series_ = std::move(series);
+  origin_ = origin;
+  return true;
+}
+
 std::string EarthOrientationSource::Summary() const {
-  if (path_.empty()) return "fixed values (no earth_orientation_file)";
-  if (series_.empty()) return path_ + ": no series read";
-  return path_ + ": " + std::to_string(series_.size()) + " days, MJD " + std::to_string(static_cast<long>(series_.first_mjd())) +
+  if (origin_.empty()) return "fixed values (no earth_orientation_file, none served)";
+  if (series_.empty()) return origin_ + ": no series read";
+  return origin_ + ": " + std::to_string(series_.size()) + " days, MJD " + std::to_string(static_cast<long>(series_.first_mjd())) +
          " to " + std::to_string(static_cast<long>(series_.last_mjd())) + ", observed to MJD " +
          std::to_string(static_cast<long>(series_.last_observed_mjd()));
 }
 
 EarthOrientationLookup EarthOrientationSource::At(std::int64_t utc_unix_ns) const {
   EarthOrientationLookup lookup;
-  if (path_.empty()) {
+  if (origin_.empty()) {
     lookup.quality = EarthOrientationQuality::kConfigured;
     lookup.values = fallback_;
     return lookup;
@@ -176,7 +184,7 @@ EarthOrientationLookup EarthOrientationSource::At(std::int64_t utc_unix_ns) cons
   lookup = series_.At(MjdUtcFromUnixNs(utc_unix_ns), limits_);
   if (!lookup.usable()) {
     lookup.values = fallback_;
-    lookup.reason = "Earth orientation: " + lookup.reason + " of " + path_ + "; the configured values are used";
+    lookup.reason = "Earth orientation: " + lookup.reason + " of " + origin_ + "; the configured values are used";
   }
   return lookup;
 }

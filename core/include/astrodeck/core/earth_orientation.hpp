@@ -76,6 +76,7 @@ class EarthOrientationSeries {
   double last_mjd() const { return days_.back().mjd_utc; }
   // The last observed day; first_mjd() - 1 when every day is a prediction.
   double last_observed_mjd() const { return last_observed_mjd_; }
+  const std::vector<EarthOrientationDay>& days() const { return days_; }
 
   EarthOrientationLookup At(double mjd_utc, const EarthOrientationAgeLimits& limits) const;
 

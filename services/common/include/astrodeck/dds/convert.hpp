@@ -15,6 +15,7 @@
 
 #include "astrodeck/core/calibration.hpp"
 #include "astrodeck/core/config.hpp"
+#include "astrodeck/core/earth_orientation.hpp"
 #include "astrodeck/core/frames.hpp"
 #include "astrodeck/core/fusion.hpp"
 #include "astrodeck/core/head_alignment.hpp"
@@ -64,6 +65,14 @@ WeatherConfig WeatherFromMsg(const msg::Weather& m, const WeatherConfig& default
 msg::Weather WeatherMsg(std::uint32_t station_id, std::int64_t utc_unix_ns, const WeatherConfig& weather);
 msg::ReferenceAttitude ReferenceAttitudeMsg(std::uint32_t reference_id, std::int64_t utc_unix_ns,
                                             const ShipAttitudeAngles& angles);
+// The Earth orientation series on the wire holds at most kMaxEarthOrientationDays days: the
+// series' last ones when it is longer (its newest observations and the predictions).
+inline constexpr std::size_t kMaxEarthOrientationDays = 800;
+msg::EarthOrientationSeries EarthOrientationSeriesMsg(std::uint32_t source_id, std::int64_t utc_unix_ns,
+                                                      const EarthOrientationSeries& series);
+// The series from the wire, checked (consecutive days, values in range); empty with *why set
+// when refused.
+EarthOrientationSeries EarthOrientationSeriesFromMsg(const msg::EarthOrientationSeries& m, std::string* why);
 
 // --- images: msg::RawImage <-> cv::Mat (CV_16UC1 / CV_8UC1, row 0 at the top) -----------
 // Copies pixels row-major, 16-bit little-endian. Fills width, height, encoding and data only.

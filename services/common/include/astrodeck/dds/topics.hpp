@@ -116,12 +116,16 @@ inline constexpr TopicSpec kAngularRate{"astrodeck/angular_rate", kStreamWriterP
 inline constexpr TopicSpec kCalibrationCandidate{"astrodeck/calibration_candidate", kCalibrationWriterProfile,
                                                  kCalibrationReaderProfile,
                                                  "astrodeck::msg::InstallationCalibration"};
+// msg::EarthOrientationSeries: the IERS series served by one host (state: durable, the
+// latest per source), for sensor services without a file of their own.
+inline constexpr TopicSpec kEarthOrientation{"astrodeck/earth_orientation", kStateWriterProfile, kStateReaderProfile,
+                                             "astrodeck::msg::EarthOrientationSeries"};
 // Every topic above, for tools that handle all of them (recorders, monitors, tests).
 inline constexpr TopicSpec kAll[] = {
     kRawImage,          kStarObservations,   kSensorAttitude, kInstallationCalibration,
     kShipAttitude,      kRadarMountAttitude, kShipPosition,   kWeather,
     kReferenceAttitude, kServiceStatus,      kCalibrationCommand, kHeadAlignment,
-    kAngularRate,       kCalibrationCandidate,
+    kAngularRate,       kCalibrationCandidate, kEarthOrientation,
 };
 
 }  // namespace topics

@@ -31,12 +31,17 @@ class EarthOrientationSource {
   bool Open(const std::string& path, const EarthOrientationConfig& fallback, const EarthOrientationAgeLimits& limits,
             std::string* error);
 
-  // The values at a UTC instant. Without a file the fixed values (kConfigured); outside the
-  // series the fixed values too, with quality kOutOfRange and the reason (degrades()).
+  // The values at a UTC instant. Without a series (no file, none served) the fixed values
+  // (kConfigured); outside the series the fixed values too, with quality kOutOfRange and the
+  // reason (degrades()).
   EarthOrientationLookup At(std::int64_t utc_unix_ns) const;
   bool has_file() const { return !path_.empty(); }
-  // "PATH: N days, MJD a to b, observed to MJD c", or "fixed values" without a file.
+  // A series served on DDS (topic astrodeck/earth_orientation), used when there is no file:
+  // false (and ignored) when the service has a file of its own. `origin` names the sender.
+  bool UseServed(EarthOrientationSeries series, const std::string& origin);
+  // "ORIGIN: N days, MJD a to b, observed to MJD c", or "fixed values" without a series.
   std::string Summary() const;
+  const EarthOrientationSeries& series() const { return series_; }
 
   // Reads the file again when its modification time changed: `message` says what happened
   // (the new series' days, or why it was refused: the old one stays).
@@ -49,6 +54,7 @@ class EarthOrientationSource {
 
  private:
   std::string path_;
+  std::string origin_;  // the file, or who served the series
   EarthOrientationConfig fallback_;
   EarthOrientationAgeLimits limits_;
   EarthOrientationSeries series_;
