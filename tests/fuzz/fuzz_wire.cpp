@@ -97,6 +97,15 @@ std::string Cdr(const std::string& input) {
       return std::string();
     });
   }
+  if (name == t::kEarthOrientation.name) {
+    return Decode<msg::EarthOrientationSeries>(cdr, [](const msg::EarthOrientationSeries& m) -> std::string {
+      std::string why;
+      const EarthOrientationSeries series = dds::EarthOrientationSeriesFromMsg(m, &why);
+      if (why.empty() == series.empty()) return "a series refused without a reason, or a reason with a series";
+      if (!series.empty()) (void)series.At(series.first_mjd() + 0.5, EarthOrientationAgeLimits{});
+      return "";
+    });
+  }
   if (name == t::kSensorAttitude.name) return Decode<msg::SensorAttitude>(cdr, NoCheck<msg::SensorAttitude>);
   if (name == t::kServiceStatus.name) return Decode<msg::ServiceStatus>(cdr, NoCheck<msg::ServiceStatus>);
   if (name == t::kCalibrationCommand.name) return Decode<msg::CalibrationCommand>(cdr, NoCheck<msg::CalibrationCommand>);
