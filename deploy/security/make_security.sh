@@ -2,7 +2,7 @@
 # Creates astrodeck's DDS Security material with openssl (the builtin PKI-DH, Access-Permissions
 # and AES-GCM-GMAC plugins of Fast DDS 2.9.1):
 #
-#   bash deploy/security/make_security.sh OUT_DIR [--days N] [--domains A-B]
+#   bash deploy/security/make_security.sh OUT_DIR [--days N] [--domains A-B] [--with-player]
 #
 #   OUT_DIR/identity_ca.pem, identity_ca.key        the identity CA (ECDSA P-256, self-signed)
 #   OUT_DIR/permissions_ca.pem, permissions_ca.key  the permissions CA: a separate CA, never the
@@ -17,7 +17,9 @@
 # the Earth orientation server), sensor-A1, sensor-A2, fusion, operator
 # (astrodeck calibration ...), consumer (a radar or antenna system). What each may publish and
 # subscribe: docs/security.md. --days: validity of certificates and grants (default 365);
-# --domains: the DDS domains the grants cover (default 0-230). Keep the CA keys off the ship
+# --domains: the DDS domains the grants cover (default 0-230); --with-player: one more
+# identity, player, that may publish every head's inputs and outputs (astrodeck replay of a
+# recording into a secure system: for tests and shore-side analysis, never on a ship host). Keep the CA keys off the ship
 # computers: each host needs the two CA certificates, the signed documents and its own
 # identity's cert.pem and key.pem only.
 set -euo pipefail
@@ -26,10 +28,12 @@ usage() { sed -n '2,23p' "$0" | sed 's/^# \{0,1\}//' >&2; exit 2; }
 out="$1"; shift
 days=365
 domains="0-230"
+with_player=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --days) [ $# -ge 2 ] || usage; days="$2"; shift 2 ;;
     --domains) [ $# -ge 2 ] || usage; domains="$2"; shift 2 ;;
+    --with-player) with_player=1; shift ;;
     -h|--help) usage ;;
     *) echo "make_security.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
@@ -54,6 +58,7 @@ ca identity_ca "astrodeck identity CA"
 ca permissions_ca "astrodeck permissions CA"
 
 identities=(camera sensor-A1 sensor-A2 fusion operator consumer)
+[ "$with_player" -eq 0 ] || identities+=(player)
 for id in "${identities[@]}"; do
   mkdir -p "$id"
   openssl ecparam -name prime256v1 -genkey -noout -out "$id/key.pem" 2>/dev/null
@@ -97,46 +102,58 @@ cat > governance.xml <<XML
 XML
 
 # Permissions: what each identity may publish and subscribe (everything else is denied).
-t() { for name in "$@"; do printf '            <topic>astrodeck/%s</topic>\n' "$name"; done; }
-rule() {  # PUBLISH_TOPICS... -- SUBSCRIBE_TOPICS...
-  local publish=() subscribe=() side=publish
-  for a in "$@"; do
-    if [ "$a" = -- ]; then side=subscribe; continue; fi
-    if [ "$side" = publish ]; then publish+=("$a"); else subscribe+=("$a"); fi
-  done
-  printf '        <allow_rule>\n          <domains><id_range><min>%s</min><max>%s</max></id_range></domains>\n' "$domain_min" "$domain_max"
-  if [ ${#publish[@]} -gt 0 ]; then
-    printf '          <publish>\n            <topics>\n'; t "${publish[@]}"; printf '            </topics>\n            <partitions><partition>*</partition><partition></partition></partitions>\n          </publish>\n'
+# block publish|subscribe PARTITIONS TOPICS...: one rule element; PARTITIONS is a
+# comma-separated list of partition patterns, "any" for every partition and the default one.
+block() {
+  local kind="$1" partitions="$2"; shift 2
+  printf '          <%s>\n            <topics>\n' "$kind"
+  for name in "$@"; do printf '              <topic>astrodeck/%s</topic>\n' "$name"; done
+  printf '            </topics>\n            <partitions>'
+  if [ "$partitions" = any ]; then
+    printf '<partition>*</partition><partition></partition>'
+  else
+    local IFS=,
+    for p in $partitions; do printf '<partition>%s</partition>' "$p"; done
   fi
-  if [ ${#subscribe[@]} -gt 0 ]; then
-    printf '          <subscribe>\n            <topics>\n'; t "${subscribe[@]}"; printf '            </topics>\n            <partitions><partition>*</partition><partition></partition></partitions>\n          </subscribe>\n'
-  fi
-  printf '        </allow_rule>\n'
+  printf '</partitions>\n          </%s>\n' "$kind"
 }
 not_before=$(date -u +%Y-%m-%dT%H:%M:%S)
 not_after=$(date -u -d "+$days days" +%Y-%m-%dT%H:%M:%S)
-grant() {  # IDENTITY RULE_ARGS...
-  local id="$1"; shift
-  local subject
+# grant IDENTITY, then its blocks on stdin.
+grant() {
+  local id="$1" subject
   subject=$(openssl x509 -in "$id/cert.pem" -noout -subject -nameopt RFC2253 | sed 's/^subject=//')
   printf '    <grant name="%s">\n      <subject_name>%s</subject_name>\n' "$id" "$subject"
   printf '      <validity><not_before>%s</not_before><not_after>%s</not_after></validity>\n' "$not_before" "$not_after"
-  rule "$@"
-  printf '      <default>DENY</default>\n    </grant>\n'
+  printf '        <allow_rule>\n          <domains><id_range><min>%s</min><max>%s</max></id_range></domains>\n' "$domain_min" "$domain_max"
+  cat
+  printf '        </allow_rule>\n      <default>DENY</default>\n    </grant>\n'
 }
-sensor_out=(star_observations sensor_attitude installation_calibration calibration_candidate service_status)
-sensor_in=(raw_image ship_position weather reference_attitude calibration_command earth_orientation)
+# A head's outputs only in its own partition (sensor/A1): A2's identity cannot speak for A1.
+head_topics=(star_observations sensor_attitude installation_calibration calibration_candidate)
+sensor_grant() {  # HEAD
+  {
+    block publish "sensor/$1" "${head_topics[@]}"
+    block publish any service_status
+    block subscribe "sensor/$1" raw_image
+    block subscribe any ship_position weather reference_attitude calibration_command earth_orientation
+  } | grant "sensor-$1"
+}
 {
   printf '<?xml version="1.0" encoding="UTF-8"?>\n<dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance"\n'
   printf '     xsi:noNamespaceSchemaLocation="http://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca_permissions.xsd">\n  <permissions>\n'
-  grant camera raw_image ship_position weather reference_attitude angular_rate earth_orientation
-  grant sensor-A1 "${sensor_out[@]}" -- "${sensor_in[@]}"
-  grant sensor-A2 "${sensor_out[@]}" -- "${sensor_in[@]}"
-  grant fusion ship_attitude radar_mount_attitude head_alignment service_status -- \
-    star_observations installation_calibration service_status angular_rate
-  grant operator calibration_command -- installation_calibration calibration_candidate service_status sensor_attitude \
-    ship_attitude radar_mount_attitude head_alignment
-  grant consumer -- ship_attitude radar_mount_attitude service_status
+  block publish any raw_image ship_position weather reference_attitude angular_rate earth_orientation | grant camera
+  sensor_grant A1
+  sensor_grant A2
+  { block publish any ship_attitude radar_mount_attitude head_alignment service_status
+    block subscribe any "${head_topics[@]}" service_status angular_rate; } | grant fusion
+  { block publish any calibration_command
+    block subscribe any "${head_topics[@]}" service_status ship_attitude radar_mount_attitude head_alignment; } | grant operator
+  block subscribe any ship_attitude radar_mount_attitude service_status | grant consumer
+  if [ "$with_player" -eq 1 ]; then
+    { block publish any "${head_topics[@]}" angular_rate ship_position weather reference_attitude raw_image
+      block subscribe any "${head_topics[@]}" service_status ship_attitude; } | grant player
+  fi
   printf '  </permissions>\n</dds>\n'
 } > permissions.xml
 

@@ -9,6 +9,9 @@
 //     fake-ship COUNT HEADING publish COUNT fused ShipAttitude samples at 10 Hz with heading
 //                             HEADING (321 or 322: one per kind of intruder)
 //     command start|stop A1   publish one CalibrationCommand to head A1 (or A2)
+//     observations A1 N SEQ   N StarObservations in head A1's partition (or A2's), frame_seq from SEQ
+//     listen-observations S   every head's StarObservations for S seconds (or until SIGTERM);
+//                             prints "observations 1000s=N ..." (counts by frame_seq thousand)
 //
 // Exit codes: 0 done; 3 the writer or reader was refused (its error printed: "refused: ..."),
 // 4 the participant was refused ("participant refused: ..."), 2 bad arguments.
@@ -17,6 +20,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
+#include <map>
 #include <memory>
 #include <string>
 #include <thread>
@@ -103,6 +107,38 @@ int main(int argc, char** argv) {
       (void)writer.Write(m);
       (void)writer.WaitForAcknowledgments(std::chrono::seconds(5));
       std::printf("command %s sent to %s (%s)\n", what.c_str(), head.c_str(), matched ? "matched" : "no reader matched");
+    } else if (mode == "observations" && argc == 9) {
+      // observations HEAD COUNT FIRST_SEQ: COUNT samples of HEAD in HEAD's partition, frame_seq
+      // from FIRST_SEQ (a listener tells the writers apart by it), at 10 Hz once matched.
+      const std::string head = argv[6];
+      dds::Writer<msg::StarObservations> writer(*participant, dds::topics::kStarObservations, dds::SensorPartition(head));
+      (void)writer.WaitForMatched(std::chrono::seconds(10));
+      const long count = std::atol(argv[7]);
+      const auto first = static_cast<std::uint64_t>(std::atoll(argv[8]));
+      for (long i = 0; i < count; ++i) {
+        msg::StarObservations m;
+        m.sensor_id(head == "A2" ? msg::SENSOR_ID_A2 : msg::SENSOR_ID_A1);
+        m.frame_seq(first + static_cast<std::uint64_t>(i));
+        (void)writer.Write(m);
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      }
+      (void)writer.WaitForAcknowledgments(std::chrono::seconds(3));
+      std::printf("a StarObservations writer for %s was created; %ld samples to %d matched readers\n", head.c_str(), count,
+                  writer.MatchedCount());
+    } else if (mode == "listen-observations") {
+      // Every head's observations (partition sensor/*) for SECONDS or until SIGTERM; prints the
+      // samples by frame_seq thousand: "observations 1000s=N 2000s=M 9000s=K".
+      dds::Reader<msg::StarObservations> observations(*participant, dds::topics::kStarObservations);
+      std::map<std::uint64_t, long> by_thousand;
+      const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(std::atof(argv[6]));
+      while (g_stop == 0 && std::chrono::steady_clock::now() < end) {
+        if (!observations.WaitForData(std::chrono::milliseconds(100))) continue;
+        for (const msg::StarObservations& m : observations.TakeAll()) ++by_thousand[m.frame_seq() / 1000 * 1000];
+      }
+      std::printf("observations");
+      for (const auto& [thousand, count] : by_thousand) std::printf(" %llus=%ld", static_cast<unsigned long long>(thousand), count);
+      std::printf("\n");
+      std::fflush(stdout);
     } else {
       return Usage("unknown mode " + mode);
     }

@@ -5,11 +5,13 @@
 #   test_security.sh unauthenticated|unpermitted|documents SOURCE_DIR BUILD_DIR
 #
 # unauthenticated: the fusion service (identity fusion) fuses the recorded sea run, replayed by
-#   an identity of the sensors; a participant without certificates receives none of it, and
+#   the test-only player identity (make_security.sh --with-player); a participant without certificates receives none of it, and
 #   the fake ShipAttitudes it publishes reach no authenticated reader.
 # unpermitted: a valid certificate without the permission (the consumer's) cannot create a
 #   ShipAttitude or CalibrationCommand writer; neither it nor an unauthenticated participant
-#   makes the sensor service start a calibration; the operator's identity does.
+#   makes the sensor service start a calibration; the operator's identity does. Each head's
+#   identity reaches fusion in its own partition (what A2's identity writes in A1's partition
+#   is measured and logged: Fast DDS 2.9.1 does not enforce a grant's partitions).
 # documents: a tampered and an expired permissions document are refused, by a probe and by
 #   the fusion service, naming the file and the reason.
 set -euo pipefail
@@ -27,7 +29,7 @@ pids=()
 cleanup() { local rc=$?; for p in "${pids[@]}"; do kill -KILL "$p" 2>/dev/null || true; done; exit $rc; }
 trap cleanup EXIT INT TERM
 
-bash deploy/security/make_security.sh "$work/pki" --days 30 >/dev/null
+bash deploy/security/make_security.sh "$work/pki" --days 30 --with-player >/dev/null
 domain=$(( 100 + $$ % 100 ))
 profile=astrodeck_participant_local
 export ASTRODECK_SECURITY_DIR="$work/pki"
@@ -49,8 +51,8 @@ unauthenticated)
   (bg_as none "$probe" --domain "$domain" --profile "$profile" fake-ship 100 321) >"$work/intruder-fake.out" 2>&1 &
   faker=$!; pids+=("$faker")
   wait_for 30 "$work/fusion.log" "running" || fail "fusion did not start: $(tail -3 "$work/fusion.log")"
-  # The sensors' identity replays their recorded observations and calibrations.
-  as sensor-A1 "$astrodeck" replay tests/data/recordings/at-sea.mcap --topics star_observations,installation_calibration \
+  # The test's player identity replays both heads' recorded observations and calibrations.
+  as player "$astrodeck" replay tests/data/recordings/at-sea.mcap --topics star_observations,installation_calibration \
     --rate 2 --wait 30 --domain "$domain" --dds-profile "$profile" >"$work/replay.out" 2>&1 || fail "replay: $(tail -3 "$work/replay.out")"
   wait "$faker" || true
   sleep 1
@@ -75,6 +77,25 @@ unpermitted)
   as consumer "$probe" --domain "$domain" --profile "$profile" command start A1 >"$work/consumer-command.out" 2>&1; rc_command=$?
   as none "$probe" --domain "$domain" --profile "$profile" command start A1 >"$work/intruder-command.out" 2>&1; rc_intruder=$?
   set -e
+  # A head's identity speaks for its own head only: fusion's identity listens to every head's
+  # observations; A2's identity writes 20 in A1's partition (frame_seq 9000..) and 20 in its
+  # own (2000..), A1's identity 20 in its own (1000..).
+  (bg_as fusion "$probe" --domain "$domain" --profile "$profile" listen-observations 120) >"$work/observations.out" 2>&1 &
+  listener=$!; pids+=("$listener")
+  sleep 1
+  as sensor-A2 "$probe" --domain "$domain" --profile "$profile" observations A1 20 9000 >"$work/a2-as-a1.out" 2>&1 || true
+  as sensor-A2 "$probe" --domain "$domain" --profile "$profile" observations A2 20 2000 >"$work/a2-as-a2.out" 2>&1 ||
+    fail "A2's own observations: $(tail -1 "$work/a2-as-a2.out")"
+  as sensor-A1 "$probe" --domain "$domain" --profile "$profile" observations A1 20 1000 >"$work/a1-as-a1.out" 2>&1 ||
+    fail "A1's own observations: $(tail -1 "$work/a1-as-a1.out")"
+  kill -TERM "$listener"; wait "$listener" || true
+  heard=$(grep '^observations' "$work/observations.out") || fail "the observation listener printed nothing"
+  log "fusion's identity heard: $heard (1000s: A1 as A1, 2000s: A2 as A2, 9000s: A2 writing as A1); A2 in A1's partition: $(tail -1 "$work/a2-as-a1.out" | cut -c1-120)"
+  [[ "$heard" =~ 1000s=([0-9]+) ]] && [ "${BASH_REMATCH[1]}" -ge 15 ] || fail "A1's own observations did not arrive: $heard"
+  [[ "$heard" =~ 2000s=([0-9]+) ]] && [ "${BASH_REMATCH[1]}" -ge 15 ] || fail "A2's own observations did not arrive: $heard"
+  # Fast DDS 2.9.1 does not enforce the partitions of a grant (measured: the 9000s arrive, 20
+  # of 20): this is logged, not asserted, and docs/security.md says so.
+  [[ "$heard" =~ 9000s=([0-9]+) ]] && log "NOTE: Fast DDS 2.9.1 delivered ${BASH_REMATCH[1]} observations A2's identity wrote in A1's partition (grant partitions not enforced)"
   log "consumer's ShipAttitude: exit $rc_fake, $(grep -h '^refused' "$work/consumer-fake.out" | cut -c1-140)"
   log "consumer's CalibrationCommand: exit $rc_command; intruder's: exit $rc_intruder, $(tail -1 "$work/intruder-command.out")"
   [ "$rc_fake" -eq 3 ] && grep -q "permissions do not grant" "$work/consumer-fake.out" || fail "the consumer's ShipAttitude writer was not refused"

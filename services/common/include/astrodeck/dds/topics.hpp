@@ -22,7 +22,9 @@ struct TopicSpec {
 // Per-head routing. A camera publishes its frames in the partition "sensor/<id>" (e.g.
 // "sensor/A1") and that head's sensor service subscribes only to it, so across computers a
 // sensor host never receives another head's 2 MiB frames (DDS matches partitions at
-// discovery: nothing unmatched is sent). "sensor/*" matches every head.
+// discovery: nothing unmatched is sent). "sensor/*" matches every head. A sensor service
+// writes its per-head outputs (observations, attitude, calibrations) in its head's partition
+// too: the DDS Security grants give each head's identity that partition only.
 inline constexpr const char* kSensorPartitionPrefix = "sensor/";
 inline constexpr const char* kAllSensorsPartition = "sensor/*";
 // "sensor/" + head name ("A1".."A8"); the caller passes SensorIdName(id).
@@ -61,19 +63,22 @@ namespace topics {
 inline constexpr TopicSpec kRawImage{"astrodeck/raw_image", kRawImageWriterProfile,
                                      kRawImageReaderProfile,
     "astrodeck::msg::RawImage", kAllSensorsPartition};
-// msg::StarObservations
+// msg::StarObservations. Per head, like the sensor attitude and both calibration topics: each
+// sensor service writes in its head's partition, SensorPartition(head) (the DDS Security
+// grants name it; Fast DDS 2.9.1 does not enforce a grant's partitions, docs/security.md);
+// readers of the spec hear every head.
 inline constexpr TopicSpec kStarObservations{"astrodeck/star_observations",
                                              kObservationWriterProfile, kStreamReaderProfile,
-    "astrodeck::msg::StarObservations"};
+    "astrodeck::msg::StarObservations", kAllSensorsPartition};
 // msg::SensorAttitude
 inline constexpr TopicSpec kSensorAttitude{"astrodeck/sensor_attitude", kStreamWriterProfile,
                                            kStreamReaderProfile,
-    "astrodeck::msg::SensorAttitude"};
+    "astrodeck::msg::SensorAttitude", kAllSensorsPartition};
 // msg::InstallationCalibration
 inline constexpr TopicSpec kInstallationCalibration{"astrodeck/installation_calibration",
                                                     kCalibrationWriterProfile,
                                                     kCalibrationReaderProfile,
-    "astrodeck::msg::InstallationCalibration"};
+    "astrodeck::msg::InstallationCalibration", kAllSensorsPartition};
 // msg::ShipAttitude
 inline constexpr TopicSpec kShipAttitude{"astrodeck/ship_attitude", kStreamWriterProfile,
                                          kStreamReaderProfile,
@@ -115,7 +120,7 @@ inline constexpr TopicSpec kAngularRate{"astrodeck/angular_rate", kStreamWriterP
 // or reject (CalibrationCommand). Never used by fusion; disposed when decided.
 inline constexpr TopicSpec kCalibrationCandidate{"astrodeck/calibration_candidate", kCalibrationWriterProfile,
                                                  kCalibrationReaderProfile,
-                                                 "astrodeck::msg::InstallationCalibration"};
+                                                 "astrodeck::msg::InstallationCalibration", kAllSensorsPartition};
 // msg::EarthOrientationSeries: the IERS series served by one host (state: durable, the
 // latest per source), for sensor services without a file of their own.
 inline constexpr TopicSpec kEarthOrientation{"astrodeck/earth_orientation", kStateWriterProfile, kStateReaderProfile,
