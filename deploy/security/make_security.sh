@@ -104,6 +104,8 @@ XML
 # Permissions: what each identity may publish and subscribe (everything else is denied).
 # block publish|subscribe PARTITIONS TOPICS...: one rule element; PARTITIONS is a
 # comma-separated list of partition patterns, "any" for every partition and the default one.
+# A topic is "astrodeck/<name>"; a head's own topics are "<head>/<name>" (astrodeck/A1/...),
+# and "*/<name>" is every head's.
 block() {
   local kind="$1" partitions="$2"; shift 2
   printf '          <%s>\n            <topics>\n' "$kind"
@@ -129,12 +131,15 @@ grant() {
   cat
   printf '        </allow_rule>\n      <default>DENY</default>\n    </grant>\n'
 }
-# A head's outputs only in its own partition (sensor/A1): A2's identity cannot speak for A1.
+# A head's outputs are its own topics, astrodeck/A1/star_observations and so on (per-head
+# topic families, topics.hpp): A2's identity cannot speak for A1. Fast DDS checks a grant's
+# topic names (locally when a writer is created, remotely at matching); it does not check
+# partitions, so the raw images' partition grant (sensor/A1) routes but does not enforce.
 head_topics=(star_observations sensor_attitude installation_calibration calibration_candidate)
+every_head_topics=("${head_topics[@]/#/*/}")
 sensor_grant() {  # HEAD
   {
-    block publish "sensor/$1" "${head_topics[@]}"
-    block publish any service_status
+    block publish any "${head_topics[@]/#/$1/}" service_status
     block subscribe "sensor/$1" raw_image
     block subscribe any ship_position weather reference_attitude calibration_command earth_orientation
   } | grant "sensor-$1"
@@ -146,13 +151,13 @@ sensor_grant() {  # HEAD
   sensor_grant A1
   sensor_grant A2
   { block publish any ship_attitude radar_mount_attitude head_alignment service_status
-    block subscribe any "${head_topics[@]}" service_status angular_rate; } | grant fusion
+    block subscribe any "${every_head_topics[@]}" service_status angular_rate; } | grant fusion
   { block publish any calibration_command
-    block subscribe any "${head_topics[@]}" service_status ship_attitude radar_mount_attitude head_alignment; } | grant operator
+    block subscribe any "${every_head_topics[@]}" service_status ship_attitude radar_mount_attitude head_alignment; } | grant operator
   block subscribe any ship_attitude radar_mount_attitude service_status | grant consumer
   if [ "$with_player" -eq 1 ]; then
-    { block publish any "${head_topics[@]}" angular_rate ship_position weather reference_attitude raw_image
-      block subscribe any "${head_topics[@]}" service_status ship_attitude; } | grant player
+    { block publish any "${every_head_topics[@]}" angular_rate ship_position weather reference_attitude raw_image
+      block subscribe any "${every_head_topics[@]}" service_status ship_attitude; } | grant player
   fi
   printf '  </permissions>\n</dds>\n'
 } > permissions.xml

@@ -146,8 +146,9 @@ int RunCalibration(const std::vector<std::string>& argv) {
   const std::uint32_t request_id = static_cast<std::uint32_t>(args.Integer("request-id", 0, 4294967295LL).value_or(1));
   const dds::Participant participant(options);
   dds::Writer<msg::CalibrationCommand> commands(participant, dds::topics::kCalibrationCommand);
-  CalibrationReader calibrations(participant, dds::topics::kInstallationCalibration);
-  CalibrationReader candidates(participant, dds::topics::kCalibrationCandidate);
+  // The addressed head's own topics only.
+  CalibrationReader calibrations(participant, dds::topics::kInstallationCalibration, dds::ForHead{SensorIdName(sensor)});
+  CalibrationReader candidates(participant, dds::topics::kCalibrationCandidate, dds::ForHead{SensorIdName(sensor)});
   dds::Reader<msg::ServiceStatus> status(participant, dds::topics::kServiceStatus);
   if (!commands.WaitForMatched(std::chrono::seconds(10))) {
     throw Failure("no sensor service listening for calibration commands on domain " +

@@ -23,6 +23,12 @@ FusionConfig LoadConfig(const std::string& path) {
 
 void Log(const std::string& text) { std::fprintf(stderr, "astrodeck-fusion: %s\n", text.c_str()); }
 
+std::vector<std::string> HeadNames(const FusionConfig& config) {
+  std::vector<std::string> names;
+  for (const FusionHeadConfig& head : config.heads) names.push_back(SensorIdName(head.id));
+  return names;
+}
+
 Clock::duration Seconds(double s) {
   return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
 }
@@ -34,9 +40,10 @@ FusionService::FusionService(const ServiceOptions& options)
       config_(LoadConfig(options.fusion_file)),
       engine_(config_),
       participant_(options.participant),
+      // Only the configured heads' topics: the deadline and liveliness counts are theirs.
       observations_(participant_, dds::topics::kStarObservations.name, dds::kObservationDeadlineReaderProfile,
-                    dds::kAllSensorsPartition),
-      calibrations_(participant_, dds::topics::kInstallationCalibration),
+                    dds::topics::kStarObservations.partition, HeadNames(config_)),
+      calibrations_(participant_, dds::topics::kInstallationCalibration, HeadNames(config_)),
       sensor_status_(participant_, dds::topics::kServiceStatus),
       rates_(participant_, dds::topics::kAngularRate),
       ship_(participant_, dds::topics::kShipAttitude),

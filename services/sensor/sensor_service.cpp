@@ -71,10 +71,12 @@ SensorService::SensorService(const ServiceOptions& options)
       references_(participant_, dds::topics::kReferenceAttitude),
       earth_orientation_reader_(participant_, dds::topics::kEarthOrientation),
       commands_(participant_, dds::topics::kCalibrationCommand),
-      observations_(participant_, dds::topics::kStarObservations, partition_),
-      attitudes_(participant_, dds::topics::kSensorAttitude, partition_),
-      calibrations_(participant_, dds::topics::kInstallationCalibration, partition_),
-      candidates_(participant_, dds::topics::kCalibrationCandidate, partition_),
+      // This head's outputs on its own topics ("astrodeck/A1/..."): only its identity is
+      // granted them under DDS Security.
+      observations_(participant_, dds::topics::kStarObservations, dds::ForHead{SensorIdName(sensor_id_)}),
+      attitudes_(participant_, dds::topics::kSensorAttitude, dds::ForHead{SensorIdName(sensor_id_)}),
+      calibrations_(participant_, dds::topics::kInstallationCalibration, dds::ForHead{SensorIdName(sensor_id_)}),
+      candidates_(participant_, dds::topics::kCalibrationCandidate, dds::ForHead{SensorIdName(sensor_id_)}),
       status_(participant_, dds::topics::kServiceStatus),
       run_(*resources_->pipeline, DeckFromSensor(InstallationAnglesFromDeg(resources_->setup.sensor.design_installation))),
       dock_(DockSettings(resources_->setup, service_config_)),

@@ -94,7 +94,7 @@ class SensorService {
   ServiceOptions options_;
   std::unique_ptr<io::SensorResources> resources_;
   SensorId sensor_id_ = SensorId::kA1;
-  std::string partition_;  // this head's DDS partition (SensorPartition): its frames in, its outputs out
+  std::string partition_;  // this head's DDS partition (SensorPartition): its frames come in there
   std::uint32_t service_id_ = 0;
   SensorServiceConfig service_config_;
   io::EnvironmentConfig environment_;

@@ -1,11 +1,14 @@
 // Participant, Writer and Reader behaviour within one process: error reporting at creation,
 // the QoS that the XML profiles promise (durability, deadline) and the wait/take API.
 // Two participants per test, on a domain id derived from the pid, topics named per test.
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -23,6 +26,7 @@
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 
+#include "astrodeck/dds/cdr.hpp"
 #include "astrodeck/dds/convert.hpp"
 #include "astrodeck/dds/participant.hpp"
 #include "astrodeck/dds/reader.hpp"
@@ -34,6 +38,7 @@
 namespace astrodeck::dds {
 namespace {
 
+using ::testing::HasSubstr;
 using std::chrono::milliseconds;
 using std::chrono::seconds;
 using std::chrono::steady_clock;
@@ -557,6 +562,108 @@ TEST(RawImageTopic, AHeadsFramesMatchOnlyItsOwnPartitionAndTheWildcard) {
   // The topic's own spec is the wildcard: tools that take every topic hear every head.
   EXPECT_STREQ(topics::kRawImage.partition, kAllSensorsPartition);
   EXPECT_STREQ(topics::kShipAttitude.partition, "");
+}
+
+// A per-head family's wire names put the head before the topic's last component, so DDS
+// Security grants tell the heads apart by topic name ("astrodeck/A1/*").
+TEST(PerHeadTopic, WireNamesCarryTheHead) {
+  EXPECT_EQ(HeadTopicName(topics::kStarObservations.name, "A1"), "astrodeck/A1/star_observations");
+  EXPECT_EQ(HeadTopicName("echo/astrodeck/sensor_attitude", "A2"), "echo/astrodeck/A2/sensor_attitude");
+  EXPECT_EQ(HeadTopicName("plain", "A3"), "A3/plain");
+  EXPECT_EQ(AllHeadNames(), (std::vector<std::string>{"A1", "A2", "A3", "A4", "A5", "A6", "A7", "A8"}));
+  for (const TopicSpec& spec : topics::kAll) {
+    const std::string name = spec.name;
+    const bool sensor_output = name == topics::kStarObservations.name || name == topics::kSensorAttitude.name ||
+                               name == topics::kInstallationCalibration.name ||
+                               name == topics::kCalibrationCandidate.name;
+    EXPECT_EQ(spec.per_head, sensor_output) << name;
+    if (spec.per_head) {
+      EXPECT_STREQ(spec.partition, "") << name;
+    }
+  }
+}
+
+// Mixing a family with a single topic is a programmer error, named when the endpoint is made.
+TEST(PerHeadTopic, AWriterSpeaksForOneHeadAndSingleTopicsTakeNone) {
+  const Participant p(LocalOptions("per-head-misuse"));
+  try {
+    Writer<msg::StarObservations> writer(p, topics::kStarObservations);
+    ADD_FAILURE() << "a family writer without a head was made";
+  } catch (const std::logic_error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("astrodeck/star_observations is a per-head topic family"));
+  }
+  EXPECT_THROW(Writer<msg::ShipAttitude>(p, topics::kShipAttitude, ForHead{"A1"}), std::logic_error);
+  EXPECT_THROW(Reader<msg::StarObservations>(p, topics::kStarObservations, ForHead{"B7"}), std::logic_error);
+  const Writer<msg::StarObservations> a1(p, topics::kStarObservations, ForHead{"A1"});
+  EXPECT_EQ(a1.topic_name(), "astrodeck/A1/star_observations");
+}
+
+// One head's reader hears that head only; a reader of several heads is one reader: its
+// samples, unread count and matches are over all of them; the family reader hears all.
+TEST(PerHeadTopic, AHeadsReaderHearsItsHeadAndAFamilyReaderEveryHead) {
+  Participant sensors(LocalOptions("sensors"));
+  Participant fusion(LocalOptions("fusion"));
+  const std::string family = TestTopic() + "/star_observations";
+  const std::string profile = topics::kStarObservations.reader_profile;
+  Reader<msg::StarObservations> a1_only(fusion, family, profile, "", {"A1"});
+  Reader<msg::StarObservations> both(fusion, family, profile, "", {"A1", "A2"});
+  Writer<msg::StarObservations> a1(sensors, HeadTopicName(family, "A1"), topics::kStarObservations.writer_profile);
+  Writer<msg::StarObservations> a2(sensors, HeadTopicName(family, "A2"), topics::kStarObservations.writer_profile);
+  ASSERT_TRUE(a1.WaitForMatched(seconds(10), 2));
+  ASSERT_TRUE(a2.WaitForMatched(seconds(10), 1));
+  ASSERT_TRUE(both.WaitForMatched(seconds(10), 2));
+  EXPECT_EQ(a1_only.MatchedCount(), 1);
+  EXPECT_EQ(both.topic_name(), family);
+  msg::StarObservations sample;
+  sample.sensor_id(msg::SENSOR_ID_A2);
+  sample.frame_seq(20);
+  ASSERT_TRUE(a2.Write(sample));
+  sample.sensor_id(msg::SENSOR_ID_A1);
+  sample.frame_seq(10);
+  ASSERT_TRUE(a1.Write(sample));
+  const auto deadline = steady_clock::now() + seconds(5);
+  while (both.UnreadCount() < 2 && steady_clock::now() < deadline) ASSERT_TRUE(both.WaitForData(seconds(5)));
+  std::vector<std::uint64_t> seqs;
+  for (const msg::StarObservations& m : both.TakeAll()) seqs.push_back(m.frame_seq());
+  std::sort(seqs.begin(), seqs.end());
+  EXPECT_EQ(seqs, (std::vector<std::uint64_t>{10, 20}));
+  const std::optional<msg::StarObservations> only = a1_only.WaitAndTakeOne(seconds(5));
+  ASSERT_TRUE(only.has_value());
+  EXPECT_EQ(only->frame_seq(), 10U);
+  EXPECT_FALSE(a1_only.TakeOne().has_value());
+}
+
+// The registry's family endpoints (recorders, replayers): the writer sends each sample on the
+// topic of the head its sensor_id names and refuses an id that is no head.
+TEST(PerHeadTopic, TheRegistryWriterRoutesBySensorId) {
+  const Participant tool(LocalOptions("replayer"));
+  const Participant hosts(LocalOptions("hosts"));
+  const TopicType* type = FindTopicType(topics::kSensorAttitude.name);
+  ASSERT_NE(type, nullptr);
+  const std::string family = TestTopic() + "/sensor_attitude";
+  Reader<msg::SensorAttitude> a2(hosts, HeadTopicName(family, "A2"), kStreamReaderProfile);
+  Reader<msg::SensorAttitude> a1(hosts, HeadTopicName(family, "A1"), kStreamReaderProfile);
+  std::unique_ptr<AnyWriter> writer = type->make_writer(tool, family, kStreamWriterProfile, "");
+  std::unique_ptr<AnyReader> every_head = type->make_reader(hosts, family, kStreamReaderProfile, "");
+  EXPECT_EQ(writer->topic_name(), family);
+  ASSERT_TRUE(writer->WaitForMatched(seconds(10), 3));
+  msg::SensorAttitude sample;
+  sample.sensor_id(msg::SENSOR_ID_A2);
+  sample.frame_seq(5);
+  std::string error;
+  ASSERT_TRUE(writer->WriteSerialized(ToCdr(sample), &error)) << error;
+  const std::optional<msg::SensorAttitude> got = a2.WaitAndTakeOne(seconds(5));
+  ASSERT_TRUE(got.has_value());
+  EXPECT_EQ(got->frame_seq(), 5U);
+  ASSERT_TRUE(every_head->WaitForData(seconds(5)));
+  std::vector<std::uint8_t> cdr;
+  EXPECT_TRUE(every_head->TakeSerialized(&cdr));
+  EXPECT_EQ(cdr, ToCdr(sample));
+  sample.sensor_id(9);
+  EXPECT_FALSE(writer->WriteSerialized(ToCdr(sample), &error));
+  EXPECT_THAT(error, HasSubstr("sensor_id 9 is not a head"));
+  std::this_thread::sleep_for(milliseconds(200));
+  EXPECT_EQ(a1.UnreadCount(), 0U);
 }
 
 TEST(RawImageTopic, DeadlineReaderRefusesWriterWithoutDeadline) {

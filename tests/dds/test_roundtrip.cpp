@@ -458,8 +458,11 @@ class RoundTrip : public ::testing::Test {
   template <typename T>
   static std::optional<T> Echo(const TopicSpec& spec, const T& sent) {
     const Participant& p = peer_->participant;
-    Writer<T> writer(p, spec);
-    Reader<T> reader(p, std::string(test::kEchoPrefix) + spec.name, spec.reader_profile, spec.partition);
+    // A per-head family's sample goes out on its head's topic; the echo (registry endpoints)
+    // hears every head and mirrors it on the same head of "echo/<family>".
+    Writer<T> writer = spec.per_head ? Writer<T>(p, spec, ForHead{SampleHead(sent)}) : Writer<T>(p, spec);
+    Reader<T> reader(p, std::string(test::kEchoPrefix) + spec.name, spec.reader_profile, spec.partition,
+                     spec.per_head ? AllHeadNames() : std::vector<std::string>{});
     if (!WaitWhileEchoRuns(kMatchTimeout, [&] {
           return writer.MatchedCount() >= 1 && reader.MatchedCount() >= 1;
         })) {

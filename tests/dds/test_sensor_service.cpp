@@ -444,7 +444,7 @@ TEST(SensorService, AMovedInstallationWaitsForTheOperatorsAccept) {
   const std::string old_text = ReadText(cal);
 
   const Participant participant(test::LocalParticipantOptions(domain));
-  Writer<msg::InstallationCalibration> fake(participant, topics::kInstallationCalibration);
+  Writer<msg::InstallationCalibration> fake(participant, topics::kInstallationCalibration, ForHead{"A2"});
   Reader<msg::ServiceStatus> status(participant, topics::kServiceStatus);
   test::ChildProcess a2(SensorArgs(2, domain, cal, "measure", 0));
   ASSERT_TRUE(status.WaitForMatched(std::chrono::seconds(30)));

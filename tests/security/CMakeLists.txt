@@ -6,7 +6,7 @@ target_link_libraries(astrodeck_security_probe PRIVATE astrodeck::dds astrodeck:
 set(_script ${CMAKE_CURRENT_SOURCE_DIR}/test_security.sh)
 foreach(_case IN ITEMS
     "AnUnauthenticatedParticipantReceivesNothingAndIsNotHeard unauthenticated"
-    "AnIdentityWithoutPermissionCannotPublishShipAttitudeOrCommands unpermitted"
+    "AnIdentityWithoutPermissionCannotPublishShipAttitudeCommandsOrAnotherHeadsTopics unpermitted"
     "ATamperedOrExpiredPermissionsDocumentIsRefusedNamingTheReason documents")
   separate_arguments(_parts UNIX_COMMAND "${_case}")
   list(GET _parts 0 _name)

@@ -9,7 +9,7 @@
 //     fake-ship COUNT HEADING publish COUNT fused ShipAttitude samples at 10 Hz with heading
 //                             HEADING (321 or 322: one per kind of intruder)
 //     command start|stop A1   publish one CalibrationCommand to head A1 (or A2)
-//     observations A1 N SEQ   N StarObservations in head A1's partition (or A2's), frame_seq from SEQ
+//     observations A1 N SEQ   N StarObservations on head A1's topic (or A2's), frame_seq from SEQ
 //     listen-observations S   every head's StarObservations for S seconds (or until SIGTERM);
 //                             prints "observations 1000s=N ..." (counts by frame_seq thousand)
 //
@@ -108,10 +108,11 @@ int main(int argc, char** argv) {
       (void)writer.WaitForAcknowledgments(std::chrono::seconds(5));
       std::printf("command %s sent to %s (%s)\n", what.c_str(), head.c_str(), matched ? "matched" : "no reader matched");
     } else if (mode == "observations" && argc == 9) {
-      // observations HEAD COUNT FIRST_SEQ: COUNT samples of HEAD in HEAD's partition, frame_seq
-      // from FIRST_SEQ (a listener tells the writers apart by it), at 10 Hz once matched.
+      // observations HEAD COUNT FIRST_SEQ: COUNT samples of HEAD on HEAD's topic
+      // (astrodeck/HEAD/star_observations), frame_seq from FIRST_SEQ (a listener tells the
+      // writers apart by it), at 10 Hz once matched.
       const std::string head = argv[6];
-      dds::Writer<msg::StarObservations> writer(*participant, dds::topics::kStarObservations, dds::SensorPartition(head));
+      dds::Writer<msg::StarObservations> writer(*participant, dds::topics::kStarObservations, dds::ForHead{head});
       (void)writer.WaitForMatched(std::chrono::seconds(10));
       const long count = std::atol(argv[7]);
       const auto first = static_cast<std::uint64_t>(std::atoll(argv[8]));
@@ -126,7 +127,7 @@ int main(int argc, char** argv) {
       std::printf("a StarObservations writer for %s was created; %ld samples to %d matched readers\n", head.c_str(), count,
                   writer.MatchedCount());
     } else if (mode == "listen-observations") {
-      // Every head's observations (partition sensor/*) for SECONDS or until SIGTERM; prints the
+      // Every head's observations (every head's topic) for SECONDS or until SIGTERM; prints the
       // samples by frame_seq thousand: "observations 1000s=N 2000s=M 9000s=K".
       dds::Reader<msg::StarObservations> observations(*participant, dds::topics::kStarObservations);
       std::map<std::uint64_t, long> by_thousand;

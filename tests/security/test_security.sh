@@ -10,8 +10,8 @@
 # unpermitted: a valid certificate without the permission (the consumer's) cannot create a
 #   ShipAttitude or CalibrationCommand writer; neither it nor an unauthenticated participant
 #   makes the sensor service start a calibration; the operator's identity does. Each head's
-#   identity reaches fusion in its own partition (what A2's identity writes in A1's partition
-#   is measured and logged: Fast DDS 2.9.1 does not enforce a grant's partitions).
+#   identity reaches fusion on its own topics (astrodeck/A1/star_observations), and A2's
+#   identity cannot create a writer on A1's.
 # documents: a tampered and an expired permissions document are refused, by a probe and by
 #   the fusion service, naming the file and the reason.
 set -euo pipefail
@@ -78,24 +78,48 @@ unpermitted)
   as none "$probe" --domain "$domain" --profile "$profile" command start A1 >"$work/intruder-command.out" 2>&1; rc_intruder=$?
   set -e
   # A head's identity speaks for its own head only: fusion's identity listens to every head's
-  # observations; A2's identity writes 20 in A1's partition (frame_seq 9000..) and 20 in its
-  # own (2000..), A1's identity 20 in its own (1000..).
+  # observations; A2's identity tries to write 20 on A1's topic (frame_seq 9000..) and writes
+  # 20 on its own (2000..), A1's identity 20 on its own (1000..).
   (bg_as fusion "$probe" --domain "$domain" --profile "$profile" listen-observations 120) >"$work/observations.out" 2>&1 &
   listener=$!; pids+=("$listener")
   sleep 1
-  as sensor-A2 "$probe" --domain "$domain" --profile "$profile" observations A1 20 9000 >"$work/a2-as-a1.out" 2>&1 || true
+  set +e
+  as sensor-A2 "$probe" --domain "$domain" --profile "$profile" observations A1 20 9000 >"$work/a2-as-a1.out" 2>&1; rc_a2_as_a1=$?
+  set -e
   as sensor-A2 "$probe" --domain "$domain" --profile "$profile" observations A2 20 2000 >"$work/a2-as-a2.out" 2>&1 ||
     fail "A2's own observations: $(tail -1 "$work/a2-as-a2.out")"
   as sensor-A1 "$probe" --domain "$domain" --profile "$profile" observations A1 20 1000 >"$work/a1-as-a1.out" 2>&1 ||
     fail "A1's own observations: $(tail -1 "$work/a1-as-a1.out")"
+  # A forger on A2's host: it grants itself A1's topics in a permissions document signed by a
+  # permissions CA of its own (its local checks pass); the other participants verify its
+  # document against the real permissions CA, so nothing it writes as A1 (9500..) arrives.
+  forged="$work/forged"; cp -r "$work/pki" "$forged"
+  (cd "$forged" && umask 077 &&
+    openssl ecparam -name prime256v1 -genkey -noout -out permissions_ca.key 2>/dev/null &&
+    openssl req -x509 -new -key permissions_ca.key -sha256 -days 30 -subj "/C=CN/O=astrodeck/CN=astrodeck permissions CA" \
+      -addext "basicConstraints=critical,CA:TRUE" -addext "keyUsage=critical,keyCertSign,cRLSign,digitalSignature" \
+      -out permissions_ca.pem &&
+    sed -i 's|<topic>astrodeck/A2/star_observations</topic>|&<topic>astrodeck/A1/star_observations</topic>|' permissions.xml &&
+    for doc in governance permissions; do
+      openssl smime -sign -in "$doc.xml" -text -out "$doc.p7s" -signer permissions_ca.pem -inkey permissions_ca.key || exit 1
+    done) || fail "could not forge the permissions"
+  grep -q "<topic>astrodeck/A1/star_observations</topic>" "$forged/permissions.xml" || fail "the forged grant was not written"
+  set +e
+  ASTRODECK_SECURITY_DIR="$forged" as sensor-A2 "$probe" --domain "$domain" --profile "$profile" observations A1 20 9500 \
+    >"$work/forger.out" 2>&1; rc_forger=$?
+  set -e
+  log "the forger (A2's identity, self-signed grant for A1's topic): exit $rc_forger, $(tail -1 "$work/forger.out" | cut -c1-160)"
+  [ "$rc_forger" -eq 0 ] || fail "the forger's own participant refused its forged documents, so the remote check is untested"
   kill -TERM "$listener"; wait "$listener" || true
   heard=$(grep '^observations' "$work/observations.out") || fail "the observation listener printed nothing"
-  log "fusion's identity heard: $heard (1000s: A1 as A1, 2000s: A2 as A2, 9000s: A2 writing as A1); A2 in A1's partition: $(tail -1 "$work/a2-as-a1.out" | cut -c1-120)"
+  log "fusion's identity heard: $heard (1000s: A1 as A1, 2000s: A2 as A2, 9000s: A2 writing as A1, 9500s: the forger)"
+  log "A2's identity on A1's topic: exit $rc_a2_as_a1, $(grep -h '^refused' "$work/a2-as-a1.out" | cut -c1-160)"
   [[ "$heard" =~ 1000s=([0-9]+) ]] && [ "${BASH_REMATCH[1]}" -ge 15 ] || fail "A1's own observations did not arrive: $heard"
   [[ "$heard" =~ 2000s=([0-9]+) ]] && [ "${BASH_REMATCH[1]}" -ge 15 ] || fail "A2's own observations did not arrive: $heard"
-  # Fast DDS 2.9.1 does not enforce the partitions of a grant (measured: the 9000s arrive, 20
-  # of 20): this is logged, not asserted, and docs/security.md says so.
-  [[ "$heard" =~ 9000s=([0-9]+) ]] && log "NOTE: Fast DDS 2.9.1 delivered ${BASH_REMATCH[1]} observations A2's identity wrote in A1's partition (grant partitions not enforced)"
+  [[ "$heard" =~ 9000s= ]] && fail "observations A2's identity wrote as A1 arrived: $heard"
+  [[ "$heard" =~ 9500s= ]] && fail "observations the forger wrote as A1 arrived: $heard"
+  [ "$rc_a2_as_a1" -eq 3 ] && grep -q "astrodeck/A1/star_observations" "$work/a2-as-a1.out" &&
+    grep -q "permissions do not grant" "$work/a2-as-a1.out" || fail "A2's identity was not refused a writer on A1's topic"
   log "consumer's ShipAttitude: exit $rc_fake, $(grep -h '^refused' "$work/consumer-fake.out" | cut -c1-140)"
   log "consumer's CalibrationCommand: exit $rc_command; intruder's: exit $rc_intruder, $(tail -1 "$work/intruder-command.out")"
   [ "$rc_fake" -eq 3 ] && grep -q "permissions do not grant" "$work/consumer-fake.out" || fail "the consumer's ShipAttitude writer was not refused"

@@ -31,6 +31,7 @@
 
 #include "astrodeck/dds/detail/endpoints.hpp"
 #include "astrodeck/dds/security_check.hpp"
+#include "astrodeck/dds/topics.hpp"
 
 namespace astrodeck::dds {
 
@@ -288,11 +289,33 @@ struct ListenerState {
   EndpointCounters counters;
   bool data_signal = false;  // reader: set by on_data_available, cleared by the waiter
 
+  // A reader of a per-head family has one DataReader per head and one listener: each keeps
+  // its own counters (Fast DDS reports totals per DataReader) and `counters` is their sum.
+  std::map<const void*, EndpointCounters> per_endpoint;
+
   template <typename Apply>
   void Update(Apply apply) {
     {
       std::lock_guard<std::mutex> lock(mutex);
       apply(counters);
+    }
+    cv.notify_all();
+  }
+  template <typename Apply>
+  void UpdateFor(const void* endpoint, Apply apply) {
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      apply(per_endpoint[endpoint]);
+      EndpointCounters sum;
+      for (const auto& [key, c] : per_endpoint) {
+        sum.matched += c.matched;
+        sum.deadline_missed += c.deadline_missed;
+        sum.incompatible_qos += c.incompatible_qos;
+        sum.samples_lost += c.samples_lost;
+        sum.alive_writers += c.alive_writers;
+        sum.liveliness_lost += c.liveliness_lost;
+      }
+      counters = sum;
     }
     cv.notify_all();
   }
@@ -380,26 +403,26 @@ class ReaderCore::Listener : public fdds::DataReaderListener {
     }
     state.cv.notify_all();
   }
-  void on_subscription_matched(fdds::DataReader*,
+  void on_subscription_matched(fdds::DataReader* reader,
                                const fdds::SubscriptionMatchedStatus& info) override {
-    state.Update([&](EndpointCounters& c) { c.matched = info.current_count; });
+    state.UpdateFor(reader, [&](EndpointCounters& c) { c.matched = info.current_count; });
   }
   void on_requested_deadline_missed(
-      fdds::DataReader*, const eprosima::fastrtps::RequestedDeadlineMissedStatus& status) override {
-    state.Update([&](EndpointCounters& c) { c.deadline_missed = status.total_count; });
+      fdds::DataReader* reader, const eprosima::fastrtps::RequestedDeadlineMissedStatus& status) override {
+    state.UpdateFor(reader, [&](EndpointCounters& c) { c.deadline_missed = status.total_count; });
   }
   void on_requested_incompatible_qos(
-      fdds::DataReader*, const fdds::RequestedIncompatibleQosStatus& status) override {
-    state.Update([&](EndpointCounters& c) { c.incompatible_qos = status.total_count; });
+      fdds::DataReader* reader, const fdds::RequestedIncompatibleQosStatus& status) override {
+    state.UpdateFor(reader, [&](EndpointCounters& c) { c.incompatible_qos = status.total_count; });
   }
-  void on_liveliness_changed(fdds::DataReader*, const fdds::LivelinessChangedStatus& status) override {
-    state.Update([&](EndpointCounters& c) {
+  void on_liveliness_changed(fdds::DataReader* reader, const fdds::LivelinessChangedStatus& status) override {
+    state.UpdateFor(reader, [&](EndpointCounters& c) {
       c.alive_writers = status.alive_count;
       if (status.not_alive_count_change > 0) c.liveliness_lost += static_cast<std::uint64_t>(status.not_alive_count_change);
     });
   }
-  void on_sample_lost(fdds::DataReader*, const fdds::SampleLostStatus& status) override {
-    state.Update([&](EndpointCounters& c) { c.samples_lost = static_cast<std::uint64_t>(status.total_count); });
+  void on_sample_lost(fdds::DataReader* reader, const fdds::SampleLostStatus& status) override {
+    state.UpdateFor(reader, [&](EndpointCounters& c) { c.samples_lost = static_cast<std::uint64_t>(status.total_count); });
   }
 
   ListenerState state;
@@ -407,44 +430,61 @@ class ReaderCore::Listener : public fdds::DataReaderListener {
 
 ReaderCore::ReaderCore(std::shared_ptr<ParticipantCore> participant,
                        const std::string& topic_name, fdds::TypeSupport type,
-                       const std::string& profile, const std::string& partition)
+                       const std::string& profile, const std::string& partition,
+                       const std::vector<std::string>& heads)
     : participant_(std::move(participant)),
       topic_name_(topic_name),
       partition_(partition),
       listener_(std::make_unique<Listener>()) {
-  fdds::Topic* topic = participant_->EnsureTopic(topic_name, std::move(type));
   fdds::Subscriber* subscriber = participant_->SubscriberFor(partition_);
   fdds::DataReaderQos qos;
   if (!Ok(subscriber->get_datareader_qos_from_profile(profile, qos))) {
     Fail("data_reader profile '" + profile + "' for topic '" + topic_name +
          "' not found in the loaded QoS profiles");
   }
-  reader_ = subscriber->create_datareader_with_profile(topic, profile, listener_.get(),
-                                                       fdds::StatusMask::all());
-  if (reader_ == nullptr) {
-    Fail("cannot create reader on topic '" + topic_name + "' with profile '" + profile + "'" +
-         participant_->EndpointHint());
+  std::vector<std::string> wire_names;
+  if (heads.empty()) wire_names.push_back(topic_name);
+  for (const std::string& head : heads) wire_names.push_back(HeadTopicName(topic_name, head));
+  for (const std::string& wire_name : wire_names) {
+    fdds::Topic* topic = participant_->EnsureTopic(wire_name, type);
+    fdds::DataReader* reader =
+        subscriber->create_datareader_with_profile(topic, profile, listener_.get(), fdds::StatusMask::all());
+    if (reader == nullptr) {
+      Fail("cannot create reader on topic '" + wire_name + "' with profile '" + profile + "'" +
+           participant_->EndpointHint());
+    }
+    readers_.push_back(reader);
   }
 }
 
 ReaderCore::~ReaderCore() {
-  if (reader_ != nullptr) participant_->SubscriberFor(partition_)->delete_datareader(reader_);
+  for (fdds::DataReader* reader : readers_) participant_->SubscriberFor(partition_)->delete_datareader(reader);
 }
 
 bool ReaderCore::TakeNext(void* sample, SampleMeta* meta) {
-  fdds::SampleInfo info;
-  while (Ok(reader_->take_next_sample(sample, &info))) {
-    if (!info.valid_data) continue;
-    if (meta != nullptr) {
-      meta->source_unix_ns = info.source_timestamp.to_ns();
-      meta->writer_participant = GuidPrefixHex(info.sample_identity.writer_guid().guidPrefix.value);
+  // Round robin over the heads' readers, so a busy head cannot starve another.
+  for (std::size_t tried = 0; tried < readers_.size(); ++tried) {
+    fdds::DataReader* reader = readers_[next_ % readers_.size()];
+    fdds::SampleInfo info;
+    while (Ok(reader->take_next_sample(sample, &info))) {
+      if (!info.valid_data) continue;
+      if (meta != nullptr) {
+        meta->source_unix_ns = info.source_timestamp.to_ns();
+        meta->writer_participant = GuidPrefixHex(info.sample_identity.writer_guid().guidPrefix.value);
+      }
+      next_ = (next_ + 1) % readers_.size();
+      return true;
     }
-    return true;
+    next_ = (next_ + 1) % readers_.size();
   }
   return false;
 }
 
-std::uint64_t ReaderCore::UnreadCount() const { return reader_->get_unread_count(); }
+std::uint64_t ReaderCore::UnreadCount() const {
+  std::uint64_t unread = 0;
+  for (fdds::DataReader* reader : readers_) unread += reader->get_unread_count();
+  return unread;
+}
 
 bool ReaderCore::WaitForData(std::chrono::milliseconds timeout) const {
   // The unread count is read without holding the listener mutex (it takes a Fast DDS lock
@@ -459,7 +499,7 @@ bool ReaderCore::WaitForData(std::chrono::milliseconds timeout) const {
       std::lock_guard<std::mutex> lock(state.mutex);
       state.data_signal = false;
     }
-    if (reader_->get_unread_count() > 0) return true;
+    if (UnreadCount() > 0) return true;
     const auto now = std::chrono::steady_clock::now();
     if (now >= deadline) return false;
     const auto slice = std::min<std::chrono::steady_clock::duration>(deadline - now, kSlice);
@@ -475,7 +515,7 @@ bool ReaderCore::WaitForMatched(std::chrono::milliseconds timeout, int count) co
 EndpointCounters ReaderCore::counters() const { return listener_->state.Snapshot(); }
 
 std::optional<double> ReaderCore::DeadlinePeriodSeconds() const {
-  const eprosima::fastrtps::Duration_t period = reader_->get_qos().deadline().period;
+  const eprosima::fastrtps::Duration_t period = readers_.front()->get_qos().deadline().period;
   if (period == eprosima::fastrtps::c_TimeInfinite) return std::nullopt;
   return static_cast<double>(period.seconds) + 1e-9 * static_cast<double>(period.nanosec);
 }

@@ -2,10 +2,13 @@
 
 #include <fastdds/rtps/common/SerializedPayload.h>
 
+#include <algorithm>
 #include <cstring>
 #include <iterator>
+#include <thread>
 
 #include "astrodeck/dds/cdr.hpp"
+#include "astrodeck/dds/detail/per_head.hpp"
 #include "astrodeck/dds/reader.hpp"
 #include "astrodeck/dds/types.hpp"
 #include "astrodeck/dds/writer.hpp"
@@ -13,25 +16,19 @@
 namespace astrodeck::dds {
 namespace {
 
-using eprosima::fastrtps::rtps::SerializedPayload_t;
-
 template <typename T>
 class TypedReader final : public AnyReader {
  public:
   TypedReader(const Participant& participant, const std::string& topic_name, const std::string& profile,
-              const std::string& partition)
-      : reader_(participant, topic_name, profile, partition) {}
+              const std::string& partition, const std::vector<std::string>& heads)
+      : reader_(participant, topic_name, profile, partition, heads) {}
 
   bool TakeSerialized(std::vector<std::uint8_t>* cdr, std::int64_t* source_unix_ns) override {
     std::optional<typename Reader<T>::Stamped> stamped = reader_.TakeOneStamped();
     if (!stamped) return false;
     if (source_unix_ns != nullptr) *source_unix_ns = stamped->source_unix_ns;
-    T& sample = stamped->sample;
-    const std::uint32_t size = type_.getSerializedSizeProvider(&sample)();
-    SerializedPayload_t payload(size);
-    if (!type_.serialize(&sample, &payload)) return false;  // cannot happen with a sized payload
-    cdr->assign(payload.data, payload.data + payload.length);
-    return true;
+    *cdr = ToCdr(stamped->sample);
+    return !cdr->empty();
   }
   bool WaitForData(std::chrono::milliseconds timeout) const override { return reader_.WaitForData(timeout); }
   bool WaitForMatched(std::chrono::milliseconds timeout, int count) const override {
@@ -42,7 +39,6 @@ class TypedReader final : public AnyReader {
 
  private:
   Reader<T> reader_;
-  typename TypeSupportFor<T>::type type_;
 };
 
 template <typename T>
@@ -74,13 +70,84 @@ class TypedWriter final : public AnyWriter {
 
  private:
   Writer<T> writer_;
-  typename TypeSupportFor<T>::type type_;
+};
+
+// A per-head family's writer for tools that publish every head (a replayer, a relay): one
+// writer per head (so that each head's readers match before the first sample), and each
+// sample goes to the head its sensor_id names.
+template <typename T>
+class HeadRoutingWriter final : public AnyWriter {
+ public:
+  HeadRoutingWriter(const Participant& participant, const std::string& family, const std::string& profile,
+                    const std::string& partition)
+      : family_(family) {
+    for (const std::string& head : AllHeadNames()) {
+      heads_.push_back(head);
+      writers_.push_back(std::make_unique<Writer<T>>(participant, HeadTopicName(family, head), profile, partition));
+    }
+  }
+
+  bool WriteSerialized(const std::vector<std::uint8_t>& cdr, std::string* error) override {
+    T sample;
+    if (!FromCdr(cdr, &sample)) {
+      if (error != nullptr) *error = family_ + ": " + std::to_string(cdr.size()) + " bytes are not a serialized sample";
+      return false;
+    }
+    const std::string head = SampleHead(sample);
+    for (std::size_t i = 0; i < heads_.size(); ++i) {
+      if (heads_[i] != head) continue;
+      if (writers_[i]->Write(sample)) return true;
+      if (error != nullptr) *error = writers_[i]->topic_name() + ": write failed";
+      return false;
+    }
+    if (error != nullptr) *error = family_ + ": sensor_id " + std::to_string(sample.sensor_id()) + " is not a head (1..8)";
+    return false;
+  }
+  // At least `count` readers over all heads.
+  bool WaitForMatched(std::chrono::milliseconds timeout, int count) const override {
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    for (;;) {
+      int matched = 0;
+      for (const auto& writer : writers_) matched += writer->MatchedCount();
+      if (matched >= count) return true;
+      if (std::chrono::steady_clock::now() >= deadline) return false;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+  }
+  bool WaitForAcknowledgments(std::chrono::milliseconds timeout) override {
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    bool all = true;
+    for (const auto& writer : writers_) {
+      const auto left = std::max(std::chrono::milliseconds(0), std::chrono::duration_cast<std::chrono::milliseconds>(
+                                                                    deadline - std::chrono::steady_clock::now()));
+      all = writer->WaitForAcknowledgments(left) && all;
+    }
+    return all;
+  }
+  const std::string& topic_name() const override { return family_; }
+
+ private:
+  std::string family_;
+  std::vector<std::string> heads_;
+  std::vector<std::unique_ptr<Writer<T>>> writers_;
 };
 
 template <typename T>
 std::unique_ptr<AnyReader> MakeTypedReader(const Participant& participant, const std::string& topic_name,
                                            const std::string& profile, const std::string& partition) {
-  return std::make_unique<TypedReader<T>>(participant, topic_name, profile, partition);
+  return std::make_unique<TypedReader<T>>(participant, topic_name, profile, partition, std::vector<std::string>{});
+}
+
+template <typename T>
+std::unique_ptr<AnyReader> MakeHeadsReader(const Participant& participant, const std::string& family,
+                                           const std::string& profile, const std::string& partition) {
+  return std::make_unique<TypedReader<T>>(participant, family, profile, partition, AllHeadNames());
+}
+
+template <typename T>
+std::unique_ptr<AnyWriter> MakeHeadRoutingWriter(const Participant& participant, const std::string& family,
+                                                 const std::string& profile, const std::string& partition) {
+  return std::make_unique<HeadRoutingWriter<T>>(participant, family, profile, partition);
 }
 
 template <typename T>
@@ -100,6 +167,12 @@ TopicType Entry(const TopicSpec& topic) {
   return {&topic, &MakeTypedReader<T>, &MakeTypedWriter<T>, &RegisteredTypeName<T>};
 }
 
+// A per-head family: its readers hear every head, its writers route by sensor_id.
+template <typename T>
+TopicType HeadsEntry(const TopicSpec& topic) {
+  return {&topic, &MakeHeadsReader<T>, &MakeHeadRoutingWriter<T>, &RegisteredTypeName<T>};
+}
+
 }  // namespace
 
 std::unique_ptr<AnyReader> TopicType::MakeReader(const Participant& participant) const {
@@ -114,9 +187,9 @@ const std::vector<TopicType>& TopicRegistry() {
   // The message type of each topic; the order and names are checked against kAll by tests.
   static const std::vector<TopicType> registry = {
       Entry<msg::RawImage>(topics::kRawImage),
-      Entry<msg::StarObservations>(topics::kStarObservations),
-      Entry<msg::SensorAttitude>(topics::kSensorAttitude),
-      Entry<msg::InstallationCalibration>(topics::kInstallationCalibration),
+      HeadsEntry<msg::StarObservations>(topics::kStarObservations),
+      HeadsEntry<msg::SensorAttitude>(topics::kSensorAttitude),
+      HeadsEntry<msg::InstallationCalibration>(topics::kInstallationCalibration),
       Entry<msg::ShipAttitude>(topics::kShipAttitude),
       Entry<msg::RadarMountAttitude>(topics::kRadarMountAttitude),
       Entry<msg::ShipPosition>(topics::kShipPosition),
@@ -126,7 +199,7 @@ const std::vector<TopicType>& TopicRegistry() {
       Entry<msg::CalibrationCommand>(topics::kCalibrationCommand),
       Entry<msg::HeadAlignment>(topics::kHeadAlignment),
       Entry<msg::AngularRate>(topics::kAngularRate),
-      Entry<msg::InstallationCalibration>(topics::kCalibrationCandidate),
+      HeadsEntry<msg::InstallationCalibration>(topics::kCalibrationCandidate),
       Entry<msg::EarthOrientationSeries>(topics::kEarthOrientation),
   };
   static_assert(std::size(topics::kAll) == 15, "a topic was added to kAll: register its type here");

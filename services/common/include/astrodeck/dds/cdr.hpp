@@ -27,4 +27,16 @@ bool FromCdr(const std::vector<std::uint8_t>& cdr, T* sample) {
   return type.deserialize(&payload, sample);
 }
 
+// The serialized bytes of `sample` (what FromCdr reads back).
+template <typename T>
+std::vector<std::uint8_t> ToCdr(const T& sample) {
+  typename TypeSupportFor<T>::type type;
+  // The generated size provider and serializer take void* but only read the sample (a copy
+  // of a 2 MiB image per recorded frame would be the alternative).
+  void* data = const_cast<T*>(&sample);
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(data)());
+  if (!type.serialize(data, &payload)) return {};  // cannot happen with a sized payload
+  return std::vector<std::uint8_t>(payload.data, payload.data + payload.length);
+}
+
 }  // namespace astrodeck::dds

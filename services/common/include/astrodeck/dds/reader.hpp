@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "astrodeck/dds/detail/endpoints.hpp"
+#include "astrodeck/dds/detail/per_head.hpp"
 #include "astrodeck/dds/participant.hpp"
 #include "astrodeck/dds/topics.hpp"
 #include "astrodeck/dds/types.hpp"
@@ -23,17 +24,26 @@ class Reader {
  public:
   // Throws std::runtime_error naming the topic and profile on failure. `partition`: the DDS
   // partition to subscribe in ("" = the default one; see SensorPartition in topics.hpp).
+  // `heads` empty: the topic `topic_name`; otherwise `topic_name` is a per-head family and the
+  // reader hears HeadTopicName(topic_name, head) of each head given.
   Reader(const Participant& participant, const std::string& topic_name,
-         const std::string& profile, const std::string& partition = "")
+         const std::string& profile, const std::string& partition = "",
+         const std::vector<std::string>& heads = {})
       : core_(std::make_unique<detail::ReaderCore>(
             participant.core(), topic_name, eprosima::fastdds::dds::TypeSupport(new PubSubT()),
-            profile, partition)) {}
-  // Uses the topic's name, reader profile and partition.
+            profile, partition, heads)) {}
+  // Uses the topic's name, reader profile and partition; a per-head family's every head.
   Reader(const Participant& participant, const TopicSpec& topic)
-      : Reader(participant, topic.name, topic.reader_profile, topic.partition) {}
+      : Reader(participant, topic.name, topic.reader_profile, topic.partition,
+               topic.per_head ? AllHeadNames() : std::vector<std::string>{}) {}
   // The topic's name and reader profile in another partition (a head's: SensorPartition).
   Reader(const Participant& participant, const TopicSpec& topic, const std::string& partition)
-      : Reader(participant, topic.name, topic.reader_profile, partition) {}
+      : Reader(participant, detail::SingleTopicName(topic), topic.reader_profile, partition) {}
+  // Some heads of a per-head family (a fusion service's configured heads, a tool's one).
+  Reader(const Participant& participant, const TopicSpec& topic, const std::vector<std::string>& heads)
+      : Reader(participant, topic.name, topic.reader_profile, topic.partition, detail::RequirePerHead(topic, heads)) {}
+  Reader(const Participant& participant, const TopicSpec& topic, const ForHead& head)
+      : Reader(participant, topic, std::vector<std::string>{head.name}) {}
 
   // Takes every sample received so far, oldest first per instance.
   std::vector<T> TakeAll() {
@@ -97,8 +107,8 @@ class Reader {
   int AliveWriterCount() const { return core_->counters().alive_writers; }
   std::uint64_t LivelinessLostCount() const { return core_->counters().liveliness_lost; }
 
+  // The topic's name; a per-head family's name for a reader of its heads.
   const std::string& topic_name() const { return core_->topic_name(); }
-  eprosima::fastdds::dds::DataReader* native() const { return core_->native(); }
 
  private:
   std::unique_ptr<detail::ReaderCore> core_;

@@ -50,7 +50,9 @@ struct TopicType {
   const TopicSpec* topic = nullptr;
   // Endpoints of this topic's type on any topic name with any profile, in a DDS partition
   // ("" = the default; for example a recording replayed under a prefix). Throw
-  // std::runtime_error as Reader/Writer do.
+  // std::runtime_error as Reader/Writer do. For a per-head family (TopicSpec::per_head) the
+  // name is the family's: the reader hears HeadTopicName(name, head) of every head, the
+  // writer publishes each sample on its sensor_id's head (refusing an id that is no head).
   std::unique_ptr<AnyReader> (*make_reader)(const Participant& participant, const std::string& topic_name,
                                             const std::string& profile, const std::string& partition) = nullptr;
   std::unique_ptr<AnyWriter> (*make_writer)(const Participant& participant, const std::string& topic_name,
@@ -58,8 +60,9 @@ struct TopicType {
   // The name the type support registers (must equal topic->type_name).
   std::string (*registered_type_name)() = nullptr;
 
-  // On the topic's own name, profiles and partition (for per-head topics the wildcard that
-  // matches every head: a recorder hears all of them, a replayer reaches every head's reader).
+  // On the topic's own name, profiles and partition (raw images: the wildcard partition that
+  // matches every head; per-head families: every head's topic). A recorder hears every head,
+  // a replayer reaches every head's readers.
   std::unique_ptr<AnyReader> MakeReader(const Participant& participant) const;
   std::unique_ptr<AnyWriter> MakeWriter(const Participant& participant) const;
 };

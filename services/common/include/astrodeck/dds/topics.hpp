@@ -4,6 +4,9 @@
 #pragma once
 
 #include <string>
+#include <vector>
+
+#include "astrodeck/core/config.hpp"
 
 namespace astrodeck::dds {
 
@@ -14,17 +17,43 @@ struct TopicSpec {
   const char* reader_profile;
   const char* type_name;  // the registered DDS type name (IDL scoped name)
   // The DDS partition of endpoints made from this spec alone ("" = the default partition).
-  // Per-head topics (raw images) carry each head in its own partition, SensorPartition(id);
-  // their spec's partition is the wildcard that matches every head (recorders, monitors).
+  // Raw images carry each head in its own partition, SensorPartition(id); their spec's
+  // partition is the wildcard that matches every head (recorders, monitors).
   const char* partition = "";
+  // A family of per-head topics: `name` ("astrodeck/star_observations") names the family (a
+  // recording's channel, a tool's --topics entry) and is not itself on the wire; head A1
+  // publishes on HeadTopicName(name, "A1") = "astrodeck/A1/star_observations". Distinct topic
+  // names are what DDS Security grants can tell apart (Fast DDS 2.9.1 checks a grant's
+  // topics, not its partitions), so only A1's identity may publish A1's outputs.
+  bool per_head = false;
 };
 
-// Per-head routing. A camera publishes its frames in the partition "sensor/<id>" (e.g.
-// "sensor/A1") and that head's sensor service subscribes only to it, so across computers a
-// sensor host never receives another head's 2 MiB frames (DDS matches partitions at
-// discovery: nothing unmatched is sent). "sensor/*" matches every head. A sensor service
-// writes its per-head outputs (observations, attitude, calibrations) in its head's partition
-// too: the DDS Security grants give each head's identity that partition only.
+// One head of a per-head topic family, by name ("A1".."A8", SensorIdName).
+struct ForHead {
+  std::string name;
+};
+// The wire name of `head`'s topic in a family: the head goes before the last component
+// ("astrodeck/star_observations", "A1" -> "astrodeck/A1/star_observations"; a prefixed
+// family "echo/astrodeck/star_observations" -> "echo/astrodeck/A1/star_observations").
+inline std::string HeadTopicName(const std::string& family, const std::string& head) {
+  const std::size_t slash = family.rfind('/');
+  if (slash == std::string::npos) return head + "/" + family;
+  return family.substr(0, slash + 1) + head + family.substr(slash);
+}
+// Every head a family can have, "A1".."A8" (core's SensorId): what a tool that hears every
+// head (a recorder, a replayer, a monitor) subscribes to or publishes on.
+inline std::vector<std::string> AllHeadNames() {
+  std::vector<std::string> heads;
+  for (std::uint32_t i = 1; i <= kMaxSensorHeads; ++i) heads.push_back(SensorIdName(static_cast<SensorId>(i)));
+  return heads;
+}
+
+// Per-head routing of raw images. A camera publishes its frames in the partition
+// "sensor/<id>" (e.g. "sensor/A1") and that head's sensor service subscribes only to it, so
+// across computers a sensor host never receives another head's 2 MiB frames (DDS matches
+// partitions at discovery: nothing unmatched is sent). "sensor/*" matches every head. A
+// sensor service's outputs (observations, attitude, calibrations) are per-head topic
+// families instead (TopicSpec::per_head), which DDS Security can enforce.
 inline constexpr const char* kSensorPartitionPrefix = "sensor/";
 inline constexpr const char* kAllSensorsPartition = "sensor/*";
 // "sensor/" + head name ("A1".."A8"); the caller passes SensorIdName(id).
@@ -63,22 +92,21 @@ namespace topics {
 inline constexpr TopicSpec kRawImage{"astrodeck/raw_image", kRawImageWriterProfile,
                                      kRawImageReaderProfile,
     "astrodeck::msg::RawImage", kAllSensorsPartition};
-// msg::StarObservations. Per head, like the sensor attitude and both calibration topics: each
-// sensor service writes in its head's partition, SensorPartition(head) (the DDS Security
-// grants name it; Fast DDS 2.9.1 does not enforce a grant's partitions, docs/security.md);
-// readers of the spec hear every head.
+// msg::StarObservations. A per-head family, like the sensor attitude and both calibration
+// topics: head A1's sensor service writes "astrodeck/A1/star_observations"; a reader of the
+// spec alone hears every head, Reader(participant, spec, ForHead{"A1"}) one.
 inline constexpr TopicSpec kStarObservations{"astrodeck/star_observations",
                                              kObservationWriterProfile, kStreamReaderProfile,
-    "astrodeck::msg::StarObservations", kAllSensorsPartition};
+    "astrodeck::msg::StarObservations", "", true};
 // msg::SensorAttitude
 inline constexpr TopicSpec kSensorAttitude{"astrodeck/sensor_attitude", kStreamWriterProfile,
                                            kStreamReaderProfile,
-    "astrodeck::msg::SensorAttitude", kAllSensorsPartition};
+    "astrodeck::msg::SensorAttitude", "", true};
 // msg::InstallationCalibration
 inline constexpr TopicSpec kInstallationCalibration{"astrodeck/installation_calibration",
                                                     kCalibrationWriterProfile,
                                                     kCalibrationReaderProfile,
-    "astrodeck::msg::InstallationCalibration", kAllSensorsPartition};
+    "astrodeck::msg::InstallationCalibration", "", true};
 // msg::ShipAttitude
 inline constexpr TopicSpec kShipAttitude{"astrodeck/ship_attitude", kStreamWriterProfile,
                                          kStreamReaderProfile,
@@ -120,7 +148,7 @@ inline constexpr TopicSpec kAngularRate{"astrodeck/angular_rate", kStreamWriterP
 // or reject (CalibrationCommand). Never used by fusion; disposed when decided.
 inline constexpr TopicSpec kCalibrationCandidate{"astrodeck/calibration_candidate", kCalibrationWriterProfile,
                                                  kCalibrationReaderProfile,
-                                                 "astrodeck::msg::InstallationCalibration", kAllSensorsPartition};
+                                                 "astrodeck::msg::InstallationCalibration", "", true};
 // msg::EarthOrientationSeries: the IERS series served by one host (state: durable, the
 // latest per source), for sensor services without a file of their own.
 inline constexpr TopicSpec kEarthOrientation{"astrodeck/earth_orientation", kStateWriterProfile, kStateReaderProfile,

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "astrodeck/dds/detail/endpoints.hpp"
+#include "astrodeck/dds/detail/per_head.hpp"
 #include "astrodeck/dds/participant.hpp"
 #include "astrodeck/dds/topics.hpp"
 #include "astrodeck/dds/types.hpp"
@@ -26,12 +27,17 @@ class Writer {
       : core_(std::make_unique<detail::WriterCore>(
             participant.core(), topic_name, eprosima::fastdds::dds::TypeSupport(new PubSubT()),
             profile, partition)) {}
-  // Uses the topic's name, writer profile and partition.
+  // Uses the topic's name, writer profile and partition (not for a per-head family: a
+  // writer speaks for one head, ForHead).
   Writer(const Participant& participant, const TopicSpec& topic)
-      : Writer(participant, topic.name, topic.writer_profile, topic.partition) {}
+      : Writer(participant, detail::SingleTopicName(topic), topic.writer_profile, topic.partition) {}
   // The topic's name and writer profile in another partition (a head's: SensorPartition).
   Writer(const Participant& participant, const TopicSpec& topic, const std::string& partition)
-      : Writer(participant, topic.name, topic.writer_profile, partition) {}
+      : Writer(participant, detail::SingleTopicName(topic), topic.writer_profile, partition) {}
+  // A head's topic of a per-head family: HeadTopicName(topic.name, head.name).
+  Writer(const Participant& participant, const TopicSpec& topic, const ForHead& head)
+      : Writer(participant, HeadTopicName(topic.name, detail::RequirePerHead(topic, {head.name}).front()),
+               topic.writer_profile, topic.partition) {}
 
   // False if Fast DDS refused the sample (e.g. a reliable history stayed full for the
   // profile's max_blocking_time).

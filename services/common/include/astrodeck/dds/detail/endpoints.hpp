@@ -6,6 +6,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
@@ -68,9 +69,12 @@ class WriterCore {
 
 class ReaderCore {
  public:
+  // `heads` empty: the one topic `topic_name`. Otherwise `topic_name` names a per-head family
+  // and the core reads HeadTopicName(topic_name, head) for each head, as one reader: samples,
+  // unread counts and counters (matches, deadlines, liveliness) over all of them.
   ReaderCore(std::shared_ptr<ParticipantCore> participant, const std::string& topic_name,
              eprosima::fastdds::dds::TypeSupport type, const std::string& profile,
-             const std::string& partition);
+             const std::string& partition, const std::vector<std::string>& heads);
   ~ReaderCore();
   ReaderCore(const ReaderCore&) = delete;
   ReaderCore& operator=(const ReaderCore&) = delete;
@@ -86,15 +90,15 @@ class ReaderCore {
   // The deadline period of the reader's QoS profile, seconds; nullopt when it has none.
   std::optional<double> DeadlinePeriodSeconds() const;
   const std::string& topic_name() const { return topic_name_; }
-  eprosima::fastdds::dds::DataReader* native() const { return reader_; }
 
  private:
   class Listener;
   std::shared_ptr<ParticipantCore> participant_;
   std::string topic_name_;
   std::string partition_;
-  std::unique_ptr<Listener> listener_;  // outlives reader_, see WriterCore
-  eprosima::fastdds::dds::DataReader* reader_ = nullptr;
+  std::unique_ptr<Listener> listener_;  // outlives readers_, see WriterCore
+  std::vector<eprosima::fastdds::dds::DataReader*> readers_;  // one, or one per head
+  std::size_t next_ = 0;                                        // TakeNext's round robin
 };
 
 }  // namespace astrodeck::dds::detail
