@@ -304,14 +304,16 @@
       </qos>
       <historyMemoryPolicy>PREALLOCATED</historyMemoryPolicy>
     </data_reader>
-    <!-- Sensor services: a camera silent for 2 s is reported (missed-deadline count). -->
+    <!-- Sensor services: a camera silent for 2 s is reported (missed-deadline count). Four
+         frames deep: a slow frame (the first, a lost-in-space search) holds the service up to
+         80 ms at 50 Hz without the frames behind it being overwritten unread. -->
     <data_reader profile_name="raw_image_reader_deadline">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>2</depth></historyQos>
+        <historyQos><kind>KEEP_LAST</kind><depth>4</depth></historyQos>
         <resourceLimitsQos>
-          <max_samples>16</max_samples>
+          <max_samples>32</max_samples>
           <max_instances>8</max_instances>
-          <max_samples_per_instance>2</max_samples_per_instance>
+          <max_samples_per_instance>4</max_samples_per_instance>
           <allocated_samples>2</allocated_samples>
         </resourceLimitsQos>
       </topic>

@@ -32,7 +32,8 @@ const std::vector<OptionSpec> kOptions = {
     {"domain", "N", "with --publish: DDS domain id (0..232), default 0"},
     {"dds-profile", "NAME", "participant profile, default astrodeck_participant"},
     {"wait-for-readers", "N", "with --publish: wait up to 30 s for N raw-image readers first (matches summed over\n"
-                                         "the heads: a reader of every head, such as a recorder, counts once per head)"},
+                                         "the heads: a reader of every head, such as a recorder, counts once per head);\n"
+                                         "then each head's first frame waits until those readers acknowledge it"},
     {"prerender", "", "with --publish: render every frame before publishing (at most 4 GiB), so the\n"
                       "simulator costs no CPU while the system under test runs (latency benchmarks)"},
     {"repeat", "N", "with --prerender: play the frames N times (1..1000), each pass stamped after the\n"
@@ -231,7 +232,8 @@ int Publish(const ScenarioConfig& scenario, const StarCatalog& catalog, double r
   std::vector<GyroSample> gyro = SimulateGyro(scenario, events.back().t_s + 0.5);
   std::size_t next_gyro = 0;
 
-  const auto wall_start = std::chrono::steady_clock::now();
+  auto wall_start = std::chrono::steady_clock::now();
+  std::vector<bool> primed(images.size(), false);  // the head's first frame was acknowledged
   const double t_first = events.front().t_s;
   // One pass spans the frames plus one frame period; pass p is stamped p spans later.
   const double span_s = events.back().t_s - t_first + 1.0 / scenario.frame_rate_hz;
@@ -279,6 +281,20 @@ int Publish(const ScenarioConfig& scenario, const StarCatalog& catalog, double r
       frame.image.utc_unix_ns(stamp_ns + shift_ns);
       frame.image.frame_seq(seq + static_cast<std::uint64_t>(pass) * events.size());
       if (!images[event.sensor]->Write(frame.image)) std::fprintf(stderr, "astrodeck simulate: warning: frame %d not sent\n", event.index);
+      if (wait_for_readers > 0 && !primed[event.sensor]) {
+        // A head's first frame waits for every matched reader's acknowledgment. The writer
+        // matching a reader does not mean the reader has matched the writer yet (discovery
+        // is not symmetric): until it has, it drops what arrives, and at 50 Hz those frames
+        // leave the KEEP_LAST 2 history before it can ask for them again. The stream's clock
+        // then restarts from this frame.
+        primed[event.sensor] = true;
+        if (!images[event.sensor]->WaitForAcknowledgments(std::chrono::seconds(5))) {
+          std::fprintf(stderr, "astrodeck simulate: warning: head %s's first frame was not acknowledged within 5 s\n",
+                       SensorIdName(scenario.sensors[event.sensor].sensor.id));
+        }
+        wall_start = std::chrono::steady_clock::now() - std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                                            std::chrono::duration<double>((t_s - t_first) / rate));
+      }
       frame.image.utc_unix_ns(stamp_ns);
       frame.image.frame_seq(seq);
       if (prerender && last_pass) frame.image.data(std::vector<std::uint8_t>{});  // sent for the last time: free it
