@@ -6,8 +6,10 @@
 // whether the reported sigmas are honest: per sensor axis (roll about the boresight, cross Y,
 // cross Z), RMS(actual error) / RMS(reported sigma).
 //
-// Usage: astrodeck_bench_pipeline [frames=200] [scenario.yaml ...]
+// Usage: astrodeck_bench_pipeline [--lost-in-space] [frames=200] [scenario.yaml ...]
 //        (default: the bundled paper-dock, at-sea, paper-dock-real and at-sea-real)
+//        --lost-in-space: no tracking, every frame a whole frame identified lost-in-space
+//        (issue 12's full-frame target: the "whole frame" line).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -35,7 +37,7 @@ double Rms(const std::vector<double>& v) {
   return v.empty() ? 0.0 : std::sqrt(sum / static_cast<double>(v.size()));
 }
 
-void RunScenario(const std::string& path, const StarCatalog& catalog, int frames) {
+void RunScenario(const std::string& path, const StarCatalog& catalog, int frames, bool tracking) {
   const ScenarioConfig scenario = bench::LoadScenarioOrDie(path);
   for (std::size_t s = 0; s < scenario.sensors.size(); ++s) {
     std::vector<double> extraction_ms, track_ms, lis_ms, boresight, roll, variance_factor;
@@ -89,7 +91,8 @@ void RunScenario(const std::string& path, const StarCatalog& catalog, int frames
                         boresight.back(), IdentificationModeName(solution.mode), solution.used,
                         solution.attitude.diagnostics.residual_rms_arcsec, solution.attitude.estimate->sigma_cross_arcsec);
           }
-        });
+        },
+        tracking);
     std::printf("%-10s %s: %d frames, %d ok (%d tracking, %zu lost-in-space), %d failed (%d clouded)\n",
                 scenario.name.c_str(), SensorIdName(setup.sensor.id), n, ok, tracked, lis_ms.size(), failed, clouded);
     std::printf("    extraction           median %6.2f ms   p99 %6.2f ms\n", Percentile(extraction_ms, 0.5),
@@ -122,8 +125,15 @@ void RunScenario(const std::string& path, const StarCatalog& catalog, int frames
 }  // namespace astrodeck
 
 int main(int argc, char** argv) {
+  bool tracking = true;
+  if (argc > 1 && std::string(argv[1]) == "--lost-in-space") {
+    tracking = false;
+    --argc;
+    ++argv;
+  }
   if (argc > 1 && (std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h")) {
-    std::printf("usage: astrodeck_bench_pipeline [FRAMES] [SCENARIO.yaml ...]\n"
+    std::printf("usage: astrodeck_bench_pipeline [--lost-in-space] [FRAMES] [SCENARIO.yaml ...]\n"
+                "  --lost-in-space  no tracking: every frame whole, identified lost-in-space\n"
                 "  FRAMES     frames per sensor, default 200\n"
                 "  SCENARIO   default: the bundled paper-dock, at-sea, paper-dock-real and at-sea-real\n"
                 "Per sensor: tracking / lost-in-space shares, extraction times (windowed and whole frames),\n"
@@ -152,6 +162,6 @@ int main(int argc, char** argv) {
       scenarios.push_back(std::string(ASTRODECK_SOURCE_DIR) + "/config/scenarios/" + name + ".yaml");
     }
   }
-  for (const std::string& scenario : scenarios) astrodeck::RunScenario(scenario, catalog.value, frames);
+  for (const std::string& scenario : scenarios) astrodeck::RunScenario(scenario, catalog.value, frames, tracking);
   return 0;
 }

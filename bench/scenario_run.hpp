@@ -71,9 +71,10 @@ inline void RunSensorFramesWith(const ScenarioConfig& scenario, std::size_t s, c
 // The same with the sensor's bundled file; returns its setup.
 inline io::SensorSetup RunSensorFrames(const ScenarioConfig& scenario, std::size_t s, const StarCatalog& catalog,
                                        int frames,
-                                       const std::function<void(const SimulatedFrame&, const FrameSolution&)>& on_frame) {
+                                       const std::function<void(const SimulatedFrame&, const FrameSolution&)>& on_frame,
+                                       bool tracking = true) {
   const io::SensorSetup setup = LoadBundledSensorSetupOrDie(scenario.sensors[s].sensor.id);
-  RunSensorFramesWith(scenario, s, setup, catalog, frames, on_frame);
+  RunSensorFramesWith(scenario, s, setup, catalog, frames, on_frame, tracking);
   return setup;
 }
 

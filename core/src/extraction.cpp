@@ -163,6 +163,17 @@ ASTRODECK_PIXEL_LOOP void InterpolateColumn(const cv::Mat& rows, const Tap& t, f
   const float w0 = t.weight[0], w1 = t.weight[1], w2 = t.weight[2], w3 = t.weight[3];
   const int n = rows.cols;
   int x = 0;
+  if (w2 == 0.0F && w3 == 0.0F) {
+    // Two taps (bilinear, and cubic beyond the outer tile centres): the same values, since
+    // adding 0 * r changes no finite sum.
+    for (; x + kLanes <= n; x += kLanes) {
+      std::array<float, kLanes> block;
+      for (int k = 0; k < kLanes; ++k) block[static_cast<std::size_t>(k)] = w0 * r0[x + k] + w1 * r1[x + k];
+      std::copy(block.begin(), block.end(), out + x);
+    }
+    for (; x < n; ++x) out[x] = w0 * r0[x] + w1 * r1[x];
+    return;
+  }
   for (; x + kLanes <= n; x += kLanes) {
     std::array<float, kLanes> block;
     for (int k = 0; k < kLanes; ++k) {
@@ -226,9 +237,13 @@ struct ClippedMoments {
   int saturated = 0;
 };
 
+// Only every row_step-th row enters the moments, chosen symmetric about the tile's middle
+// (counted from the top in its upper half and from the bottom in its lower half, offset
+// (row_step - 1) / 2): a gradient along the rows then biases the level no more than with every
+// row. The saturated pixels are counted on every row.
 template <typename Pixel, bool CountSaturated>
 ASTRODECK_PIXEL_LOOP ClippedMoments ClippedPass(const cv::Mat& image, int x0, int x1, int y0, int y1, double centre,
-                           double half, double saturation) {
+                           double half, double saturation, int row_step) {
   const float c0 = static_cast<float>(centre);
   const float h = static_cast<float>(half);
   const float sat = static_cast<float>(saturation);
@@ -243,8 +258,21 @@ ASTRODECK_PIXEL_LOOP ClippedMoments ClippedPass(const cv::Mat& image, int x0, in
       ln[k] = l1[k] = l2[k] = ls[k] = 0.0F;
     }
   };
+  const int offset = (row_step - 1) / 2;
+  int sampled_rows = 0;
   for (int r = y0; r < y1; ++r) {
     const Pixel* row = image.ptr<Pixel>(r);
+    const int from_top = r - y0, from_bottom = y1 - 1 - r;
+    if ((from_top <= from_bottom ? from_top : from_bottom) % row_step != offset) {
+      if constexpr (CountSaturated) {
+        int c = x0;
+        for (; c + kLanes <= x1; c += kLanes) {
+          for (int k = 0; k < kLanes; ++k) ls[k] += static_cast<float>(static_cast<float>(row[c + k]) >= sat);
+        }
+        for (; c < x1; ++c) ls[0] += static_cast<float>(static_cast<float>(row[c]) >= sat);
+      }
+      continue;
+    }
     int c = x0;
     for (; c + kLanes <= x1; c += kLanes) {
       for (int k = 0; k < kLanes; ++k) {
@@ -266,7 +294,7 @@ ASTRODECK_PIXEL_LOOP ClippedMoments ClippedPass(const cv::Mat& image, int x0, in
       l2[0] += inside * d * d;
       if constexpr (CountSaturated) ls[0] += static_cast<float>(v >= sat);
     }
-    if ((r - y0) % 8 == 7) flush();
+    if (++sampled_rows % 8 == 0) flush();
   }
   flush();
   ClippedMoments m;
@@ -282,19 +310,29 @@ ASTRODECK_PIXEL_LOOP ClippedMoments ClippedPass(const cv::Mat& image, int x0, in
 // The k-th smallest (0-based) of v[0..n), finite values: the value std::nth_element would put
 // at k. For the subsample's few dozen values, counting each one's rank in a vectorised pass
 // is several times faster than nth_element's branchy partitioning (which was a fifth of a
-// whole frame); larger sets go to nth_element.
-ASTRODECK_PIXEL_LOOP float KthSmallest(float* v, int n, int k) {
+// whole frame); larger sets go to nth_element. v[n..padded) hold +inf (padded a multiple of
+// kLanes), so the rank count runs in whole lanes: +inf is never below or equal to a finite
+// value.
+ASTRODECK_PIXEL_LOOP float KthSmallest(float* v, int n, int padded, int k) {
   if (n > 64) {
     std::nth_element(v, v + k, v + n);
     return v[k];
   }
   for (int i = 0; i < n; ++i) {
-    int less = 0, equal = 0;
-    for (int j = 0; j < n; ++j) {
-      less += v[j] < v[i] ? 1 : 0;
-      equal += v[j] == v[i] ? 1 : 0;
+    const float x = v[i];
+    int less[kLanes] = {}, equal[kLanes] = {};
+    for (int j = 0; j < padded; j += kLanes) {
+      for (int k2 = 0; k2 < kLanes; ++k2) {
+        less[k2] += v[j + k2] < x ? 1 : 0;
+        equal[k2] += v[j + k2] == x ? 1 : 0;
+      }
     }
-    if (less <= k && k < less + equal) return v[i];
+    int below = 0, same = 0;
+    for (int k2 = 0; k2 < kLanes; ++k2) {
+      below += less[k2];
+      same += equal[k2];
+    }
+    if (below <= k && k < below + same) return x;
   }
   return v[k];  // not reached for finite values
 }
@@ -313,9 +351,11 @@ std::pair<double, double> SubsampleMedianSigma(const cv::Mat& image, int x0, int
   }
   if (samples.empty()) samples.push_back(static_cast<float>(image.ptr<Pixel>(y0)[x0]));
   const int n = static_cast<int>(samples.size()), k = n / 2;
-  const float median = KthSmallest(samples.data(), n, k);
-  for (float& v : samples) v = std::abs(v - median);
-  return {static_cast<double>(median), kMadToSigma * static_cast<double>(KthSmallest(samples.data(), n, k))};
+  const int padded = (n + kLanes - 1) / kLanes * kLanes;
+  samples.resize(static_cast<std::size_t>(padded), std::numeric_limits<float>::infinity());
+  const float median = KthSmallest(samples.data(), n, padded, k);
+  for (float& v : samples) v = std::abs(v - median);  // +inf stays +inf
+  return {static_cast<double>(median), kMadToSigma * static_cast<double>(KthSmallest(samples.data(), n, padded, k))};
 }
 
 float MedianOf(const cv::Mat& grid) {
@@ -478,7 +518,8 @@ class FrameExtraction {
         const int x0 = BoundX(i), x1 = BoundX(i + 1), y0 = BoundY(j), y1 = BoundY(j + 1);
         const auto [median, mad_sigma] = SubsampleMedianSigma<Pixel>(image_, x0, x1, y0, y1, work_.samples);
         const double sigma0 = std::max(mad_sigma, config_.min_noise_adu);
-        const ClippedMoments m = ClippedPass<Pixel, true>(image_, x0, x1, y0, y1, median, clip * sigma0, saturation_);
+        const ClippedMoments m = ClippedPass<Pixel, true>(image_, x0, x1, y0, y1, median, clip * sigma0, saturation_,
+                                                            config_.background_row_step);
         work_.level_grid.at<float>(j, i) = static_cast<float>(median + m.mean);
         work_.noise_grid.at<float>(j, i) = static_cast<float>(sigma0);
         saturated_pixels += m.saturated;
@@ -524,7 +565,8 @@ class FrameExtraction {
         double sigma = static_cast<double>(work_.noise_grid.at<float>(j, i));
         for (int pass = 0; pass < 2; ++pass) {
           const ClippedMoments m =
-              ClippedPass<float, false>(work_.residual, x0, x1, y0, y1, centre, clip * sigma, 0.0);
+              ClippedPass<float, false>(work_.residual, x0, x1, y0, y1, centre, clip * sigma, 0.0,
+                                        config_.background_row_step);
           if (m.n < 2.0) break;
           centre += m.mean;
           sigma = std::max(std::sqrt(m.variance) / truncated_sigma, config_.min_noise_adu);
@@ -807,6 +849,7 @@ ConfigIssues ExtractionConfig::Validate() const {
   CheckClosed(issues, "expected_height_px", expected_height_px, 0.0, 100000.0, " px");
   CheckClosed(issues, "background_tile_px", background_tile_px, 8.0, 1024.0, " px");
   CheckClosed(issues, "background_clip_sigma", background_clip_sigma, 2.0, 10.0, " sigma");
+  CheckClosed(issues, "background_row_step", background_row_step, 1.0, 8.0, "");
   CheckPositive(issues, "min_noise_adu", min_noise_adu, 1000.0, " ADU");
   CheckClosed(issues, "threshold_sigma", threshold_sigma, 1.5, 1000.0, " sigma");
   CheckClosed(issues, "psf_sigma_px", psf_sigma_px, 0.3, 10.0, " px");
@@ -939,6 +982,7 @@ ExtractionResult StarExtractor::ExtractWindows(const cv::Mat& image, const std::
   // Each window is judged for saturation with the others, below; its size is its own.
   ExtractionConfig window_config = config_;
   window_config.max_saturated_fraction = 1.0;
+  window_config.background_row_step = 1;
   window_config.expected_width_px = 0;
   window_config.expected_height_px = 0;
   const double saturation = Saturation(image);

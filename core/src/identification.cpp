@@ -298,7 +298,28 @@ class LostInSpaceSearch {
       out.push_back({db_.pairs[p].a, db_.pairs[p].b});
       out.push_back({db_.pairs[p].b, db_.pairs[p].a});
     }
-    std::sort(out.begin(), out.end());
+    SortByStarThenPartner(out);
+  }
+
+  // The order of std::sort on (star, partner), by two stable counting passes over the star
+  // indices (partner, then star): linear where the comparison sort was most of a lost-in-space
+  // search at sea. Short lists, against the catalog's size, go to std::sort.
+  void SortByStarThenPartner(std::vector<Half>& halves) {
+    const std::size_t stars = db_.stars.size();
+    if (halves.size() * 8 < stars) {
+      std::sort(halves.begin(), halves.end());
+      return;
+    }
+    sort_scratch_.resize(halves.size());
+    CountingPass(halves, sort_scratch_, stars, [](const Half& h) { return h.partner; });
+    CountingPass(sort_scratch_, halves, stars, [](const Half& h) { return h.star; });
+  }
+  template <typename Key>
+  void CountingPass(const std::vector<Half>& in, std::vector<Half>& out, std::size_t stars, Key key) {
+    sort_counts_.assign(stars + 1, 0);
+    for (const Half& h : in) ++sort_counts_[key(h) + 1];
+    for (std::size_t v = 1; v <= stars; ++v) sort_counts_[v] += sort_counts_[v - 1];
+    for (const Half& h : in) out[sort_counts_[key(h)]++] = h;
   }
 
   // Counts a hypothesis; the search stops after this one once a limit is reached.
@@ -580,6 +601,8 @@ class LostInSpaceSearch {
   bool saw_ambiguous_ = false;
   bool limit_hit_ = false;
   std::vector<Half> c_ij_, c_ik_;
+  std::vector<Half> sort_scratch_;         // SortByStarThenPartner
+  std::vector<std::uint32_t> sort_counts_;
   std::vector<Solution> tentative_;
 };
 

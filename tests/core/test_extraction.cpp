@@ -194,11 +194,12 @@ TEST(ExtractionConfig, IssuesNameTheKeyAndRange) {
   config.min_area_px = 50;
   config.max_area_px = 10;
   config.background_tile_px = 4;
+  config.background_row_step = 0;
   const ConfigIssues issues = config.Validate();
   std::set<std::string> keys;
   for (const ConfigIssue& issue : issues) keys.insert(issue.key);
   EXPECT_EQ(keys, (std::set<std::string>{"threshold_sigma", "psf_sigma_px", "max_area_px",
-                                         "background_tile_px"}));
+                                         "background_tile_px", "background_row_step"}));
   for (const ConfigIssue& issue : issues) {
     if (issue.key == "threshold_sigma") {
       EXPECT_EQ(issue.allowed, "[1.5, 1000] sigma");
@@ -447,6 +448,44 @@ TEST(ExtractionBackground, GradientAndMoonGlowGiveNoSpuriousDetections) {
               m.unmatched_detections, flat_match.matched, flat_match.unmatched_detections);
   EXPECT_LT(flat_match.matched, 48);
   EXPECT_GT(flat_match.unmatched_detections, 1);
+}
+
+// A whole frame's level and noise from every 4th row (the default background_row_step) are
+// those of every row to a small part of the noise: the same stars, the same centroids; and
+// the saturated pixels are still counted on every row.
+TEST(ExtractionBackground, EveryFourthRowGivesTheLevelAndNoiseOfEveryRow) {
+  const ImagingConfig imaging;
+  std::mt19937_64 layout(33);
+  std::uniform_real_distribution<double> position(20.0, 1004.0);
+  std::vector<StarTrack> stars;
+  for (int i = 0; i < 40; ++i) stars.push_back(StillStar(position(layout), position(layout), ElectronsForSnr(imaging, 25.0)));
+  std::mt19937_64 rng(34);
+  RenderedFrame frame = RenderFrame(Input(1024, 1024, stars), imaging, rng);
+  frame.image(cv::Rect(500, 601, 7, 3)).setTo(65535);  // rows 601-603: three of every 4th row skipped
+  ExtractionConfig every_row = ConfigFor(imaging);
+  every_row.background_row_step = 1;
+  ExtractionConfig fourth_row = ConfigFor(imaging);
+  ASSERT_EQ(fourth_row.background_row_step, 4);
+  const ExtractionResult a = ExtractStars(frame.image, every_row);
+  const ExtractionResult b = ExtractStars(frame.image, fourth_row);
+  ASSERT_TRUE(a.Ok());
+  ASSERT_TRUE(b.Ok());
+  EXPECT_EQ(a.saturated_pixels, b.saturated_pixels);
+  EXPECT_GE(b.saturated_pixels, 21);
+  EXPECT_NEAR(b.background_noise_adu, a.background_noise_adu, 0.03 * a.background_noise_adu);
+  EXPECT_NEAR(b.background_level_adu, a.background_level_adu, 0.1 * a.background_noise_adu);
+  int same = 0;
+  for (const DetectedStar& sa : a.stars) {
+    for (const DetectedStar& sb : b.stars) {
+      if (Distance(sa.centroid, sb.centroid) > 0.5) continue;
+      ++same;
+      EXPECT_LT(Distance(sa.centroid, sb.centroid), 0.02) << sa.centroid.col_px << ", " << sa.centroid.row_px;
+      EXPECT_NEAR(sb.background_adu, sa.background_adu, 0.2 * sa.noise_adu);
+      EXPECT_NEAR(sb.noise_adu, sa.noise_adu, 0.1 * sa.noise_adu);
+    }
+  }
+  EXPECT_GE(same, static_cast<int>(a.stars.size()) - 1);
+  EXPECT_LE(std::abs(static_cast<int>(a.stars.size()) - static_cast<int>(b.stars.size())), 1);
 }
 
 // ---- hot pixels ---------------------------------------------------------------------------------

@@ -59,6 +59,7 @@ void ReadPipeline(MapReader map, PipelineConfig* out) {
   MapReader extraction = map.Map("extraction", false);
   ExtractionConfig& e = out->extraction;
   extraction.Read("background_tile_px", &e.background_tile_px, false);
+  extraction.Read("background_row_step", &e.background_row_step, false);
   extraction.Read("threshold_sigma", &e.threshold_sigma, false);
   extraction.Read("psf_sigma_px", &e.psf_sigma_px, false);
   extraction.Read("matched_filter", &e.matched_filter, false);

@@ -7,7 +7,7 @@
 // Pipeline (docs/extraction.md):
 //   1. background: the image is cut into tiles of ~background_tile_px; per tile a
 //      sigma-clipped level (median and MAD of a subsample set the clip window, then the
-//      clipped mean of every pixel), interpolated bicubically (Catmull-Rom, linear beyond the
+//      clipped mean of every background_row_step-th row's pixels), interpolated bicubically (Catmull-Rom, linear beyond the
 //      outer tile centres); then per tile the noise of the background-subtracted image (the
 //      clipped standard deviation, twice), interpolated bilinearly. Copes with gradients and
 //      smooth glow (moonlight) larger than a couple of tiles.
@@ -63,6 +63,11 @@ struct ExtractionConfig {
   // Pixels further than this many sigmas from the tile's level are left out of its level
   // and noise.
   double background_clip_sigma = 3.0;
+  // The level and noise of a whole frame's tiles use every background_row_step-th row (1:
+  // every pixel; 4: a 32 px tile's 256 pixels, a quarter of the cost of the three clipped
+  // passes, and the attitude errors of the bundled scenarios within 1 % of every row's).
+  // Saturated pixels are counted on every row. Windows (tracking) always use every row.
+  int background_row_step = 4;
   // Floor of the per-tile noise (integer images have at least quantisation noise; keeps a
   // flat or all-zero image from detecting single-ADU steps).
   double min_noise_adu = 0.5;
