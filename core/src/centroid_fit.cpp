@@ -316,16 +316,24 @@ bool WeightedCentroid(const cv::Mat& residual, const cv::Mat& labels, int label,
     const Box b =
         ClipBox(cx - half_c, cy - half_r, cx + half_c, cy + half_r, residual.cols, residual.rows);
     double s0 = 0.0, sx = 0.0, sy = 0.0;
+    // Along a row the weight exp(-q/2) is a Gaussian in dx: from one column to the next it is
+    // multiplied by a ratio that itself changes by the constant factor exp(-ia). Two exp per
+    // row instead of one per pixel (that exp was a sixth of a trailed frame); the products
+    // drift from exp's values by a few ulp over a row.
+    const double ratio_step = std::exp(-ia);
     for (int r = b.y0; r <= b.y1; ++r) {
       const float* res = residual.ptr<float>(r);
       const int* lab = labels.ptr<int>(r);
       const double dy = r - y;
-      for (int c = b.x0; c <= b.x1; ++c) {
+      const double dx0 = b.x0 - x;
+      double w = std::exp(-0.5 * (ia * dx0 * dx0 + 2.0 * ib * dx0 * dy + ic * dy * dy));
+      double ratio = std::exp(-0.5 * (ia * (2.0 * dx0 + 1.0) + 2.0 * ib * dy));
+      for (int c = b.x0; c <= b.x1; ++c, w *= ratio, ratio *= ratio_step) {
         if (!Usable(lab, c, label)) continue;
         const double dx = c - x;
         const double q = ia * dx * dx + 2.0 * ib * dx * dy + ic * dy * dy;
         if (q > 16.0) continue;  // beyond 4 sigma of the weights: < 3.4e-4
-        const double v = std::exp(-0.5 * q) * static_cast<double>(res[c]);
+        const double v = w * static_cast<double>(res[c]);
         s0 += v;
         sx += v * dx;
         sy += v * dy;

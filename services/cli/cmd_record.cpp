@@ -18,6 +18,8 @@ const std::vector<OptionSpec> kOptions = {
     {"no-images", "", "every topic but raw_image (the easy small recording)"},
     {"compression", "zstd|none", "chunk compression, default zstd (level 1)"},
     {"duration", "S", "stop after S seconds (0.1..604800); default: at SIGINT or SIGTERM"},
+    {"wait-for-writers", "N", "before going on, wait up to 30 s until every topic has N matched writers\n"
+                              "(1..100; a per-head topic counts its heads' writers), then say so on stderr"},
     {"domain", "N", "DDS domain id (0..232), default 0"},
     {"dds-profile", "NAME", "participant profile, default astrodeck_participant"},
 };
@@ -35,7 +37,7 @@ int RunRecord(const std::vector<std::string>& argv) {
   if (args.help()) {
     std::printf(
         "usage: astrodeck record --out FILE.mcap [--topics LIST | --no-images] [--compression zstd|none]\n"
-        "                        [--duration S] [--domain N] [--dds-profile NAME]\n\n"
+        "                        [--duration S] [--wait-for-writers N] [--domain N] [--dds-profile NAME]\n\n"
         "Records every sample of the topics as MCAP (omgidl schemas, CDR messages): replay it\n"
         "with `astrodeck replay`, open it in Foxglove. SIGINT or SIGTERM closes the file cleanly;\n"
         "after kill -9 FILE.mcap.part holds everything but the last chunk.\n\n%s",
@@ -64,6 +66,7 @@ int RunRecord(const std::vector<std::string>& argv) {
   options.profile = args.Value("dds-profile").value_or(dds::kParticipantProfile);
   options.name = "astrodeck-record";
 
+  const std::optional<long long> wait_for_writers = args.Integer("wait-for-writers", 1, 100);
   const std::atomic<bool>& stop = app::StopOnSignals();
   std::unique_ptr<mcap::Writer> writer = mcap::Writer::Open(out, writer_options, &error);
   if (writer == nullptr) throw Failure("record: " + error);
@@ -71,6 +74,19 @@ int RunRecord(const std::vector<std::string>& argv) {
   record::Recorder recorder(participant, topics, writer.get());
   std::fprintf(stderr, "astrodeck record: %zu topic(s) on domain %u into %s.part%s\n", topics.size(),
                options.domain_id, out.c_str(), duration_s ? "" : " (SIGINT or SIGTERM to stop)");
+  if (wait_for_writers) {
+    // For scripts and tests that start the writers' traffic only once the recorder hears it.
+    const std::vector<std::string> short_of =
+        recorder.WaitForWriters(static_cast<int>(*wait_for_writers), std::chrono::seconds(30));
+    if (short_of.empty()) {
+      std::fprintf(stderr, "astrodeck record: every topic has %lld matched writer(s)\n", *wait_for_writers);
+    } else {
+      std::string names;
+      for (const std::string& name : short_of) names += (names.empty() ? "" : ", ") + name;
+      std::fprintf(stderr, "astrodeck record: warning: fewer than %lld matched writers after 30 s on %s; recording anyway\n",
+                   *wait_for_writers, names.c_str());
+    }
+  }
   const auto start = std::chrono::steady_clock::now();
   auto last_report = start;
   while (!stop.load()) {

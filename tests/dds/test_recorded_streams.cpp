@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <set>
 
@@ -98,9 +99,25 @@ class RecordedStreams : public ::testing::Test {
                               const std::string& outputs, Reader<T>* watch, int services,
                               const std::function<bool(const T&)>& done) {
     const std::string out = (dir_ / "replayed.mcap").string();
-    test::ChildProcess recorder = Start({ASTRODECK_EXE, "record", "--out", out, "--topics", outputs});
-    // Every service and the recorder are up once this reader sees them all as writers.
+    // The recorder says on stderr when each of its topics has matched the services' writers
+    // (--wait-for-writers): until then it would miss their first outputs.
+    const std::string record_log = (dir_ / "record.err").string();
+    std::string record_command = std::string("exec ") + ASTRODECK_EXE + " record --out " + out + " --topics " + outputs +
+                                 " --wait-for-writers " + std::to_string(services);
+    for (const std::string& a : Dds()) record_command += " " + a;
+    test::ChildProcess recorder({"/bin/sh", "-c", record_command + " 2>" + record_log});
+    // Every service is up once this reader sees them all as writers.
     EXPECT_TRUE(watch->WaitForMatched(std::chrono::seconds(60), services)) << "the services did not come up";
+    const auto record_deadline = Clock::now() + std::chrono::seconds(40);
+    bool recorder_ready = false;
+    while (!recorder_ready && Clock::now() < record_deadline && recorder.Running()) {
+      std::ifstream log(record_log);
+      for (std::string line; !recorder_ready && std::getline(log, line);) {
+        recorder_ready = line.find("matched writer(s)") != std::string::npos;
+      }
+      if (!recorder_ready) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+    EXPECT_TRUE(recorder_ready) << "the recorder did not hear every service's writers";
     // `watch` seeing a service's writer does not mean that writer has taken in `watch` yet, and
     // until it has, its outputs are dropped (volatile). This participant announces its readers
     // in order over reliable discovery: a status from every service, on a reader announced

@@ -244,6 +244,17 @@ bool Recorder::ok() const {
   return impl_->write_ok;
 }
 
+std::vector<std::string> Recorder::WaitForWriters(int count, std::chrono::milliseconds timeout) const {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  std::vector<std::string> short_of;
+  for (const auto& reader : impl_->readers) {
+    const auto left = std::max(std::chrono::milliseconds(0), std::chrono::duration_cast<std::chrono::milliseconds>(
+                                                                 deadline - std::chrono::steady_clock::now()));
+    if (!reader->WaitForMatched(left, count)) short_of.push_back(reader->topic_name());
+  }
+  return short_of;
+}
+
 RecorderStats Recorder::stats() const {
   std::lock_guard<std::mutex> lock(impl_->mutex);
   return impl_->stats;

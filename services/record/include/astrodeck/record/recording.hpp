@@ -12,6 +12,8 @@
 //            the recorder took it, publish time = its writer's source timestamp (ns since 1970).
 #pragma once
 
+#include <chrono>
+
 #include <atomic>
 #include <cstdint>
 #include <functional>
@@ -67,6 +69,10 @@ class Recorder {
   bool Stop();
   // False once a write failed (a full disk): the caller stops and reports the writer's error.
   bool ok() const;
+  // Waits until every topic's reader has matched at least `count` writers (a per-head family:
+  // over its heads). Empty when they all have within `timeout`; otherwise the names of the
+  // topics short of them.
+  std::vector<std::string> WaitForWriters(int count, std::chrono::milliseconds timeout) const;
   RecorderStats stats() const;
 
  private:
