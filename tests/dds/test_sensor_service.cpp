@@ -18,6 +18,8 @@
 #include <fstream>
 #include <sstream>
 #include <map>
+#include <optional>
+#include <set>
 #include <thread>
 
 #include "astrodeck/core/scenario.hpp"
@@ -729,9 +731,9 @@ TEST(SensorService, MissingAndStaleInputsAreReportedAsDegraded) {
     SetImage(cv::Mat(1024, 1024, CV_16UC1, cv::Scalar(300)), &m);
     EXPECT_TRUE(images.Write(m));
   };
-  auto wait_status = [&](const std::string& text) {
-    const auto deadline = Clock::now() + std::chrono::seconds(15);
-    std::string last;
+  std::string last;
+  auto find_status = [&](const std::string& text, std::chrono::seconds limit) -> std::optional<msg::ServiceStatus> {
+    const auto deadline = Clock::now() + limit;
     while (Clock::now() < deadline) {
       for (const auto& m : status.TakeAll()) {
         last = m.last_error();
@@ -739,11 +741,24 @@ TEST(SensorService, MissingAndStaleInputsAreReportedAsDegraded) {
       }
       status.WaitForData(std::chrono::milliseconds(200));
     }
+    return std::nullopt;
+  };
+  auto wait_status = [&](const std::string& text) {
+    if (std::optional<msg::ServiceStatus> m = find_status(text, std::chrono::seconds(15))) return *m;
     ADD_FAILURE() << "no status with '" << text << "'; last: " << last;
     return msg::ServiceStatus{};
   };
-  frame(1, t0);
-  const msg::ServiceStatus no_position = wait_status("no ship position");
+  // The service's raw-image reader may not have matched this writer yet when its writer has
+  // matched the reader (discovery is not symmetric): a volatile reader then never gets the
+  // frame. Frame 1 is sent again until the service reports it (a late first copy may be
+  // processed too: the counts below are the attitudes received).
+  std::optional<msg::ServiceStatus> first;
+  for (int attempt = 0; attempt < 10 && !first; ++attempt) {
+    frame(1, t0);
+    first = find_status("no ship position", std::chrono::seconds(3));
+  }
+  ASSERT_TRUE(first.has_value()) << "frame 1 never reached the service; last: " << last;
+  const msg::ServiceStatus no_position = *first;
   EXPECT_EQ(no_position.state(), msg::SERVICE_STATE_DEGRADED);
 
   msg::ShipPosition p;
@@ -767,10 +782,11 @@ TEST(SensorService, MissingAndStaleInputsAreReportedAsDegraded) {
   EXPECT_EQ(stale.state(), msg::SERVICE_STATE_DEGRADED);
   EXPECT_THAT(std::string(stale.last_error()), HasSubstr("ship position stale: 700.0 s old (max 10.0 s)"));
   EXPECT_TRUE(a1.Running());
-  // The status can overtake the frame's attitude: wait for all three attitudes.
-  int statuses = 0;
+  // The status can overtake the frame's attitude: wait for all three frames' attitudes.
+  std::uint64_t attitudes_received = 0;
+  std::set<std::uint64_t> frames_seen;
   const auto deadline = Clock::now() + std::chrono::seconds(15);
-  while (statuses < 3 && Clock::now() < deadline) {
+  while (frames_seen.size() < 3 && Clock::now() < deadline) {
     if (!attitudes.WaitForData(std::chrono::milliseconds(200))) continue;
     for (const auto& m : attitudes.TakeAll()) {
       if (m.frame_seq() == 1) {
@@ -779,10 +795,11 @@ TEST(SensorService, MissingAndStaleInputsAreReportedAsDegraded) {
       if (m.frame_seq() == 3) {
         EXPECT_EQ(m.status(), msg::ATTITUDE_TOO_FEW_STARS);  // processed with the stale values
       }
-      ++statuses;
+      frames_seen.insert(m.frame_seq());
+      ++attitudes_received;
     }
   }
-  EXPECT_EQ(statuses, 3);
+  EXPECT_EQ(frames_seen, (std::set<std::uint64_t>{1, 2, 3}));
 
   // A frame for no head at all is counted (and logged once), never processed.
   msg::RawImage stray;
@@ -797,7 +814,7 @@ TEST(SensorService, MissingAndStaleInputsAreReportedAsDegraded) {
     for (const auto& m : status.TakeAll()) {
       if (m.frames_ignored() == 1u) {
         counted = true;
-        EXPECT_EQ(m.frames_processed(), 3u);
+        EXPECT_EQ(m.frames_processed(), attitudes_received);  // one attitude per frame processed
       }
     }
     status.WaitForData(std::chrono::milliseconds(200));
