@@ -19,6 +19,7 @@ const std::vector<OptionSpec> kOptions = {
     {"start", "S", "skip the first S seconds (from the first message), default 0"},
     {"end", "S", "stop at S seconds (from the first message), default the end"},
     {"wait", "S", "seconds to wait for readers to match before the first message (0..60), default 2"},
+    {"readers", "N", "wait (within --wait) until every replayed topic has N readers (0..64), default 0: until one has"},
     {"domain", "N", "DDS domain id (0..232), default 0"},
     {"dds-profile", "NAME", "participant profile, default astrodeck_participant"},
 };
@@ -62,7 +63,7 @@ int RunReplay(const std::vector<std::string>& argv) {
   if (args.help()) {
     std::printf(
         "usage: astrodeck replay FILE.mcap [--rate R|max] [--topics LIST] [--start S] [--end S]\n"
-        "                        [--wait S] [--domain N] [--dds-profile NAME]\n"
+        "                        [--wait S] [--readers N] [--domain N] [--dds-profile NAME]\n"
         "       astrodeck replay --info FILE.mcap\n\n"
         "Republishes a recording (astrodeck record) on its topics, with each topic's own QoS.\n"
         "A file a killed recorder left (FILE.mcap.part) replays up to its last whole chunk.\n\n%s",
@@ -87,6 +88,7 @@ int RunReplay(const std::vector<std::string>& argv) {
   options.end_s = args.Number("end", 0.0, 1e9, " s").value_or(INFINITY);
   if (options.end_s <= options.start_s) throw UsageError("replay: --end must be after --start");
   options.wait_for_readers_s = args.Number("wait", 0.0, 60.0, " s").value_or(2.0);
+  options.readers = static_cast<int>(args.Integer("readers", 0, 64).value_or(0));
   options.stop = &app::StopOnSignals();
   ProgressBar bar("replay", 0);
   std::unique_ptr<ProgressBar> sized;

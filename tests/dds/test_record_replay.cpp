@@ -200,6 +200,45 @@ TEST_F(RecordReplay, RecordsEverySampleAsRealMcapAndReplaysItUnchanged) {
   EXPECT_EQ(windowed, inside);
 }
 
+// `replay --readers 2` holds the first message until both subscribers have matched: the
+// second one here subscribes 1.5 s after the first, past the one second the replay gives
+// other readers without --readers. Both receive every sample.
+TEST_F(RecordReplay, ReplayWithReadersWaitsForEverySubscriber) {
+  constexpr int kCount = 20;
+  const std::uint32_t domain = test::TestDomainId();
+  const std::string file = (dir_ / "run.mcap").string();
+  const Participant participant(test::LocalParticipantOptions(domain));
+  {
+    test::ChildProcess recorder = Record(file, domain);
+    PublishAttitudes(participant, kCount);
+    const int status = recorder.Stop(std::chrono::seconds(20));
+    ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "record exit status " << status;
+  }
+  mcap::FileInfo info;
+  const std::map<std::int64_t, msg::ShipAttitude> recorded = ReadAttitudes(file, &info);
+  ASSERT_EQ(recorded.size(), static_cast<std::size_t>(kCount));
+
+  Reader<msg::ShipAttitude> early(participant, topics::kShipAttitude);
+  test::ChildProcess replay({ASTRODECK_EXE, "replay", file, "--topics", "ship_attitude", "--readers", "2", "--wait",
+                             "30", "--domain", std::to_string(domain), "--dds-profile", kParticipantProfileLocal});
+  ASSERT_TRUE(early.WaitForMatched(std::chrono::seconds(20))) << "the replay's writer did not appear";
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // a late subscriber, by construction
+  const Participant late_participant(test::LocalParticipantOptions(domain));
+  Reader<msg::ShipAttitude> late(late_participant, topics::kShipAttitude);
+  std::set<std::int64_t> heard_early, heard_late;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while ((heard_early.size() < recorded.size() || heard_late.size() < recorded.size()) &&
+         std::chrono::steady_clock::now() < deadline) {
+    (void)early.WaitForData(std::chrono::milliseconds(100));
+    for (const msg::ShipAttitude& a : early.TakeAll()) heard_early.insert(a.utc_unix_ns());
+    for (const msg::ShipAttitude& a : late.TakeAll()) heard_late.insert(a.utc_unix_ns());
+  }
+  const int status = replay.Stop(std::chrono::seconds(20));
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "replay exit status " << status;
+  EXPECT_EQ(heard_early.size(), recorded.size());
+  EXPECT_EQ(heard_late.size(), recorded.size()) << "the late subscriber missed samples";
+}
+
 TEST_F(RecordReplay, AKilledRecorderLeavesAFileThatStillReplays) {
   constexpr int kCount = 30;
   const std::uint32_t domain = test::TestDomainId();

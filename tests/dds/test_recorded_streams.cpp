@@ -132,10 +132,14 @@ class RecordedStreams : public ::testing::Test {
       }
     }
     EXPECT_GE(static_cast<int>(heard.size()), services) << "not every service's status arrived";
-    test::ChildProcess replay =
-        Start({ASTRODECK_EXE, "replay", recording, "--topics", topics, "--wait", "30"});
+    // --readers: every replayed topic waits for each service's reader (the services read
+    // every topic they are given here).
+    test::ChildProcess replay = Start(
+        {ASTRODECK_EXE, "replay", recording, "--topics", topics, "--wait", "30", "--readers", std::to_string(services)});
     bool finished = false;
-    const auto deadline = Clock::now() + std::chrono::seconds(120);
+    // Well inside the test's timeout, so that a missing output is reported (the recordings
+    // span under 60 s).
+    const auto deadline = Clock::now() + std::chrono::seconds(60);
     while (!finished && Clock::now() < deadline) {
       if (!watch->WaitForData(std::chrono::milliseconds(200))) continue;
       for (const T& sample : watch->TakeAll()) finished = finished || done(sample);

@@ -392,6 +392,8 @@ bool WriterCore::WaitForAcknowledgments(std::chrono::milliseconds timeout) const
   return writer_->wait_for_acknowledgments(duration) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
 }
 
+bool WriterCore::Durable() const { return writer_->get_qos().durability().kind != fdds::VOLATILE_DURABILITY_QOS; }
+
 EndpointCounters WriterCore::counters() const { return listener_->state.Snapshot(); }
 
 class ReaderCore::Listener : public fdds::DataReaderListener {

@@ -66,6 +66,7 @@ class TypedWriter final : public AnyWriter {
   bool WaitForAcknowledgments(std::chrono::milliseconds timeout) override {
     return writer_.WaitForAcknowledgments(timeout);
   }
+  bool Durable() const override { return writer_.Durable(); }
   const std::string& topic_name() const override { return writer_.topic_name(); }
 
  private:
@@ -124,6 +125,7 @@ class HeadRoutingWriter final : public AnyWriter {
     }
     return all;
   }
+  bool Durable() const override { return writers_.front()->Durable(); }  // one profile for all heads
   const std::string& topic_name() const override { return family_; }
 
  private:

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <condition_variable>
+#include <cstdio>
 #include <deque>
 #include <mutex>
 #include <set>
@@ -267,7 +268,14 @@ namespace {
 struct ReplayChannel {
   std::unique_ptr<dds::AnyWriter> writer;
   bool refused = false;  // warned once, never replayed
+  bool primed = false;   // its first message was published (and waited for)
 };
+
+std::string FormatSeconds(double seconds) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g s", seconds);
+  return text;
+}
 
 }  // namespace
 
@@ -296,9 +304,22 @@ ReplayResult Replay(const std::string& path, const dds::Participant& participant
   // Until one writer has matched a reader (up to `seconds`), then at most a second more for
   // the others (a participant's endpoints are discovered together; a topic nobody subscribes
   // to must not hold the replay for the whole wait).
+  const auto wait_budget = std::chrono::duration_cast<std::chrono::milliseconds>(
+      std::chrono::duration<double>(options.wait_for_readers_s));
   auto wait_for_readers = [&](double seconds) {
     const auto start = std::chrono::steady_clock::now();
     auto deadline = start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(seconds));
+    if (options.readers > 0) {  // every topic its readers, within the one budget
+      for (auto& [id, channel] : channels) {
+        if (!channel.writer) continue;
+        const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+        if (!channel.writer->WaitForMatched(std::max(left, std::chrono::milliseconds(0)), options.readers)) {
+          result.warnings.push_back(channel.writer->topic_name() + ": fewer than " + std::to_string(options.readers) +
+                                    " reader(s) matched within " + FormatSeconds(options.wait_for_readers_s));
+        }
+      }
+      return;
+    }
     bool any = false;
     while (!any && std::chrono::steady_clock::now() < deadline) {
       for (auto& [id, channel] : channels) {
@@ -364,6 +385,17 @@ ReplayResult Replay(const std::string& path, const dds::Participant& participant
         std::string error;
         if (replay.writer->WriteSerialized(message.data, &error)) {
           ++result.published;
+          if (!replay.primed && wait_budget.count() > 0 && !replay.writer->Durable()) {
+            // Its first message waits for every matched reader's acknowledgment (see
+            // ReplayOptions); the time spent does not count against the recorded spacing.
+            replay.primed = true;
+            const auto before = std::chrono::steady_clock::now();
+            if (!replay.writer->WaitForAcknowledgments(wait_budget)) {
+              result.warnings.push_back(replay.writer->topic_name() + ": the first message was not acknowledged by every reader within " +
+                                        FormatSeconds(options.wait_for_readers_s));
+            }
+            clock_start += std::chrono::steady_clock::now() - before;
+          }
         } else if (++write_errors <= 5) {
           result.warnings.push_back(error);
         }

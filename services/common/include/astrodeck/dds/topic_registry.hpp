@@ -43,6 +43,8 @@ class AnyWriter {
   virtual bool WaitForMatched(std::chrono::milliseconds timeout, int count = 1) const = 0;
   // Waits until every matched reliable reader acknowledged what was written.
   virtual bool WaitForAcknowledgments(std::chrono::milliseconds timeout) = 0;
+  // Not VOLATILE: readers matched after a write still receive the last samples.
+  virtual bool Durable() const = 0;
   virtual const std::string& topic_name() const = 0;
 };
 

@@ -56,6 +56,8 @@ class Writer {
   bool WaitForAcknowledgments(std::chrono::milliseconds timeout) const {
     return core_->WaitForAcknowledgments(timeout);
   }
+  // Durability other than VOLATILE: a reader matched later still gets the last samples.
+  bool Durable() const { return core_->Durable(); }
   std::uint64_t DeadlineMissedCount() const { return core_->counters().deadline_missed; }
   std::uint64_t IncompatibleQosCount() const { return core_->counters().incompatible_qos; }
 

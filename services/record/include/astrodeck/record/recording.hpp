@@ -87,8 +87,13 @@ struct ReplayOptions {
   double end_s = std::numeric_limits<double>::infinity();
   // Before the first message, wait up to this long for a topic's writer to match a reader,
   // then up to a second more for the others (samples published before discovery would be
-  // lost to volatile readers).
+  // lost to volatile readers). With `readers` > 0, until every replayed topic has that many
+  // readers instead. Each volatile topic's first message then waits (as long again) for every
+  // matched reader's acknowledgment: a reader the writer has matched may not have matched
+  // the writer yet, and drops what arrives until it has (a durable topic's reader gets the
+  // last sample when it matches). The clock restarts after it.
   double wait_for_readers_s = 2.0;
+  int readers = 0;
   // After the last message, wait up to this long for reliable readers to acknowledge it.
   double drain_s = 2.0;
   const std::atomic<bool>* stop = nullptr;  // set (SIGINT): stop early

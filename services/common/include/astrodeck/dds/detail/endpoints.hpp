@@ -52,6 +52,7 @@ class WriterCore {
   bool Dispose(const void* sample);
   bool WaitForMatched(std::chrono::milliseconds timeout, int count) const;
   bool WaitForAcknowledgments(std::chrono::milliseconds timeout) const;
+  bool Durable() const;
   EndpointCounters counters() const;
   const std::string& topic_name() const { return topic_name_; }
   eprosima::fastdds::dds::DataWriter* native() const { return writer_; }
