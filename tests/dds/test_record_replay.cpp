@@ -59,6 +59,15 @@ class RecordReplay : public ::testing::Test {
     ASSERT_TRUE(writer.WaitForAcknowledgments(std::chrono::seconds(20)));
   }
 
+  // `astrodeck record` of `count` attitudes published from `participant`, closed cleanly
+  // (SIGTERM) into `out`.
+  void RecordAttitudes(const Participant& participant, const std::string& out, std::uint32_t domain, int count) {
+    test::ChildProcess recorder = Record(out, domain);
+    PublishAttitudes(participant, count);
+    const int status = recorder.Stop(std::chrono::seconds(20));
+    ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "record exit status " << status;
+  }
+
   test::ChildProcess Record(const std::string& out, std::uint32_t domain) {
     return test::ChildProcess({ASTRODECK_EXE, "record", "--out", out, "--topics", "ship_attitude,service_status",
                                "--domain", std::to_string(domain), "--dds-profile", kParticipantProfileLocal});
@@ -94,10 +103,7 @@ TEST_F(RecordReplay, RecordsEverySampleAsRealMcapAndReplaysItUnchanged) {
   const std::string file = (dir_ / "run.mcap").string();
   {
     const Participant participant(test::LocalParticipantOptions(domain));
-    test::ChildProcess recorder = Record(file, domain);
-    PublishAttitudes(participant, kCount);
-    const int status = recorder.Stop(std::chrono::seconds(20));  // SIGTERM: a clean close
-    ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "record exit status " << status;
+    ASSERT_NO_FATAL_FAILURE(RecordAttitudes(participant, file, domain, kCount));
   }
   ASSERT_TRUE(fs::exists(file));
   EXPECT_FALSE(fs::exists(file + ".part"));
@@ -208,12 +214,7 @@ TEST_F(RecordReplay, ReplayWithReadersWaitsForEverySubscriber) {
   const std::uint32_t domain = test::TestDomainId();
   const std::string file = (dir_ / "run.mcap").string();
   const Participant participant(test::LocalParticipantOptions(domain));
-  {
-    test::ChildProcess recorder = Record(file, domain);
-    PublishAttitudes(participant, kCount);
-    const int status = recorder.Stop(std::chrono::seconds(20));
-    ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "record exit status " << status;
-  }
+  ASSERT_NO_FATAL_FAILURE(RecordAttitudes(participant, file, domain, kCount));
   mcap::FileInfo info;
   const std::map<std::int64_t, msg::ShipAttitude> recorded = ReadAttitudes(file, &info);
   ASSERT_EQ(recorded.size(), static_cast<std::size_t>(kCount));
