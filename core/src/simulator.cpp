@@ -225,15 +225,16 @@ SimulatedFrame SensorSimulator::Frame(int index) const {
     if (scenario_.scintillation_sigma > 0.0) {
       electrons *= std::max(0.0, 1.0 + scenario_.scintillation_sigma * std::normal_distribution<double>(0.0, 1.0)(rng));
     }
-    const double rendered = electrons * render.transparency;
+    // The tracks carry the electrons before the cloud: the renderer (and the Cramer-Rao
+    // bound) scale them by render.transparency, once.
     const std::size_t first_track = render.stars.size();
     const PixelCoord& first = path[0].pixel;
     const PixelCoord& last = path[kBlurSegments].pixel;
     if (std::hypot(last.col_px - first.col_px, last.row_px - first.row_px) < 0.5) {
-      render.stars.push_back({first, last, rendered});  // short trail: one segment is exact enough
+      render.stars.push_back({first, last, electrons});  // short trail: one segment is exact enough
     } else {
       for (int j = 0; j < kBlurSegments; ++j) {
-        render.stars.push_back({path[j].pixel, path[j + 1].pixel, rendered / kBlurSegments});
+        render.stars.push_back({path[j].pixel, path[j + 1].pixel, electrons / kBlurSegments});
       }
     }
     if (mid.status == ProjectionStatus::kOk) {

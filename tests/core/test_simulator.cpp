@@ -142,8 +142,17 @@ TEST(Simulator, MotionBlurTrackIsCentredOnTheMidExposurePosition) {
 }
 
 TEST(Simulator, EachTruthStarNamesItsOwnRenderedTracks) {
-  const AtSeaFrame at_sea;
-  const SimulatedFrame& frame = at_sea.frame;
+  // A clouded frame: its tracks carry the star's light before the cloud, which the renderer
+  // scales by the frame's transparency once (the tracks once held the scaled light, and the
+  // image the light scaled twice).
+  ScenarioConfig scenario = AtSea();
+  scenario.clouds.dropout_probability = 1.0;
+  scenario.clouds.max_clouded_transparency = 1.0;
+  const StarCatalog catalog = SyntheticCatalog(scenario, scenario.sensors[0]);
+  const SimulatedFrame frame = SensorSimulator(scenario, 0, catalog).Frame(7);
+  ASSERT_TRUE(frame.clouded);
+  ASSERT_GT(frame.render.transparency, 0.0);
+  ASSERT_LT(frame.render.transparency, 0.99);
   ASSERT_FALSE(frame.stars.empty());
   for (const TruthStar& star : frame.stars) {
     ASSERT_GE(star.track_count, 1u);
@@ -156,7 +165,7 @@ TEST(Simulator, EachTruthStarNamesItsOwnRenderedTracks) {
       col += 0.5 * (track.start.col_px + track.end.col_px) / static_cast<double>(star.track_count);
       row += 0.5 * (track.start.row_px + track.end.row_px) / static_cast<double>(star.track_count);
     }
-    EXPECT_NEAR(electrons, star.electrons * frame.render.transparency, 1e-9 * star.electrons);
+    EXPECT_NEAR(electrons, star.electrons, 1e-9 * star.electrons);
     EXPECT_LT(std::hypot(col - star.pixel.col_px, row - star.pixel.row_px), 0.03);
   }
 }
