@@ -57,7 +57,7 @@ ca() {  # NAME CN
 ca identity_ca "astrodeck identity CA"
 ca permissions_ca "astrodeck permissions CA"
 
-identities=(camera sensor-A1 sensor-A2 fusion operator consumer)
+identities=(camera sensor-A1 sensor-A2 fusion operator consumer recorder)
 [ "$with_player" -eq 0 ] || identities+=(player)
 for id in "${identities[@]}"; do
   mkdir -p "$id"
@@ -155,6 +155,9 @@ sensor_grant() {  # HEAD
   { block publish any calibration_command
     block subscribe any "${every_head_topics[@]}" service_status ship_attitude radar_mount_attitude head_alignment; } | grant operator
   block subscribe any ship_attitude radar_mount_attitude service_status | grant consumer
+  # astrodeck record: reads every topic (raw images of every head's partition too), writes none.
+  block subscribe any "${every_head_topics[@]}" raw_image ship_attitude radar_mount_attitude ship_position weather \
+    reference_attitude service_status calibration_command head_alignment angular_rate earth_orientation | grant recorder
   if [ "$with_player" -eq 1 ]; then
     { block publish any "${every_head_topics[@]}" angular_rate ship_position weather reference_attitude raw_image
       block subscribe any "${every_head_topics[@]}" service_status ship_attitude; } | grant player

@@ -6,7 +6,8 @@
 #
 # unauthenticated: the fusion service (identity fusion) fuses the recorded sea run, replayed by
 #   the test-only player identity (make_security.sh --with-player); a participant without certificates receives none of it, and
-#   the fake ShipAttitudes it publishes reach no authenticated reader.
+#   the fake ShipAttitudes it publishes reach no authenticated reader. The recorder identity
+#   records fusion's attitudes and both heads' observations.
 # unpermitted: a valid certificate without the permission (the consumer's) cannot create a
 #   ShipAttitude or CalibrationCommand writer; neither it nor an unauthenticated participant
 #   makes the sensor service start a calibration; the operator's identity does. Each head's
@@ -51,12 +52,24 @@ unauthenticated)
   (bg_as none "$probe" --domain "$domain" --profile "$profile" fake-ship 100 321) >"$work/intruder-fake.out" 2>&1 &
   faker=$!; pids+=("$faker")
   wait_for 30 "$work/fusion.log" "running" || fail "fusion did not start: $(tail -3 "$work/fusion.log")"
+  # The recorder identity records fusion's output and both heads' observations (it may only
+  # subscribe); it says when every topic has a writer: fusion's, and the player's below.
+  (bg_as recorder "$astrodeck" record --out "$work/secure.mcap" --topics ship_attitude,star_observations \
+    --wait-for-writers 1 --domain "$domain" --dds-profile "$profile") >"$work/record.out" 2>"$work/record.err" &
+  recorder=$!; pids+=("$recorder")
   # The test's player identity replays both heads' recorded observations and calibrations.
   as player "$astrodeck" replay tests/data/recordings/at-sea.mcap --topics star_observations,installation_calibration \
     --rate 2 --wait 30 --domain "$domain" --dds-profile "$profile" >"$work/replay.out" 2>&1 || fail "replay: $(tail -3 "$work/replay.out")"
   wait "$faker" || true
   sleep 1
-  kill -TERM "$consumer" "$intruder"; wait "$consumer" || true; wait "$intruder" || true
+  kill -TERM "$consumer" "$intruder" "$recorder"; wait "$consumer" || true; wait "$intruder" || true
+  wait "$recorder" || fail "record: $(tail -3 "$work/record.err")"
+  "$astrodeck" replay --info "$work/secure.mcap" >"$work/secure.info" || fail "the secure recording: $(cat "$work/secure.info")"
+  recorded_fused=$(awk '$2 == "astrodeck/ship_attitude" {print $NF}' "$work/secure.info")
+  recorded_observations=$(awk '$2 == "astrodeck/star_observations" {print $NF}' "$work/secure.info")
+  log "recorder identity: ${recorded_fused:-0} ship attitudes and ${recorded_observations:-0} observations recorded"
+  [ "${recorded_fused:-0}" -ge 20 ] || fail "the recorder identity recorded ${recorded_fused:-0} ship attitudes: $(tail -3 "$work/record.err")"
+  [ "${recorded_observations:-0}" -ge 20 ] || fail "the recorder identity recorded ${recorded_observations:-0} observations"
   c=$(cat "$work/consumer.out"); i=$(cat "$work/intruder.out")
   log "consumer (authenticated): $c; intruder (no certificate): $i; $(cat "$work/intruder-fake.out")"
   [[ "$c" =~ fused=([0-9]+)\ fake321=([0-9]+) ]] || fail "the consumer printed '$c'"
